@@ -1,0 +1,1 @@
+//! acme-collide (work in progress).

@@ -1,0 +1,1 @@
+//! acme-core (work in progress).

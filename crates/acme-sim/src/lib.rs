@@ -1,0 +1,1 @@
+//! acme-sim (work in progress).

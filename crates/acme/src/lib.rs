@@ -1,0 +1,28 @@
+//! # acme
+//!
+//! Colliding deformable objects as particle–spring lattices, after the ACME thesis
+//! ("Modeling the deformation of colliding objects"), with a faithful **classic** mode and a
+//! corrected **modern** mode (the default).
+//!
+//! This crate only re-exports the workspace's crates and a prelude:
+//!
+//! | module | crate | what lives there |
+//! |---|---|---|
+//! | [`shape`] | `acme-shape` | shapes, NURBS, shells, the cookie-cutter grid |
+//! | [`core`] | `acme-core` | materials, particles, springs, stencils, bodies, the scene |
+//! | [`collide`] | `acme-collide` | broadphase, collision lists, obstacles |
+//! | [`sim`] | `acme-sim` | timestep, forces, integrators, damping, fracture, frames |
+//!
+//! ## Feature flags
+//! - `parallel` (default): rayon in the force loop and the pair search; results are identical
+//!   with and without it.
+
+pub use acme_collide as collide;
+pub use acme_core as core;
+pub use acme_shape as shape;
+pub use acme_sim as sim;
+
+/// The names most programs need, in one `use acme::prelude::*;`.
+pub mod prelude {
+    pub use acme_shape::{CellGrid, CellState, Dim, Real, Vector};
+}
