@@ -1,0 +1,41 @@
+//! One place where the `parallel` feature changes how work is spread, never what it computes:
+//! every work item writes its pairs to its own buffer, and the caller sorts the union.
+
+use crate::cloud::RawPair;
+
+/// Runs `work` on every item of `items` and gathers the pairs. With the `parallel` feature the
+/// items are split into chunks run by rayon; the set of pairs is the same either way, and the
+/// collision list sorts it.
+pub(crate) fn gather_pairs<T, F>(items: &[T], work: F) -> Vec<RawPair>
+where
+    T: Sync,
+    F: Fn(&T, &mut Vec<RawPair>) + Sync,
+{
+    #[cfg(feature = "parallel")]
+    {
+        use rayon::prelude::*;
+        // Small inputs are not worth a thread hand-off.
+        if items.len() >= 64 && rayon::current_num_threads() > 1 {
+            let chunk = items
+                .len()
+                .div_ceil(4 * rayon::current_num_threads())
+                .max(16);
+            let parts: Vec<Vec<RawPair>> = items
+                .par_chunks(chunk)
+                .map(|c| {
+                    let mut out = Vec::new();
+                    for item in c {
+                        work(item, &mut out);
+                    }
+                    out
+                })
+                .collect();
+            return parts.concat();
+        }
+    }
+    let mut out = Vec::new();
+    for item in items {
+        work(item, &mut out);
+    }
+    out
+}
