@@ -1,0 +1,121 @@
+//! The one error type of the frames module.
+
+use std::path::{Path, PathBuf};
+
+/// Everything that can go wrong while scheduling, writing, reading or rendering frames.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum FrameError {
+    /// A file or directory could not be created, written, renamed, synced or read.
+    #[error("frame I/O on {path}: {source}")]
+    Io {
+        /// The file or directory the operation was on.
+        path: PathBuf,
+        /// The operating system's error.
+        #[source]
+        source: std::io::Error,
+    },
+    /// The output directory already holds frames of an earlier run and `overwrite` is off.
+    #[error(
+        "{dir} already holds {count} frame file(s) of an earlier run (e.g. {example}); \
+         choose another directory or set FrameOptions::overwrite"
+    )]
+    ExistingFrames {
+        /// The output directory.
+        dir: PathBuf,
+        /// How many frame files were found.
+        count: usize,
+        /// The name of one of them.
+        example: String,
+    },
+    /// A particle position (or the frame's time or extents) is NaN or infinite: such a frame is
+    /// never written, because it would hide an instability.
+    #[error(
+        "frame {frame}: body {body_index} ({body:?}) particle {particle} has a non-finite \
+         position {position}"
+    )]
+    NonFinitePosition {
+        /// The frame's index.
+        frame: u64,
+        /// The body's position in `Frame::bodies`.
+        body_index: usize,
+        /// The body's name.
+        body: String,
+        /// The particle's index in the body.
+        particle: usize,
+        /// The offending position, as written by `{:?}`.
+        position: String,
+    },
+    /// A frame's content is inconsistent (names the field and the reason).
+    #[error("frame {frame}: bad {field}: {reason}")]
+    BadFrame {
+        /// The frame's index.
+        frame: u64,
+        /// The offending field, e.g. `bodies[1].peripheral`.
+        field: String,
+        /// Why it is rejected.
+        reason: String,
+    },
+    /// An option is out of range (names the field and the reason).
+    #[error("bad frame option {field}: {reason}")]
+    BadOption {
+        /// The offending option, e.g. `PngOptions::width`.
+        field: &'static str,
+        /// Why it is rejected.
+        reason: String,
+    },
+    /// A frame was given to the writer with an index not above the last one written, which would
+    /// overwrite a frame of this run.
+    #[error("frame index {index} is not above the last written index {last}")]
+    IndexNotIncreasing {
+        /// The index given.
+        index: u64,
+        /// The last index written by this writer.
+        last: u64,
+    },
+    /// A plain frame file (or string) does not follow the format.
+    #[error("plain frame{}: line {line}: {reason}", at_path(.path.as_deref()))]
+    Parse {
+        /// The file read, if it came from a file.
+        path: Option<PathBuf>,
+        /// 1-based line number.
+        line: usize,
+        /// What was expected.
+        reason: String,
+    },
+    /// vtkio could not build or encode the VTU file.
+    #[error("VTK output for {path}: {message}")]
+    Vtk {
+        /// The file being written.
+        path: PathBuf,
+        /// vtkio's message.
+        message: String,
+    },
+    /// The image crate could not encode a PNG or GIF.
+    #[error("image encoding for {path}: {source}")]
+    Image {
+        /// The file being written.
+        path: PathBuf,
+        /// The image crate's error.
+        #[source]
+        source: image::ImageError,
+    },
+    /// A progress-bar template was rejected by indicatif.
+    #[error("progress bar template: {0}")]
+    ProgressTemplate(String),
+}
+
+fn at_path(path: Option<&Path>) -> String {
+    path.map(|p| format!(" {}", p.display()))
+        .unwrap_or_default()
+}
+
+impl FrameError {
+    /// An I/O error on `path`.
+    pub(crate) fn io(path: &Path, source: std::io::Error) -> Self {
+        FrameError::Io {
+            path: path.to_path_buf(),
+            source,
+        }
+    }
+}

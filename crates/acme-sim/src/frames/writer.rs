@@ -1,0 +1,461 @@
+//! The frame writer: one directory per run, one numbered file per frame and format.
+
+use std::fs::{self, File};
+use std::io::{self, Write};
+use std::path::{Path, PathBuf};
+use std::sync::{Arc, Mutex};
+
+use image::codecs::gif::{GifEncoder, Repeat};
+use image::codecs::png::{CompressionType, FilterType, PngEncoder};
+use image::{Delay, ImageEncoder, RgbImage};
+use serde::{Deserialize, Serialize};
+
+use super::atomic::{self, TMP_PREFIX, TMP_SUFFIX};
+use super::render::{PngOptions, render_png};
+use super::{Frame, FrameError, plain, vtk};
+
+/// The ParaView index file's name in the output directory.
+pub(crate) const PVD_NAME: &str = "frames.pvd";
+/// The animated GIF's name in the output directory.
+pub(crate) const GIF_NAME: &str = "frames.gif";
+
+/// The animated GIF of a run: every `every_nth` frame, rendered small, encoded as the run goes.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct GifOptions {
+    /// How each GIF frame is drawn (its own size; default 320 × 240).
+    pub render: PngOptions,
+    /// Display time of each GIF frame, in milliseconds (10 to 655 350; GIF counts hundredths).
+    /// Default 50.
+    pub frame_delay_ms: u32,
+    /// Put every n-th frame into the GIF (n ≥ 1). Default 1.
+    pub every_nth: u64,
+}
+
+impl Default for GifOptions {
+    fn default() -> Self {
+        Self {
+            render: PngOptions {
+                width: 320,
+                height: 240,
+                ..PngOptions::default()
+            },
+            frame_delay_ms: 50,
+            every_nth: 1,
+        }
+    }
+}
+
+/// Which files each frame is written as.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct FrameFormats {
+    /// The plain text format, `frame_NNNNNN.txt`. Default on.
+    pub plain: bool,
+    /// VTK unstructured grid, `frame_NNNNNN.vtu`, and the `frames.pvd` index. Default on.
+    pub vtk: bool,
+    /// A rendered picture per frame, `frame_NNNNNN.png`. Default off.
+    pub png: Option<PngOptions>,
+    /// An animated GIF of the run, `frames.gif`, completed by [`FrameWriter::finish`]. Default
+    /// off.
+    pub gif: Option<GifOptions>,
+}
+
+impl Default for FrameFormats {
+    fn default() -> Self {
+        Self {
+            plain: true,
+            vtk: true,
+            png: None,
+            gif: None,
+        }
+    }
+}
+
+/// Options of a [`FrameWriter`].
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct FrameOptions {
+    /// The formats written.
+    pub formats: FrameFormats,
+    /// Allow a directory that already holds frames: its frame files (`frame_*.txt|vtu|png`,
+    /// `frames.pvd`, `frames.gif`) are removed first, so two runs never mix. Default off: such
+    /// a directory is refused.
+    pub overwrite: bool,
+    /// Skip fsync of each file before its rename. Frames stay atomic (never half written), but a
+    /// power cut may lose the last ones. Default off (sync).
+    pub no_sync: bool,
+}
+
+/// What a finished writer wrote.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct FrameSummary {
+    /// The output directory.
+    pub dir: PathBuf,
+    /// Frames written.
+    pub frames_written: u64,
+    /// Every frame file written, in order (plain, VTU, PNG per frame).
+    pub files: Vec<PathBuf>,
+    /// The ParaView index, when VTK was on and at least one frame was written.
+    pub pvd: Option<PathBuf>,
+    /// The animated GIF, when it was on and at least one frame went into it.
+    pub gif: Option<PathBuf>,
+}
+
+/// Writes a run's frames into one directory (see the module doc for files and guarantees).
+///
+/// ```no_run
+/// # use acme_sim::frames::*;
+/// # fn frames() -> Vec<Frame> { Vec::new() }
+/// let mut writer = FrameWriter::create("out/run1", FrameOptions::default())?;
+/// for frame in frames() {
+///     writer.write(&frame)?;
+/// }
+/// let summary = writer.finish()?;
+/// println!("{} frames in {}", summary.frames_written, summary.dir.display());
+/// # Ok::<(), FrameError>(())
+/// ```
+#[derive(Debug)]
+pub struct FrameWriter {
+    dir: PathBuf,
+    options: FrameOptions,
+    last_index: Option<u64>,
+    summary: FrameSummary,
+    /// (time, file name) of every VTU written, for the `.pvd` index.
+    pvd_entries: Vec<(f64, String)>,
+    gif: Option<GifStream>,
+}
+
+/// Is `name` one of the files a frame writer produces (and so belongs to a run)?
+fn is_frame_file(name: &str) -> bool {
+    if name == PVD_NAME || name == GIF_NAME {
+        return true;
+    }
+    let Some(rest) = name.strip_prefix("frame_") else {
+        return false;
+    };
+    let Some((digits, ext)) = rest.split_once('.') else {
+        return false;
+    };
+    !digits.is_empty()
+        && digits.bytes().all(|b| b.is_ascii_digit())
+        && matches!(ext, "txt" | "vtu" | "png")
+}
+
+/// Our own leftover temporary file (from an interrupted run): never a frame, always safe to drop.
+fn is_our_tmp(name: &str) -> bool {
+    name.strip_prefix(TMP_PREFIX)
+        .and_then(|n| n.strip_suffix(TMP_SUFFIX))
+        .is_some_and(is_frame_file)
+}
+
+impl FrameWriter {
+    /// Prepares `dir` (created if missing) for a run's frames.
+    ///
+    /// # Errors
+    /// [`FrameError::ExistingFrames`] naming the directory if it already holds frame files and
+    /// `options.overwrite` is off; [`FrameError::BadOption`] if no format is on or an image
+    /// option is out of range; [`FrameError::Io`] if the directory cannot be created, listed or
+    /// cleaned.
+    pub fn create(dir: impl AsRef<Path>, options: FrameOptions) -> Result<Self, FrameError> {
+        let dir = dir.as_ref().to_path_buf();
+        let f = &options.formats;
+        if !f.plain && !f.vtk && f.png.is_none() && f.gif.is_none() {
+            return Err(FrameError::BadOption {
+                field: "FrameOptions::formats",
+                reason: "no format is on (plain, vtk, png, gif)".into(),
+            });
+        }
+        if let Some(png) = &f.png {
+            png.validate()?;
+        }
+        if let Some(gif) = &f.gif {
+            gif.render.validate()?;
+            if !(10..=655_350).contains(&gif.frame_delay_ms) {
+                return Err(FrameError::BadOption {
+                    field: "GifOptions::frame_delay_ms",
+                    reason: format!("{} ms is outside 10 to 655350", gif.frame_delay_ms),
+                });
+            }
+            if gif.every_nth == 0 {
+                return Err(FrameError::BadOption {
+                    field: "GifOptions::every_nth",
+                    reason: "must be at least 1".into(),
+                });
+            }
+        }
+        fs::create_dir_all(&dir).map_err(|e| FrameError::io(&dir, e))?;
+        let mut frames = Vec::new();
+        let mut leftovers = Vec::new();
+        for entry in fs::read_dir(&dir).map_err(|e| FrameError::io(&dir, e))? {
+            let entry = entry.map_err(|e| FrameError::io(&dir, e))?;
+            let name = entry.file_name().to_string_lossy().into_owned();
+            if is_frame_file(&name) {
+                frames.push(name);
+            } else if is_our_tmp(&name) {
+                leftovers.push(name);
+            }
+        }
+        frames.sort();
+        if !frames.is_empty() && !options.overwrite {
+            return Err(FrameError::ExistingFrames {
+                dir,
+                count: frames.len(),
+                example: frames[0].clone(),
+            });
+        }
+        for name in frames.iter().chain(&leftovers) {
+            let path = dir.join(name);
+            fs::remove_file(&path).map_err(|e| FrameError::io(&path, e))?;
+        }
+        Ok(Self {
+            summary: FrameSummary {
+                dir: dir.clone(),
+                ..FrameSummary::default()
+            },
+            dir,
+            options,
+            last_index: None,
+            pvd_entries: Vec::new(),
+            gif: None,
+        })
+    }
+
+    /// The output directory.
+    #[must_use]
+    pub fn dir(&self) -> &Path {
+        &self.dir
+    }
+
+    /// Frames written so far.
+    #[must_use]
+    pub fn frames_written(&self) -> u64 {
+        self.summary.frames_written
+    }
+
+    /// The path of frame `index` in a format (`"txt"`, `"vtu"` or `"png"`).
+    #[must_use]
+    pub fn frame_path(&self, index: u64, extension: &str) -> PathBuf {
+        self.dir.join(format!("frame_{index:06}.{extension}"))
+    }
+
+    /// Writes one frame in every format that is on. The frame is checked first, so a NaN
+    /// position writes nothing.
+    ///
+    /// # Errors
+    /// [`FrameError::IndexNotIncreasing`] if `frame.index` is not above the last one written
+    /// (it would replace a frame of this run); the errors of [`Frame::validate`]; and
+    /// [`FrameError::Io`], [`FrameError::Vtk`] or [`FrameError::Image`] naming the file.
+    pub fn write(&mut self, frame: &Frame) -> Result<(), FrameError> {
+        if let Some(last) = self.last_index
+            && frame.index <= last
+        {
+            return Err(FrameError::IndexNotIncreasing {
+                index: frame.index,
+                last,
+            });
+        }
+        frame.validate()?;
+        let sync = !self.options.no_sync;
+        let formats = self.options.formats;
+        if formats.plain {
+            let path = self.frame_path(frame.index, "txt");
+            let text = plain::format_plain_frame(frame)?;
+            atomic::write_atomic(&path, text.as_bytes(), sync)?;
+            self.summary.files.push(path);
+        }
+        if formats.vtk {
+            let path = self.frame_path(frame.index, "vtu");
+            let bytes = vtk::vtu_bytes(frame, &path)?;
+            atomic::write_atomic(&path, &bytes, sync)?;
+            self.pvd_entries.push((frame.time, file_name(&path)));
+            self.summary.files.push(path);
+            // The index lists only frames whose file is complete.
+            let pvd = self.dir.join(PVD_NAME);
+            atomic::write_atomic(&pvd, vtk::pvd_text(&self.pvd_entries).as_bytes(), sync)?;
+            self.summary.pvd = Some(pvd);
+        }
+        if let Some(png) = &formats.png {
+            let path = self.frame_path(frame.index, "png");
+            let image = render_png(frame, png)?;
+            let bytes = encode_png(&image, &path)?;
+            atomic::write_atomic(&path, &bytes, sync)?;
+            self.summary.files.push(path);
+        }
+        if let Some(gif) = &formats.gif
+            && self.summary.frames_written.is_multiple_of(gif.every_nth)
+        {
+            let image = render_png(frame, &gif.render)?;
+            if self.gif.is_none() {
+                self.gif = Some(GifStream::open(&self.dir.join(GIF_NAME), gif)?);
+            }
+            if let Some(stream) = &mut self.gif {
+                stream.push(image)?;
+            }
+        }
+        self.last_index = Some(frame.index);
+        self.summary.frames_written += 1;
+        Ok(())
+    }
+
+    /// Completes the GIF (if any) and returns what was written. Every frame file is already
+    /// complete on disk when [`FrameWriter::write`] returns; dropping a writer without `finish`
+    /// loses only the GIF.
+    ///
+    /// # Errors
+    /// [`FrameError::Io`] or [`FrameError::Image`] if the GIF cannot be completed.
+    pub fn finish(mut self) -> Result<FrameSummary, FrameError> {
+        if let Some(stream) = self.gif.take() {
+            let sync = !self.options.no_sync;
+            self.summary.gif = Some(stream.finish(sync)?);
+        }
+        Ok(std::mem::take(&mut self.summary))
+    }
+}
+
+impl Drop for FrameWriter {
+    /// A writer dropped without [`FrameWriter::finish`] (an error, a panic) removes its unfinished
+    /// GIF, so no temporary file stays behind.
+    fn drop(&mut self) {
+        if let Some(stream) = self.gif.take() {
+            let tmp = stream.tmp.clone();
+            drop(stream);
+            let _ = fs::remove_file(tmp);
+        }
+    }
+}
+
+fn file_name(path: &Path) -> String {
+    path.file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default()
+}
+
+/// A PNG's bytes, fast compression (frames are many; size matters less than time).
+pub(crate) fn encode_png(image: &RgbImage, path: &Path) -> Result<Vec<u8>, FrameError> {
+    let mut bytes = Vec::new();
+    PngEncoder::new_with_quality(&mut bytes, CompressionType::Fast, FilterType::Adaptive)
+        .write_image(
+            image.as_raw(),
+            image.width(),
+            image.height(),
+            image::ExtendedColorType::Rgb8,
+        )
+        .map_err(|source| FrameError::Image {
+            path: path.to_path_buf(),
+            source,
+        })?;
+    Ok(bytes)
+}
+
+/// A GIF being encoded into its temporary file, frame by frame, renamed into place at the end.
+struct GifStream {
+    path: PathBuf,
+    tmp: PathBuf,
+    encoder: GifEncoder<LatchedFile>,
+    /// A second handle on the temporary file, to sync it after the encoder is gone.
+    file: File,
+    error: Arc<Mutex<Option<io::Error>>>,
+    delay: Delay,
+}
+
+impl std::fmt::Debug for GifStream {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("GifStream")
+            .field("path", &self.path)
+            .finish_non_exhaustive()
+    }
+}
+
+/// A file whose first write error is kept: the GIF encoder writes its trailer on drop and
+/// discards errors there, so the writer reads them from the latch instead.
+struct LatchedFile {
+    file: File,
+    error: Arc<Mutex<Option<io::Error>>>,
+}
+
+impl LatchedFile {
+    fn latch<T>(&self, result: io::Result<T>) -> io::Result<T> {
+        if let Err(e) = &result
+            && let Ok(mut slot) = self.error.lock()
+            && slot.is_none()
+        {
+            *slot = Some(io::Error::new(e.kind(), e.to_string()));
+        }
+        result
+    }
+}
+
+impl Write for LatchedFile {
+    fn write(&mut self, buf: &[u8]) -> io::Result<usize> {
+        let r = self.file.write(buf);
+        self.latch(r)
+    }
+
+    fn flush(&mut self) -> io::Result<()> {
+        let r = self.file.flush();
+        self.latch(r)
+    }
+}
+
+impl GifStream {
+    fn open(path: &Path, options: &GifOptions) -> Result<Self, FrameError> {
+        let tmp = atomic::tmp_path(path);
+        let file = File::create(&tmp).map_err(|e| FrameError::io(&tmp, e))?;
+        let second = file.try_clone().map_err(|e| FrameError::io(&tmp, e))?;
+        let error = Arc::new(Mutex::new(None));
+        // Speed 10 of 1..=30: good palettes at a few ms per small frame.
+        let mut encoder = GifEncoder::new_with_speed(
+            LatchedFile {
+                file,
+                error: Arc::clone(&error),
+            },
+            10,
+        );
+        encoder
+            .set_repeat(Repeat::Infinite)
+            .map_err(|source| FrameError::Image {
+                path: path.to_path_buf(),
+                source,
+            })?;
+        Ok(Self {
+            path: path.to_path_buf(),
+            tmp,
+            encoder,
+            file: second,
+            error,
+            delay: Delay::from_numer_denom_ms(options.frame_delay_ms, 1),
+        })
+    }
+
+    fn push(&mut self, image: RgbImage) -> Result<(), FrameError> {
+        let rgba = image::DynamicImage::ImageRgb8(image).into_rgba8();
+        self.encoder
+            .encode_frame(image::Frame::from_parts(rgba, 0, 0, self.delay))
+            .map_err(|source| FrameError::Image {
+                path: self.path.clone(),
+                source,
+            })
+    }
+
+    fn finish(self, sync: bool) -> Result<PathBuf, FrameError> {
+        let Self {
+            path,
+            tmp,
+            encoder,
+            file,
+            error,
+            ..
+        } = self;
+        // Dropping the encoder writes the GIF trailer.
+        drop(encoder);
+        let latched = error.lock().ok().and_then(|mut e| e.take());
+        if let Some(e) = latched {
+            let _ = fs::remove_file(&tmp);
+            return Err(FrameError::io(&tmp, e));
+        }
+        if sync {
+            file.sync_all().map_err(|e| FrameError::io(&tmp, e))?;
+        }
+        drop(file);
+        atomic::commit(&tmp, &path, sync)?;
+        Ok(path)
+    }
+}
