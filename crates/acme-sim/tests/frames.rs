@@ -141,8 +141,10 @@ fn step_schedule_takes_every_nth_step_from_zero() {
 #[test]
 fn time_schedule_does_not_drift_over_a_long_run() {
     // Frame interval 0.01 s, timestep 1e-4 s accumulated by addition, as an integrator does;
-    // 10^5 steps. Frame k must come at step 100·k exactly, all the way (an accumulated
-    // next-frame time would slip by a step within a few hundred frames).
+    // 10^5 steps. Frame k must come at step 100·k exactly, all the way. (Checked beside this
+    // test: a bare t ≥ k·Δt without the 1e-9·Δt tolerance puts 625 of the 1001 frames one step
+    // late, because the summed time falls just short of k·Δt; a "last frame time + Δt" rule
+    // drifts by up to a step per frame, which the irregular-step test below catches.)
     let (frame_dt, dt) = (0.01, 1e-4);
     let mut clock = FrameSchedule::every_time(frame_dt).clock().unwrap();
     let mut t: Real = 0.0;
@@ -1021,6 +1023,115 @@ fn progress_reports_time_rate_and_frames_and_refuses_a_bad_end_time() {
             Progress::new(1.0, ProgressOptions::default())
                 .unwrap()
                 .is_hidden()
+        );
+    }
+}
+
+#[test]
+fn outline_edges_have_no_gaps() {
+    // 2D extents [-1, 1]² in 100 × 100: the box runs from pixel 5 to pixel 95 on both axes.
+    let frame = Frame {
+        index: 0,
+        step: 0,
+        time: 0.0,
+        dim: Dim::Two,
+        extents: (Vector::new(-1.0, -1.0, 0.0), Vector::new(1.0, 1.0, 0.0)),
+        bodies: Vec::new(),
+    };
+    let options = PngOptions {
+        outline: true,
+        ..small(100, 100)
+    };
+    let image = render_png(&frame, &options).unwrap();
+    let ink = |x: u32, y: u32| image.get_pixel(x, y).0 != [255; 3];
+    for i in 5..=95 {
+        assert!(
+            ink(i, 5) && ink(i, 95) && ink(5, i) && ink(95, i),
+            "gap at {i}"
+        );
+    }
+    let inked = image.pixels().filter(|p| p.0 != [255; 3]).count();
+    assert_eq!(inked, 4 * 90, "one pixel wide");
+}
+
+/// Timing of one large frame in every format (not a check; run with
+/// `cargo test -p acme-sim --test frames -- --ignored --nocapture timing`).
+#[test]
+#[ignore = "timing report, not a check"]
+fn timing_of_a_sphere60_frame() {
+    use std::time::Instant;
+    // Two `sphere60` lattices: the cells of a 60³ grid whose centre is strictly inside a radius
+    // of 30 cells (113 104 particles each, issue 4).
+    let mut frame = two_bodies(Dim::Three);
+    for (body, x) in frame.bodies.iter_mut().zip([-0.5, 0.5]) {
+        body.positions.clear();
+        for k in 0..60 {
+            for j in 0..60 {
+                for i in 0..60 {
+                    let c = (Vector::new(i as Real, j as Real, k as Real) + 0.5) / 60.0 - 0.5;
+                    if c.length() < 0.5 {
+                        body.positions.push(c + Vector::new(x, 0.0, 0.0));
+                    }
+                }
+            }
+        }
+        assert_eq!(body.positions.len(), 113_104);
+        body.peripheral = Some(vec![false; body.positions.len()]);
+    }
+    frame.extents = (Vector::new(-1.1, -0.6, -0.6), Vector::new(1.1, 0.6, 0.6));
+    let n = frame.particle_count();
+    let t = Instant::now();
+    let image = render_png(&frame, &PngOptions::default()).unwrap();
+    println!("{n} particles: render 800x600 in {:?}", t.elapsed());
+    drop(image);
+    let off = FrameFormats {
+        plain: false,
+        vtk: false,
+        png: None,
+        gif: None,
+    };
+    let cases = [
+        ("plain", FrameFormats { plain: true, ..off }),
+        ("vtu + pvd", FrameFormats { vtk: true, ..off }),
+        (
+            "png 800x600",
+            FrameFormats {
+                png: Some(PngOptions::default()),
+                ..off
+            },
+        ),
+        (
+            "gif 320x240",
+            FrameFormats {
+                gif: Some(GifOptions::default()),
+                ..off
+            },
+        ),
+    ];
+    for (label, formats) in cases {
+        let dir = Scratch::new("timing");
+        let t = Instant::now();
+        let mut writer = FrameWriter::create(
+            dir.path(),
+            FrameOptions {
+                formats,
+                ..FrameOptions::default()
+            },
+        )
+        .unwrap();
+        writer.write(&frame).unwrap();
+        let summary = writer.finish().unwrap();
+        let elapsed = t.elapsed();
+        let bytes: u64 = summary
+            .files
+            .iter()
+            .chain(&summary.gif)
+            .map(|p| fs::metadata(p).unwrap().len())
+            .sum();
+        println!(
+            "  {label}: {elapsed:?} with fsync, {:.2} MB ({:.1} B/particle)",
+            bytes as f64 / 1e6,
+            bytes as f64 / n as f64
         );
     }
 }

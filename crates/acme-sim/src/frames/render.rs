@@ -271,57 +271,77 @@ pub fn render_png(frame: &Frame, options: &PngOptions) -> Result<RgbImage, Frame
         draw_outline(&mut image, &camera, frame, options.background.outline());
     }
     let shaded = frame.dim == Dim::Three;
+    // Per body: radius in pixels and in world units.
+    let radii: Vec<(Real, Real)> = frame
+        .bodies
+        .iter()
+        .map(|body| {
+            let px = match options.point_radius_px {
+                Some(r) => Real::from(r),
+                None if body.positions.is_empty() => 0.5,
+                None => {
+                    // Discs a little wider than the spacing in 3D, so surfaces look closed; a
+                    // little narrower in 2D, so the lattice (and its deformation) shows.
+                    let factor = if shaded { 0.55 } else { 0.42 };
+                    (factor * spacing_estimate(&body.positions, frame.dim) * camera.scale).max(0.5)
+                }
+            };
+            (px, px / camera.scale)
+        })
+        .collect();
+    // Nearest first: with the depth buffer the picture is the same as painting back to front,
+    // but hidden pixels fail the depth test before they are shaded.
+    let mut particles: Vec<(usize, Real, Real, Real)> = Vec::with_capacity(frame.particle_count());
+    for (b, body) in frame.bodies.iter().enumerate() {
+        for &p in &body.positions {
+            let (x, y, d) = camera.project(p);
+            particles.push((b, x, y, d));
+        }
+    }
+    // Stable: equal depths (every 2D particle) keep scene order.
+    particles.sort_by(|a, b| b.3.total_cmp(&a.3));
     // Nearest depth drawn so far per pixel.
     let mut depth = vec![Real::NEG_INFINITY; w as usize * h as usize];
     // Light from the upper left, in front, in screen coordinates (right, up, toward viewer).
     let light = Vector::new(-0.45, 0.55, 0.70).normalize();
-    for body in &frame.bodies {
-        if body.positions.is_empty() {
-            continue;
-        }
-        let radius_px = match options.point_radius_px {
-            Some(r) => Real::from(r),
-            None => {
-                // Discs a little wider than the spacing in 3D, so surfaces look closed; a little
-                // narrower in 2D, so the lattice (and its deformation) shows.
-                let factor = if shaded { 0.55 } else { 0.42 };
-                (factor * spacing_estimate(&body.positions, frame.dim) * camera.scale).max(0.5)
-            }
-        };
-        let radius_world = radius_px / camera.scale;
-        let color = body.color.map(Real::from);
-        for &p in &body.positions {
-            let (cx, cy, cd) = camera.project(p);
-            draw_particle(
-                &mut image,
-                &mut depth,
-                (cx, cy, cd),
-                radius_px,
-                |dx, dy, nz| {
-                    if !shaded {
-                        return (body.color, cd);
-                    }
-                    let normal = Vector::new(dx, -dy, nz);
-                    let lambert = normal.dot(light).max(0.0);
-                    let d = cd + nz * radius_world;
-                    let k = (0.45 + 0.55 * camera.nearness(d)) * (0.30 + 0.70 * lambert);
-                    (color.map(|c| (c * k).round().clamp(0.0, 255.0) as u8), d)
-                },
-            );
-        }
+    let colors: Vec<[Real; 3]> = frame
+        .bodies
+        .iter()
+        .map(|b| b.color.map(Real::from))
+        .collect();
+    for &(b, cx, cy, cd) in &particles {
+        let (radius_px, radius_world) = radii[b];
+        let flat = frame.bodies[b].color;
+        let color = colors[b];
+        draw_particle(
+            &mut image,
+            &mut depth,
+            (cx, cy),
+            radius_px,
+            |nz| if shaded { cd + nz * radius_world } else { cd },
+            |dx, dy, nz, d| {
+                if !shaded {
+                    return flat;
+                }
+                let lambert = (dx * light.x - dy * light.y + nz * light.z).max(0.0);
+                let k = (0.45 + 0.55 * camera.nearness(d)) * (0.30 + 0.70 * lambert);
+                color.map(|c| (c * k).round().clamp(0.0, 255.0) as u8)
+            },
+        );
     }
     Ok(image)
 }
 
 /// Fills the disc of `radius` around (cx, cy), always including the pixel that holds the centre,
-/// where the depth test passes. `shade(dx, dy, nz)` gets the offset in radii (dx right, dy down)
-/// and the sphere normal's z, and returns the color and the depth of that pixel.
+/// where the depth test passes. `depth_at(nz)` gives a pixel's depth from the sphere normal's z;
+/// `shade(dx, dy, nz, depth)` its color, from the offset in radii (dx right, dy down).
 fn draw_particle(
     image: &mut RgbImage,
     depth: &mut [Real],
-    (cx, cy, _): (Real, Real, Real),
+    (cx, cy): (Real, Real),
     radius: Real,
-    shade: impl Fn(Real, Real, Real) -> ([u8; 3], Real),
+    depth_at: impl Fn(Real) -> Real,
+    shade: impl Fn(Real, Real, Real, Real) -> [u8; 3],
 ) {
     let (w, h) = (image.width() as i64, image.height() as i64);
     let x0 = ((cx - radius).floor() as i64).max(0);
@@ -329,25 +349,24 @@ fn draw_particle(
     let y0 = ((cy - radius).floor() as i64).max(0);
     let y1 = ((cy + radius).floor() as i64).min(h - 1);
     let (hold_x, hold_y) = (cx.floor() as i64, cy.floor() as i64);
+    let inv = 1.0 / radius;
     for y in y0..=y1 {
+        let dy = (y as Real + 0.5 - cy) * inv;
         for x in x0..=x1 {
-            let dx = (x as Real + 0.5 - cx) / radius;
-            let dy = (y as Real + 0.5 - cy) / radius;
+            let dx = (x as Real + 0.5 - cx) * inv;
             let r2 = dx * dx + dy * dy;
-            let holds_centre = x == hold_x && y == hold_y;
-            if r2 > 1.0 && !holds_centre {
-                continue;
-            }
-            let (dx, dy, nz) = if r2 > 1.0 {
+            let (dx, dy, nz) = if r2 <= 1.0 {
+                (dx, dy, (1.0 - r2).sqrt())
+            } else if x == hold_x && y == hold_y {
                 (0.0, 0.0, 1.0)
             } else {
-                (dx, dy, (1.0 - r2).sqrt())
+                continue;
             };
-            let (color, d) = shade(dx, dy, nz);
+            let d = depth_at(nz);
             let i = (y * w + x) as usize;
             if d > depth[i] {
                 depth[i] = d;
-                image.put_pixel(x as u32, y as u32, Rgb(color));
+                image.put_pixel(x as u32, y as u32, Rgb(shade(dx, dy, nz, d)));
             }
         }
     }
