@@ -2,7 +2,7 @@
 //! it over the final name. A rename within one directory is atomic on POSIX file systems and on
 //! NTFS, so readers see the old file or the new one, never a part.
 
-use std::fs::{self, File, OpenOptions};
+use std::fs::{self, OpenOptions};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
@@ -66,7 +66,7 @@ fn sync_dir(dir: &Path) {
             dir
         };
         // Some file systems refuse fsync on directories; the frame is complete either way.
-        if let Ok(d) = File::open(dir) {
+        if let Ok(d) = fs::File::open(dir) {
             let _ = d.sync_all();
         }
     }

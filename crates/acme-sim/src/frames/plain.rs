@@ -74,9 +74,9 @@ pub fn write_plain_frame(frame: &Frame, path: &Path) -> Result<(), FrameError> {
 /// format); positions come back bit for bit.
 ///
 /// # Errors
-/// [`FrameError::Io`] if the file cannot be read, [`FrameError::Parse`] with the line number if
-/// it does not follow the format (including a missing `end`, i.e. a truncated file), and the
-/// errors of [`Frame::validate`] for a file that parses but holds NaN positions.
+/// [`FrameError::Io`] if the file cannot be read, and [`FrameError::Parse`] with the line number
+/// if it does not follow the format: a missing `end` (a truncated file), a non-finite number, or
+/// content [`Frame::validate`] refuses.
 pub fn read_plain_frame(path: &Path) -> Result<Frame, FrameError> {
     let text = std::fs::read_to_string(path).map_err(|e| FrameError::io(path, e))?;
     parse_inner(&text).map_err(|(line, reason)| FrameError::Parse {
