@@ -1,0 +1,129 @@
+//! A shell: one closed boundary of a solid.
+
+use glam::DVec2;
+
+use crate::analytic::{Circle, Sphere};
+use crate::mesh::PolyMesh;
+use crate::polygon::Polygon;
+use crate::{Dim, Real, SurfacePatch, Vector};
+
+/// One closed curve (2D) or closed surface (3D). A [`crate::Solid`] is made of one or more
+/// shells; a point is inside the solid when it is inside an odd number of them.
+#[derive(Clone, Debug)]
+pub enum Shell {
+    /// A circle in the plane z = 0.
+    Circle(Circle),
+    /// A sphere.
+    Sphere(Sphere),
+    /// A simple polygon in the plane z = 0.
+    Polygon(Polygon),
+    /// A closed triangle mesh.
+    Mesh(PolyMesh),
+}
+
+impl From<Circle> for Shell {
+    fn from(s: Circle) -> Self {
+        Shell::Circle(s)
+    }
+}
+
+impl From<Sphere> for Shell {
+    fn from(s: Sphere) -> Self {
+        Shell::Sphere(s)
+    }
+}
+
+impl From<Polygon> for Shell {
+    fn from(s: Polygon) -> Self {
+        Shell::Polygon(s)
+    }
+}
+
+impl From<PolyMesh> for Shell {
+    fn from(s: PolyMesh) -> Self {
+        Shell::Mesh(s)
+    }
+}
+
+#[inline]
+fn xy(p: Vector) -> DVec2 {
+    p.truncate()
+}
+
+impl Shell {
+    /// Planar or spatial.
+    #[must_use]
+    pub fn dim(&self) -> Dim {
+        match self {
+            Shell::Circle(_) | Shell::Polygon(_) => Dim::Two,
+            Shell::Sphere(_) | Shell::Mesh(_) => Dim::Three,
+        }
+    }
+
+    /// Lower and upper corners of the bounding box (z = 0 for planar shells).
+    #[must_use]
+    pub fn aabb(&self) -> (Vector, Vector) {
+        match self {
+            Shell::Circle(s) => s.aabb(),
+            Shell::Sphere(s) => s.aabb(),
+            Shell::Polygon(s) => s.aabb(),
+            Shell::Mesh(s) => s.aabb(),
+        }
+    }
+
+    /// Strictly inside this shell (planar shells ignore `p.z`).
+    #[must_use]
+    pub fn contains(&self, p: Vector) -> bool {
+        match self {
+            Shell::Circle(s) => s.contains(xy(p)),
+            Shell::Sphere(s) => s.contains(p),
+            Shell::Polygon(s) => s.contains(xy(p)),
+            Shell::Mesh(s) => s.contains(p),
+        }
+    }
+
+    /// Distance to the shell, negative inside it (planar shells measure in the plane).
+    #[must_use]
+    pub fn signed_distance(&self, p: Vector) -> Real {
+        match self {
+            Shell::Circle(s) => s.signed_distance(xy(p)),
+            Shell::Sphere(s) => s.signed_distance(p),
+            Shell::Polygon(s) => s.signed_distance(xy(p)),
+            Shell::Mesh(s) => s.signed_distance(p),
+        }
+    }
+
+    /// Enclosed area (2D) or volume (3D).
+    #[must_use]
+    pub fn measure(&self) -> Real {
+        match self {
+            Shell::Circle(s) => s.area(),
+            Shell::Sphere(s) => s.volume(),
+            Shell::Polygon(s) => s.area(),
+            Shell::Mesh(s) => s.volume(),
+        }
+    }
+
+    /// Perimeter (2D) or surface area (3D).
+    #[must_use]
+    pub fn surface_measure(&self) -> Real {
+        match self {
+            Shell::Circle(s) => s.perimeter(),
+            Shell::Sphere(s) => s.area(),
+            Shell::Polygon(s) => s.perimeter(),
+            Shell::Mesh(s) => s.area(),
+        }
+    }
+
+    /// Pieces of the surface no larger than `max_size` across, outward normals (away from the
+    /// region this shell encloses).
+    #[must_use]
+    pub fn surface_patches(&self, max_size: Real) -> Vec<SurfacePatch> {
+        match self {
+            Shell::Circle(s) => s.surface_patches(max_size),
+            Shell::Sphere(s) => s.surface_patches(max_size),
+            Shell::Polygon(s) => s.surface_patches(max_size),
+            Shell::Mesh(s) => s.surface_patches(max_size),
+        }
+    }
+}
