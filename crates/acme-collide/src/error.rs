@@ -112,6 +112,9 @@ pub enum CollideError {
         /// Why it is refused.
         reason: String,
     },
+    /// acme-shape refused a shape or a rasterisation.
+    #[error(transparent)]
+    Shape(#[from] acme_shape::ShapeError),
     /// A mesh (obstacle or object to rasterise) is not usable.
     #[error("mesh {field}: {reason}")]
     InvalidMesh {

@@ -15,6 +15,8 @@
 //!   [`CollisionList::colliding_points`]).
 //! - [`Obstacle`] and [`obstacle_contacts`]: static half-space, box, ball and triangle mesh.
 //! - [`classic_tolerance`]: the thesis's d_t.
+//! - [`raster`]: parry3d-assisted rasterisation of polygonal meshes, cross-checked against
+//!   acme-shape's scan lines.
 //!
 //! The contact criterion everywhere is inclusive: distance ≤ d_t.
 //!
@@ -52,6 +54,7 @@ mod list;
 mod mesh;
 mod obstacle;
 mod par;
+pub mod raster;
 mod tolerance;
 mod voxel;
 
