@@ -30,6 +30,21 @@
 //! # Ok::<(), acme_sim::frames::FrameError>(())
 //! ```
 
+mod config;
+mod contact;
+pub mod dissipation;
+mod error;
+mod events;
+mod forces;
 pub mod frames;
+pub mod integrate;
+pub mod timestep;
+mod world;
 
+pub use config::{ContactModel, SimConfig, TimestepRule};
+pub use dissipation::ContactDamping;
+pub use error::SimError;
+pub use events::{Event, Partner};
 pub use frames::{Frame, FrameBody, FrameError, FrameSchedule, FrameWriter};
+pub use integrate::Integrator;
+pub use world::{Energy, Simulation, StepReport};

@@ -1,0 +1,139 @@
+//! What a run is made of: mode, integrator, timestep rule, contact model and damping.
+
+use acme_core::Mode;
+use acme_shape::{Real, Vector};
+use serde::{Deserialize, Serialize};
+
+use crate::dissipation::ContactDamping;
+use crate::integrate::Integrator;
+
+/// How the step length is chosen.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub enum TimestepRule {
+    /// The thesis's halving rule alone (classic): start from `trial`, halve until no particle
+    /// moves more than `rho · d_min`. Unbounded for a resting, undeformed body (the defect).
+    Displacement {
+        /// The trial step t (s).
+        trial: Real,
+        /// The fraction ρ of the smallest separation (thesis: e.g. 0.5).
+        rho: Real,
+    },
+    /// The modern rule: the displacement rule started from `safety · 2/ω_max`, so
+    /// t = min(displacement rule, safety · stability bound), recomputed every step.
+    Stable {
+        /// The fraction ρ of the smallest separation.
+        rho: Real,
+        /// The fraction of the stability bound 2/ω_max (0.3–0.5 recommended, < 1).
+        safety: Real,
+    },
+    /// A fixed step, checked against the stability bound: a step above it is an error before
+    /// the run ([`SimError::UnstableTimestep`](crate::SimError::UnstableTimestep)).
+    Fixed(Real),
+    /// A fixed step with no check (for experiments at the bound; the watchdog still runs).
+    FixedUnchecked(Real),
+}
+
+/// How bodies push on each other.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub enum ContactModel {
+    /// The thesis's bumper springs between peripheral particles within the tolerance d_t:
+    /// `k_new = k_A·k_B/(k_A + k_B)`, `f = k_new·(d_t − d)`, repulsive only.
+    Bumper {
+        /// d_t (m); `None` takes the thesis's value, the largest particle separation over all
+        /// bodies.
+        tolerance: Option<Real>,
+    },
+    /// The modern embedded-surface contact (MODEL.md §4): each body's exact surface patches,
+    /// carried by the lattice, press against the other body's current surface with traction
+    /// `κ·overlap`, `κ = β·E/l` per body, in series for a pair; no tolerance offset.
+    Surface {
+        /// β (of order 1–3).
+        beta: Real,
+    },
+}
+
+/// The configuration of a run. Build it with [`SimConfig::modern`] or [`SimConfig::classic`]
+/// and change fields as needed.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct SimConfig {
+    /// Classic or modern; decides the defaults below and the classic internal-spring rule.
+    pub mode: Mode,
+    /// Default: velocity Verlet (modern), the thesis's update (classic).
+    pub integrator: Integrator,
+    /// Default: [`TimestepRule::Stable`] with ρ = 0.5, safety = 0.5 (modern);
+    /// [`TimestepRule::Displacement`] with trial 1e-3 s, ρ = 0.5 (classic).
+    pub timestep: TimestepRule,
+    /// Default: [`ContactModel::Surface`] with β = 1 (modern), bumper springs (classic).
+    pub contact: ContactModel,
+    /// Default: Walton–Braun (modern), the thesis's k_comp / k_extn rule (classic).
+    pub damping: ContactDamping,
+    /// Damping ratio of an optional dashpot on every internal spring (modern; default none).
+    pub internal_damping: Option<Real>,
+    /// Uniform gravity (m/s²), default zero.
+    pub gravity: Vector,
+    /// Classic affected-front skipping: particles not yet reached by a collision skip force
+    /// evaluation (thesis ch. 5). Default on in classic, off in modern.
+    pub skip_unaffected: bool,
+    /// The watchdog stops the run when the total energy exceeds this multiple of its largest
+    /// earlier value plus the work of gravity (default 10).
+    pub energy_blowup: Real,
+    /// Voxels per axis of the classic broadphase (thesis: 8).
+    pub voxels_per_axis: usize,
+}
+
+impl SimConfig {
+    /// The corrected model (the default).
+    #[must_use]
+    pub fn modern() -> Self {
+        Self {
+            mode: Mode::Modern,
+            integrator: Integrator::VelocityVerlet,
+            timestep: TimestepRule::Stable {
+                rho: 0.5,
+                safety: 0.5,
+            },
+            contact: ContactModel::Surface { beta: 1.0 },
+            damping: ContactDamping::WaltonBraun,
+            internal_damping: None,
+            gravity: Vector::ZERO,
+            skip_unaffected: false,
+            energy_blowup: 10.0,
+            voxels_per_axis: 8,
+        }
+    }
+
+    /// The thesis's model, defects included.
+    #[must_use]
+    pub fn classic() -> Self {
+        Self {
+            mode: Mode::Classic,
+            integrator: Integrator::Classic,
+            timestep: TimestepRule::Displacement {
+                trial: 1e-3,
+                rho: 0.5,
+            },
+            contact: ContactModel::Bumper { tolerance: None },
+            damping: ContactDamping::ClassicSpring,
+            internal_damping: None,
+            gravity: Vector::ZERO,
+            skip_unaffected: true,
+            energy_blowup: 10.0,
+            voxels_per_axis: 8,
+        }
+    }
+
+    /// The configuration of a mode.
+    #[must_use]
+    pub fn for_mode(mode: Mode) -> Self {
+        match mode {
+            Mode::Classic => Self::classic(),
+            Mode::Modern => Self::modern(),
+        }
+    }
+}
+
+impl Default for SimConfig {
+    fn default() -> Self {
+        Self::modern()
+    }
+}

@@ -1,0 +1,1035 @@
+//! The simulation: a scene, obstacles and a configuration, stepped in time.
+
+use std::collections::{BTreeMap, BTreeSet, HashMap};
+
+use acme_collide::{
+    Broadphase, GridBroadphase, Obstacle, PointCloud, SceneExtents, VoxelBroadphase,
+    classic_tolerance, obstacle_contacts,
+};
+use acme_core::{Body, BodyHandle, Mode, Scene};
+use acme_shape::{Real, SurfacePatch, Vector};
+
+use crate::config::{ContactModel, SimConfig, TimestepRule};
+use crate::contact::{PairHistory, bumper_force, linearised_weights, solve};
+use crate::dissipation::{ContactDamping, WaltonBraun};
+use crate::events::{Event, Partner};
+use crate::forces::{SpringExtremes, SpringLaw, spring_energy, spring_forces};
+use crate::integrate::{Integrator, drift, kick_classic, kick_verlet};
+use crate::timestep::{DisplacementBound, add_outer, max_relative_speed, omega_sq};
+use crate::SimError;
+
+/// Per-body state the simulation keeps beside the body.
+#[derive(Clone, Debug, Default)]
+struct BodyState {
+    /// Acceleration at the current positions.
+    accel: Vec<Vector>,
+    /// Acceleration at the start of the step.
+    accel_old: Vec<Vector>,
+    /// Force scratch.
+    force: Vec<Vector>,
+    /// Contact stiffness acting on each particle this step (for ω_max).
+    contact_k: Vec<Real>,
+    /// Classic affected front.
+    affected: Vec<bool>,
+    /// Largest ω² of the lattice alone.
+    lattice_omega_sq: Real,
+    /// Peripheral particles.
+    peripheral: Vec<u32>,
+    /// Current surface patches.
+    patches: Vec<SurfacePatch>,
+    /// Their centroids (for the broadphase).
+    patch_pos: Vec<Vector>,
+    /// 0..patches.len().
+    patch_ids: Vec<u32>,
+    /// Spring extremes of the last force pass.
+    extremes: Option<SpringExtremes>,
+}
+
+/// Totals of one energy account (J).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Energy {
+    /// Σ ½ m v².
+    pub kinetic: f64,
+    /// Elastic energy of the internal springs.
+    pub spring: f64,
+    /// −Σ m g·x.
+    pub gravity: f64,
+}
+
+impl Energy {
+    /// Kinetic + spring + gravity (contact layers hold a small extra amount while touching).
+    #[must_use]
+    pub fn total(&self) -> f64 {
+        self.kinetic + self.spring + self.gravity
+    }
+}
+
+/// What one step did.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct StepReport {
+    /// The step length used (s).
+    pub dt: Real,
+    /// Simulated time after the step (s).
+    pub time: Real,
+    /// Number of steps done.
+    pub step: u64,
+    /// Sum of the normal contact forces between bodies this step (N).
+    pub contact_force: Real,
+}
+
+/// A key of a bumper contact's history: body slot and particle on each side.
+type BumperKey = (u32, u32, u32, u32);
+
+/// A key of a particle–obstacle bumper's history: body slot, particle, obstacle.
+type ObstacleKey = (u32, u32, usize);
+
+/// A scene stepped in time. See the crate docs for an example.
+pub struct Simulation {
+    scene: Scene,
+    config: SimConfig,
+    obstacles: Vec<Obstacle>,
+    states: Vec<Option<BodyState>>,
+    time: Real,
+    step: u64,
+    started: bool,
+    events: Vec<Event>,
+    touching: BTreeSet<(BodyHandle, Partner)>,
+    bumper_history: HashMap<BumperKey, WaltonBraun>,
+    obstacle_history: HashMap<ObstacleKey, WaltonBraun>,
+    pair_history: BTreeMap<(BodyHandle, Partner), PairHistory>,
+    grid: GridBroadphase,
+    patch_grid: GridBroadphase,
+    voxel: Option<VoxelBroadphase>,
+    energy_peak: f64,
+    contact_force: Real,
+}
+
+impl Simulation {
+    /// A simulation of `scene` under `config`.
+    ///
+    /// # Errors
+    /// [`SimError::InvalidParameter`] for a bad configuration value (named), and
+    /// [`SimError::Collide`] for bad scene extents with the classic broadphase.
+    pub fn new(scene: Scene, config: SimConfig) -> Result<Self, SimError> {
+        validate_config(&config)?;
+        let dim = scene.dim;
+        let voxel = if config.mode == Mode::Classic {
+            let (min, max) = scene.extents;
+            Some(VoxelBroadphase::new(
+                dim,
+                SceneExtents { min, max },
+                config.voxels_per_axis,
+            )?)
+        } else {
+            None
+        };
+        Ok(Self {
+            scene,
+            config,
+            obstacles: Vec::new(),
+            states: Vec::new(),
+            time: 0.0,
+            step: 0,
+            started: false,
+            events: Vec::new(),
+            touching: BTreeSet::new(),
+            bumper_history: HashMap::new(),
+            obstacle_history: HashMap::new(),
+            pair_history: BTreeMap::new(),
+            grid: GridBroadphase::new(dim),
+            patch_grid: GridBroadphase::new(dim),
+            voxel,
+            energy_peak: 0.0,
+            contact_force: 0.0,
+        })
+    }
+
+    /// Adds a static obstacle; returns its index (as in [`Partner::Obstacle`]).
+    ///
+    /// # Errors
+    /// [`SimError::Collide`] when the obstacle is invalid (named field).
+    pub fn add_obstacle(&mut self, obstacle: Obstacle) -> Result<usize, SimError> {
+        obstacle.validate()?;
+        self.obstacles.push(obstacle);
+        Ok(self.obstacles.len() - 1)
+    }
+
+    /// The scene.
+    #[must_use]
+    pub fn scene(&self) -> &Scene {
+        &self.scene
+    }
+
+    /// The scene, to move or edit bodies between steps. Forces are recomputed at the next step.
+    pub fn scene_mut(&mut self) -> &mut Scene {
+        self.started = false;
+        &mut self.scene
+    }
+
+    /// The configuration.
+    #[must_use]
+    pub fn config(&self) -> &SimConfig {
+        &self.config
+    }
+
+    /// The obstacles.
+    #[must_use]
+    pub fn obstacles(&self) -> &[Obstacle] {
+        &self.obstacles
+    }
+
+    /// Simulated time (s).
+    #[must_use]
+    pub fn time(&self) -> Real {
+        self.time
+    }
+
+    /// Steps done.
+    #[must_use]
+    pub fn steps(&self) -> u64 {
+        self.step
+    }
+
+    /// A frame of the scene now (thesis ch. 6: extents, bodies, colors, particle positions).
+    #[must_use]
+    pub fn frame(&self, index: u64) -> crate::frames::Frame {
+        let bodies = self
+            .scene
+            .bodies
+            .iter()
+            .map(|(_, b)| {
+                let mut fb = crate::frames::FrameBody::new(
+                    b.name.clone(),
+                    b.material.color(),
+                    b.particles.position.clone(),
+                );
+                fb.peripheral = Some(
+                    b.particles
+                        .class
+                        .iter()
+                        .map(|c| *c == acme_core::ParticleClass::Peripheral)
+                        .collect(),
+                );
+                fb
+            })
+            .collect();
+        crate::frames::Frame {
+            index,
+            step: self.step,
+            time: self.time,
+            dim: self.scene.dim,
+            extents: self.scene.extents,
+            bodies,
+        }
+    }
+
+    /// Takes the events of the steps since the last call.
+    pub fn drain_events(&mut self) -> Vec<Event> {
+        std::mem::take(&mut self.events)
+    }
+
+    /// Energy of the scene now.
+    #[must_use]
+    pub fn energy(&self) -> Energy {
+        let classic = self.classic_extension_law();
+        let mut e = Energy::default();
+        for (_, body) in self.scene.bodies.iter() {
+            let p = &body.particles;
+            for i in 0..p.len() {
+                e.kinetic += 0.5 * p.mass[i] * p.velocity[i].length_squared();
+                e.gravity -= p.mass[i] * self.config.gravity.dot(p.position[i]);
+            }
+            let law = classic.then(|| body.material.restitution());
+            e.spring += spring_energy(body, law);
+        }
+        e
+    }
+
+    /// The stability bound 2/ω_max now, with the contacts of the last force evaluation.
+    #[must_use]
+    pub fn stability_bound(&mut self) -> Real {
+        if !self.started {
+            // Build the per-body data without changing the state.
+            self.ensure_states();
+        }
+        2.0 / self.omega_max_sq().sqrt()
+    }
+
+    fn classic_extension_law(&self) -> bool {
+        self.config.damping == ContactDamping::ClassicSpring
+    }
+
+    /// Makes sure every body has its state, sized to its particles.
+    fn ensure_states(&mut self) {
+        let classic = self.classic_extension_law();
+        let n_slots = self
+            .scene
+            .bodies
+            .iter()
+            .map(|(h, _)| h.index as usize + 1)
+            .max()
+            .unwrap_or(0);
+        self.states.resize_with(n_slots.max(self.states.len()), || None);
+        for (h, body) in self.scene.bodies.iter() {
+            let st = self.states[h.index as usize].get_or_insert_with(BodyState::default);
+            let n = body.particle_count();
+            if st.accel.len() != n {
+                st.accel = vec![Vector::ZERO; n];
+                st.accel_old = vec![Vector::ZERO; n];
+                st.force = vec![Vector::ZERO; n];
+                st.contact_k = vec![0.0; n];
+                // A body whose particles all move alike is undisturbed; any other is affected
+                // from the start (a spin or an initial strain already loads its springs).
+                let v0 = body.particles.velocity.first().copied().unwrap_or(Vector::ZERO);
+                let uniform = body.particles.velocity.iter().all(|v| *v == v0);
+                st.affected = vec![!uniform; n];
+            }
+            st.peripheral = body.peripheral_indices();
+            let e = body.material.restitution();
+            st.lattice_omega_sq = lattice_omega_sq(body, classic.then_some(e));
+        }
+    }
+
+    /// Largest ω² over all particles: lattice plus the contact stiffness of the last pass.
+    fn omega_max_sq(&self) -> Real {
+        let mut w2: Real = 0.0;
+        for (h, body) in self.scene.bodies.iter() {
+            let Some(st) = self.states.get(h.index as usize).and_then(Option::as_ref) else {
+                continue;
+            };
+            let mut contact: Real = 0.0;
+            for (k, m) in st.contact_k.iter().zip(&body.particles.mass) {
+                if *k > 0.0 {
+                    contact = contact.max(2.0 * k / m);
+                }
+            }
+            w2 = w2.max(st.lattice_omega_sq + contact);
+        }
+        w2
+    }
+
+    /// The step length for the next step.
+    fn choose_dt(&self) -> Result<Real, SimError> {
+        let w2 = self.omega_max_sq();
+        let bound = if w2 > 0.0 { 2.0 / w2.sqrt() } else { Real::INFINITY };
+        match self.config.timestep {
+            TimestepRule::Fixed(dt) => {
+                if dt > bound {
+                    return Err(SimError::UnstableTimestep { dt, bound });
+                }
+                Ok(dt)
+            }
+            TimestepRule::FixedUnchecked(dt) => Ok(dt),
+            TimestepRule::Displacement { trial, rho } => {
+                self.displacement_bound().classic_step(trial, rho)
+            }
+            TimestepRule::Stable { rho, safety } => {
+                let trial = safety * bound;
+                if !trial.is_finite() {
+                    return Err(SimError::InvalidParameter {
+                        field: "timestep",
+                        reason: "no spring and no contact bounds the step: use a fixed step"
+                            .into(),
+                    });
+                }
+                self.displacement_bound().classic_step(trial, rho)
+            }
+        }
+    }
+
+    fn displacement_bound(&self) -> DisplacementBound {
+        let mut k_max: Real = 0.0;
+        let mut d_min = Real::INFINITY;
+        let mut d_max: Real = 0.0;
+        let mut m_min = Real::INFINITY;
+        let mut velocities: Vec<&Vector> = Vec::new();
+        for (h, body) in self.scene.bodies.iter() {
+            velocities.extend(body.particles.velocity.iter());
+            m_min = body.particles.mass.iter().fold(m_min, |a, &b| a.min(b));
+            let ext = self
+                .states
+                .get(h.index as usize)
+                .and_then(Option::as_ref)
+                .and_then(|s| s.extremes);
+            match ext {
+                Some(x) if x.d_max > 0.0 => {
+                    d_min = d_min.min(x.d_min);
+                    d_max = d_max.max(x.d_max);
+                    k_max = k_max.max(x.k_max);
+                }
+                // A body without springs: its cell size stands for its separations.
+                _ => {
+                    d_min = d_min.min(body.cell_size);
+                    d_max = d_max.max(body.cell_size);
+                    k_max = k_max.max(bumper_stiffness(body));
+                }
+            }
+        }
+        // Obstacles do not move: a lone body's speed relative to them counts too.
+        let zero = Vector::ZERO;
+        if !self.obstacles.is_empty() {
+            velocities.push(&zero);
+        }
+        DisplacementBound {
+            s_max: max_relative_speed(velocities),
+            k_max,
+            d_max,
+            d_min,
+            m_min,
+        }
+    }
+
+    /// One step. Returns what it did.
+    ///
+    /// # Errors
+    /// [`SimError::UnstableTimestep`] for a fixed step above the bound,
+    /// [`SimError::Unstable`] when the watchdog sees a NaN or an energy blow-up (naming the
+    /// body, the particle and the step), and contact-detection errors.
+    pub fn step(&mut self) -> Result<StepReport, SimError> {
+        if !self.started {
+            self.ensure_states();
+            self.compute_accelerations(0.0)?;
+            self.energy_peak = self.energy().total().abs();
+            self.started = true;
+        }
+        let dt = self.choose_dt()?;
+        let integrator = self.config.integrator;
+        for (h, body) in self.scene.bodies.iter_mut() {
+            let st = self.states[h.index as usize].as_mut().expect("state");
+            let p = &mut body.particles;
+            drift(&mut p.position, &p.velocity, &st.accel, dt);
+            std::mem::swap(&mut st.accel, &mut st.accel_old);
+        }
+        self.compute_accelerations(dt)?;
+        for (h, body) in self.scene.bodies.iter_mut() {
+            let st = self.states[h.index as usize].as_mut().expect("state");
+            let v = &mut body.particles.velocity;
+            match integrator {
+                Integrator::Classic => kick_classic(v, &st.accel_old, dt),
+                Integrator::VelocityVerlet => kick_verlet(v, &st.accel_old, &st.accel, dt),
+            }
+        }
+        self.time += dt;
+        self.step += 1;
+        if self.config.skip_unaffected {
+            self.advance_affected_front();
+        }
+        self.watchdog()?;
+        Ok(StepReport {
+            dt,
+            time: self.time,
+            step: self.step,
+            contact_force: self.contact_force,
+        })
+    }
+
+    /// Steps until `time` is reached or passed; returns the number of steps.
+    ///
+    /// # Errors
+    /// As [`step`](Self::step).
+    pub fn run_until(&mut self, time: Real) -> Result<u64, SimError> {
+        let start = self.step;
+        while self.time < time {
+            self.step()?;
+        }
+        Ok(self.step - start)
+    }
+
+    /// Forces and accelerations at the current positions. `dt` > 0 inside a step: velocity-
+    /// dependent forces then use the half-step velocity `v + ½·a·dt`.
+    fn compute_accelerations(&mut self, dt: Real) -> Result<(), SimError> {
+        let classic = self.classic_extension_law();
+        let zeta = self.config.internal_damping;
+        let skip = self.config.skip_unaffected;
+        let gravity = self.config.gravity;
+        for (h, body) in self.scene.bodies.iter() {
+            let st = self.states[h.index as usize].as_mut().expect("state");
+            let law = SpringLaw {
+                classic_extension: classic.then(|| body.material.restitution()),
+                dashpot: zeta,
+            };
+            let half_v: Vec<Vector>;
+            let velocity: &[Vector] = if zeta.is_some() && dt > 0.0 {
+                half_v = body
+                    .particles
+                    .velocity
+                    .iter()
+                    .zip(&st.accel_old)
+                    .map(|(v, a)| *v + *a * (0.5 * dt))
+                    .collect();
+                &half_v
+            } else {
+                &body.particles.velocity
+            };
+            let affected = skip.then_some(st.affected.as_slice());
+            st.extremes = Some(spring_forces(body, velocity, law, affected, &mut st.force));
+            st.contact_k.iter_mut().for_each(|k| *k = 0.0);
+        }
+        self.contact_force = 0.0;
+        let mut touching = BTreeSet::new();
+        self.body_contacts(dt, &mut touching)?;
+        self.obstacle_contacts(dt, &mut touching)?;
+        self.update_touching(touching);
+        for (h, body) in self.scene.bodies.iter() {
+            let st = self.states[h.index as usize].as_mut().expect("state");
+            for ((a, f), m) in st.accel.iter_mut().zip(&st.force).zip(&body.particles.mass) {
+                *a = *f / *m + gravity;
+            }
+        }
+        Ok(())
+    }
+
+    fn update_touching(&mut self, now: BTreeSet<(BodyHandle, Partner)>) {
+        for key in now.difference(&self.touching) {
+            self.events.push(Event::ContactBegan {
+                body: key.0,
+                partner: key.1,
+                step: self.step,
+            });
+        }
+        for key in self.touching.difference(&now) {
+            self.events.push(Event::ContactEnded {
+                body: key.0,
+                partner: key.1,
+                step: self.step,
+            });
+            self.pair_history.remove(key);
+        }
+        self.touching = now;
+    }
+
+    /// The contact tolerance d_t of the bumper model.
+    fn tolerance(&self) -> Result<Real, SimError> {
+        match self.config.contact {
+            ContactModel::Bumper {
+                tolerance: Some(t),
+            } => Ok(t),
+            _ => {
+                let sizes: Vec<Real> = self.scene.bodies.iter().map(|(_, b)| b.cell_size).collect();
+                if sizes.is_empty() {
+                    return Ok(1.0);
+                }
+                Ok(classic_tolerance(&sizes)?)
+            }
+        }
+    }
+
+    /// Whether a body meets others through its surface patches.
+    fn uses_surface(&self, body: &Body) -> bool {
+        matches!(self.config.contact, ContactModel::Surface { .. }) && !body.surface.is_empty()
+    }
+
+    fn body_contacts(
+        &mut self,
+        dt: Real,
+        touching: &mut BTreeSet<(BodyHandle, Partner)>,
+    ) -> Result<(), SimError> {
+        if self.scene.bodies.len() < 2 {
+            return Ok(());
+        }
+        self.bumper_contacts(dt, touching)?;
+        if let ContactModel::Surface { beta } = self.config.contact {
+            self.surface_contacts(beta, dt, touching)?;
+        }
+        Ok(())
+    }
+
+    /// Bumper springs between peripheral particles (all bodies in the bumper model; in the
+    /// surface model, bodies without patches).
+    fn bumper_contacts(
+        &mut self,
+        dt: Real,
+        touching: &mut BTreeSet<(BodyHandle, Partner)>,
+    ) -> Result<(), SimError> {
+        let d_t = self.tolerance()?;
+        let handles: Vec<BodyHandle> = self
+            .scene
+            .bodies
+            .iter()
+            .filter(|(_, b)| !self.uses_surface(b))
+            .map(|(h, _)| h)
+            .collect();
+        if handles.len() < 2 {
+            return Ok(());
+        }
+        let list = {
+            let clouds: Vec<PointCloud<'_>> = handles
+                .iter()
+                .map(|h| {
+                    let body = self.scene.bodies.get(*h).expect("body");
+                    let st = self.states[h.index as usize].as_ref().expect("state");
+                    PointCloud::new(h.index, &body.particles.position, &st.peripheral)
+                })
+                .collect();
+            match self.voxel.as_mut() {
+                Some(v) => v.find_contacts(&clouds, d_t)?,
+                None => self.grid.find_contacts(&clouds, d_t)?,
+            }
+        };
+        let damping = self.config.damping;
+        let by_index: HashMap<u32, BodyHandle> = handles.iter().map(|h| (h.index, *h)).collect();
+        let mut live: HashMap<BumperKey, WaltonBraun> = HashMap::new();
+        for bc in &list.contacts {
+            let (ha, hb) = (by_index[&bc.a], by_index[&bc.b]);
+            let ba = self.scene.bodies.get(ha).expect("body");
+            let bb = self.scene.bodies.get(hb).expect("body");
+            let (ka, kb) = (bumper_stiffness(ba), bumper_stiffness(bb));
+            let k = ka * kb / (ka + kb);
+            let e = ba.material.restitution().min(bb.material.restitution());
+            let (ia, ib) = (ha.index as usize, hb.index as usize);
+            let (sa, sb) = two_mut(&mut self.states, ia, ib);
+            let (sa, sb) = (sa.as_mut().expect("state"), sb.as_mut().expect("state"));
+            for pair in &bc.pairs {
+                let (i, j) = (pair.a as usize, pair.b as usize);
+                let (mi, mj) = (ba.particles.mass[i], bb.particles.mass[j]);
+                let vi = ba.particles.velocity[i] + sa.accel_old[i] * (0.5 * dt);
+                let vj = bb.particles.velocity[j] + sb.accel_old[j] * (0.5 * dt);
+                let rate = -(vj - vi).dot(pair.normal);
+                let key = (bc.a, pair.a, bc.b, pair.b);
+                let mut hist = self.bumper_history.get(&key).copied().unwrap_or_default();
+                let overlap = d_t - pair.distance;
+                let mag = bumper_force(damping, &mut hist, k, e, mi * mj / (mi + mj), overlap, rate);
+                live.insert(key, hist);
+                let f = pair.normal * mag;
+                sa.force[i] -= f;
+                sb.force[j] += f;
+                sa.contact_k[i] += k;
+                sb.contact_k[j] += k;
+                sa.affected[i] = true;
+                sb.affected[j] = true;
+                self.contact_force += mag;
+            }
+            touching.insert((ha, Partner::Body(hb)));
+        }
+        // Histories of pairs that separated are dropped.
+        self.bumper_history = live;
+        Ok(())
+    }
+
+    /// The modern embedded-surface contact between bodies that carry patches.
+    fn surface_contacts(
+        &mut self,
+        beta: Real,
+        dt: Real,
+        touching: &mut BTreeSet<(BodyHandle, Partner)>,
+    ) -> Result<(), SimError> {
+        let handles: Vec<BodyHandle> = self
+            .scene
+            .bodies
+            .iter()
+            .filter(|(_, b)| self.uses_surface(b))
+            .map(|(h, _)| h)
+            .collect();
+        if handles.len() < 2 {
+            return Ok(());
+        }
+        let mut search: Real = 0.0;
+        for h in &handles {
+            let body = self.scene.bodies.get(*h).expect("body");
+            let st = self.states[h.index as usize].as_mut().expect("state");
+            st.patches = body.surface.current_patches(&body.particles);
+            st.patch_pos = st.patches.iter().map(|p| p.centroid).collect();
+            st.patch_ids = (0..st.patches.len() as u32).collect();
+            search = search.max(body.cell_size);
+        }
+        let list = {
+            let clouds: Vec<PointCloud<'_>> = handles
+                .iter()
+                .map(|h| {
+                    let st = self.states[h.index as usize].as_ref().expect("state");
+                    PointCloud::new(h.index, &st.patch_pos, &st.patch_ids)
+                })
+                .collect();
+            self.patch_grid.find_contacts(&clouds, search)?
+        };
+        let by_index: HashMap<u32, BodyHandle> = handles.iter().map(|h| (h.index, *h)).collect();
+        for bc in &list.contacts {
+            let (ha, hb) = (by_index[&bc.a], by_index[&bc.b]);
+            // Nearest partner of each patch on either side.
+            let mut near_a: BTreeMap<u32, (u32, Real)> = BTreeMap::new();
+            let mut near_b: BTreeMap<u32, (u32, Real)> = BTreeMap::new();
+            for p in &bc.pairs {
+                let ea = near_a.entry(p.a).or_insert((p.b, Real::INFINITY));
+                if p.distance < ea.1 {
+                    *ea = (p.b, p.distance);
+                }
+                let eb = near_b.entry(p.b).or_insert((p.a, Real::INFINITY));
+                if p.distance < eb.1 {
+                    *eb = (p.a, p.distance);
+                }
+            }
+            let ba = self.scene.bodies.get(ha).expect("body");
+            let bb = self.scene.bodies.get(hb).expect("body");
+            let ka = beta * ba.material.young_modulus() / ba.cell_size;
+            let kb = beta * bb.material.young_modulus() / bb.cell_size;
+            let kappa = ka * kb / (ka + kb);
+            let (ia, ib) = (ha.index as usize, hb.index as usize);
+            let (sa, sb) = two_mut(&mut self.states, ia, ib);
+            let (sa, sb) = (sa.as_mut().expect("state"), sb.as_mut().expect("state"));
+            // Elastic patch forces first; the pair's damping then scales them.
+            let mut pushes: Vec<Push> = Vec::new();
+            collect_pushes(ba, sa, bb, sb, &near_a, kappa, Side::A, &mut pushes);
+            collect_pushes(bb, sb, ba, sa, &near_b, kappa, Side::B, &mut pushes);
+            if pushes.is_empty() {
+                continue;
+            }
+            let key = (ha, Partner::Body(hb));
+            touching.insert(key);
+            let (ca, cb) = (ba.centre_of_mass(), bb.centre_of_mass());
+            let hist = self.pair_history.entry(key).or_insert_with(|| {
+                let d = cb - ca;
+                let n = d.normalize_or_zero();
+                PairHistory::new(n, d.dot(n))
+            });
+            let delta = hist.touch - (cb - ca).dot(hist.normal);
+            let rate = -(bb.momentum() / bb.total_mass() - ba.momentum() / ba.total_mass())
+                .dot(hist.normal);
+            let f_el: Real = pushes.iter().map(|p| p.force.dot(hist.normal).abs()).sum();
+            let (ma, mb) = (ba.total_mass(), bb.total_mass());
+            let e = ba.material.restitution().min(bb.material.restitution());
+            let lambda = hist.scale(self.config.damping, e, ma * mb / (ma + mb), delta, rate, f_el);
+            let _ = dt;
+            for push in &pushes {
+                let f = push.force * lambda;
+                let (on, other) = match push.side {
+                    Side::A => (&mut *sa, &mut *sb),
+                    Side::B => (&mut *sb, &mut *sa),
+                };
+                for (c, w) in push.own.iter() {
+                    on.force[*c as usize] += *w * f;
+                    on.contact_k[*c as usize] += w.abs() * push.stiffness;
+                }
+                for (c, w) in push.other.iter() {
+                    other.force[*c as usize] -= *w * f;
+                    other.contact_k[*c as usize] += w.abs() * push.stiffness;
+                }
+            }
+            self.contact_force += f_el * lambda;
+        }
+        Ok(())
+    }
+
+    /// Obstacles against every body: patches in the surface model, peripheral particles with
+    /// their bumpers otherwise.
+    fn obstacle_contacts(
+        &mut self,
+        dt: Real,
+        touching: &mut BTreeSet<(BodyHandle, Partner)>,
+    ) -> Result<(), SimError> {
+        if self.obstacles.is_empty() {
+            return Ok(());
+        }
+        let d_t = self.tolerance()?;
+        let damping = self.config.damping;
+        let beta = match self.config.contact {
+            ContactModel::Surface { beta } => Some(beta),
+            ContactModel::Bumper { .. } => None,
+        };
+        let handles: Vec<BodyHandle> = self.scene.bodies.handles();
+        let mut live: std::collections::HashSet<ObstacleKey> = std::collections::HashSet::new();
+        for h in handles {
+            let body = self.scene.bodies.get(h).expect("body");
+            let surface = beta.is_some() && !body.surface.is_empty();
+            let st = self.states[h.index as usize].as_mut().expect("state");
+            let e = body.material.restitution();
+            for (oi, obstacle) in self.obstacles.iter().enumerate() {
+                let key = (h, Partner::Obstacle(oi));
+                if surface {
+                    let kappa = beta.unwrap_or(1.0) * body.material.young_modulus() / body.cell_size;
+                    if st.patches.len() != body.surface.len() || st.patch_pos.is_empty() {
+                        st.patches = body.surface.current_patches(&body.particles);
+                        st.patch_pos = st.patches.iter().map(|p| p.centroid).collect();
+                        st.patch_ids = (0..st.patches.len() as u32).collect();
+                    }
+                    let mut pushes: Vec<(usize, Vector, Real)> = Vec::new();
+                    let mut f_el = 0.0;
+                    let mut normal_sum = Vector::ZERO;
+                    for (pi, patch) in st.patches.iter().enumerate() {
+                        let (d, n) = obstacle.signed_distance(patch.centroid)?;
+                        if d < 0.0 {
+                            let mag = kappa * patch.area * (-d);
+                            pushes.push((pi, n * mag, kappa * patch.area));
+                            f_el += mag;
+                            normal_sum += n * mag;
+                        }
+                    }
+                    if pushes.is_empty() {
+                        continue;
+                    }
+                    touching.insert(key);
+                    let com = body.centre_of_mass();
+                    let hist = self.pair_history.entry(key).or_insert_with(|| {
+                        let n = normal_sum.normalize_or_zero();
+                        PairHistory::new(n, com.dot(n))
+                    });
+                    let delta = hist.touch - com.dot(hist.normal);
+                    let rate = -(body.momentum() / body.total_mass()).dot(hist.normal);
+                    let lambda =
+                        hist.scale(damping, e, body.total_mass(), delta, rate, f_el);
+                    for (pi, f, k) in pushes {
+                        body.surface.spread(pi, f * lambda, &mut st.force);
+                        for (c, w) in body.surface.corners[pi].iter().zip(&body.surface.weights[pi]) {
+                            st.contact_k[*c as usize] += w.abs() * k;
+                        }
+                    }
+                } else {
+                    let cloud = PointCloud::new(h.index, &body.particles.position, &st.peripheral);
+                    let contacts = obstacle_contacts(obstacle, &cloud, 0.5 * d_t)?;
+                    if contacts.is_empty() {
+                        continue;
+                    }
+                    let k = bumper_stiffness(body);
+                    let mut any = false;
+                    for c in contacts {
+                        let i = c.point as usize;
+                        let overlap = 0.5 * d_t - c.distance;
+                        let v = body.particles.velocity[i] + st.accel_old[i] * (0.5 * dt);
+                        let rate = -v.dot(c.normal);
+                        let hkey = (h.index, c.point, oi);
+                        live.insert(hkey);
+                        let hist = self.obstacle_history.entry(hkey).or_default();
+                        let m = body.particles.mass[i];
+                        let mag = bumper_force(damping, hist, k, e, m, overlap, rate);
+                        if overlap <= 0.0 {
+                            continue;
+                        }
+                        any = true;
+                        st.force[i] += c.normal * mag;
+                        st.contact_k[i] += k;
+                        if self.config.skip_unaffected {
+                            st.affected[i] = true;
+                        }
+                    }
+                    if any {
+                        touching.insert(key);
+                    }
+                }
+            }
+        }
+        // A particle that left the obstacle starts its next contact afresh.
+        self.obstacle_history.retain(|k, _| live.contains(k));
+        Ok(())
+    }
+
+    /// The classic affected front: neighbours of affected particles become affected next step.
+    fn advance_affected_front(&mut self) {
+        for (h, body) in self.scene.bodies.iter() {
+            let st = self.states[h.index as usize].as_mut().expect("state");
+            let before = st.affected.clone();
+            for (s, &[a, b]) in body.springs.ends.iter().enumerate() {
+                let _ = s;
+                if before[a as usize] || before[b as usize] {
+                    st.affected[a as usize] = true;
+                    st.affected[b as usize] = true;
+                }
+            }
+        }
+    }
+
+    /// NaN and energy blow-up checks.
+    fn watchdog(&mut self) -> Result<(), SimError> {
+        for (_, body) in self.scene.bodies.iter() {
+            let p = &body.particles;
+            if let Some(i) = (0..p.len()).find(|&i| !(p.position[i].is_finite() && p.velocity[i].is_finite())) {
+                return Err(SimError::Unstable {
+                    body: body.name.clone(),
+                    particle: i,
+                    step: self.step,
+                    time: self.time,
+                    reason: "position or velocity is not finite".into(),
+                });
+            }
+        }
+        if self.step.is_multiple_of(16) {
+            let e = self.energy();
+            let total = e.kinetic + e.spring;
+            let limit = self.config.energy_blowup * (self.energy_peak + e.gravity.abs()).max(1e-300);
+            if total > limit {
+                let (name, particle) = self.fastest_particle();
+                return Err(SimError::Unstable {
+                    body: name,
+                    particle,
+                    step: self.step,
+                    time: self.time,
+                    reason: format!("energy {total:e} J exceeds {limit:e} J"),
+                });
+            }
+            self.energy_peak = self.energy_peak.max(total);
+        }
+        Ok(())
+    }
+
+    fn fastest_particle(&self) -> (String, usize) {
+        let mut best = (String::new(), 0, -1.0);
+        for (_, body) in self.scene.bodies.iter() {
+            for (i, v) in body.particles.velocity.iter().enumerate() {
+                let s = v.length_squared();
+                if s > best.2 {
+                    best = (body.name.clone(), i, s);
+                }
+            }
+        }
+        (best.0, best.1)
+    }
+}
+
+/// Which body of a pair a push acts on.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Side {
+    A,
+    B,
+}
+
+/// One patch's elastic contact force: on its own body through its weights, and the reaction on
+/// the other body at the same point.
+struct Push {
+    side: Side,
+    force: Vector,
+    stiffness: Real,
+    own: Vec<(u32, Real)>,
+    other: Vec<(u32, Real)>,
+}
+
+/// The pushes of `own`'s patches against `other`'s surface.
+#[allow(clippy::too_many_arguments)]
+fn collect_pushes(
+    own: &Body,
+    own_state: &BodyState,
+    other: &Body,
+    other_state: &BodyState,
+    nearest: &BTreeMap<u32, (u32, Real)>,
+    kappa: Real,
+    side: Side,
+    out: &mut Vec<Push>,
+) {
+    for (&p, &(q, _)) in nearest {
+        let (p, q) = (p as usize, q as usize);
+        let pp = &own_state.patches[p];
+        let pq = &other_state.patches[q];
+        // Only surfaces that face each other touch (not the far wall of a thin shell).
+        if pp.normal.dot(pq.normal) > -0.2 {
+            continue;
+        }
+        let gap = (pp.centroid - pq.centroid).dot(pq.normal);
+        if gap >= 0.0 {
+            continue;
+        }
+        let stiffness = 0.5 * kappa * pp.area;
+        let force = pq.normal * (stiffness * -gap);
+        let own_w: Vec<(u32, Real)> = own.surface.corners[p]
+            .iter()
+            .zip(&own.surface.weights[p])
+            .filter(|(_, w)| **w != 0.0)
+            .map(|(c, w)| (*c, *w))
+            .collect();
+        // The reaction acts at x_p: q's weights linearised to x_p's reference point.
+        let f = other.surface.deformation_gradient(q, &other.particles);
+        let dx = solve(f, pp.centroid - pq.centroid);
+        let w = linearised_weights(&other.surface.weights[q], &other.surface.gradients[q], dx);
+        let other_w: Vec<(u32, Real)> = other.surface.corners[q]
+            .iter()
+            .zip(&w)
+            .zip(&other.surface.weights[q])
+            .zip(&other.surface.gradients[q])
+            .filter(|(((_, _), w0), g)| **w0 != 0.0 || **g != Vector::ZERO)
+            .map(|(((c, w), _), _)| (*c, *w))
+            .collect();
+        out.push(Push {
+            side,
+            force,
+            stiffness,
+            own: own_w,
+            other: other_w,
+        });
+    }
+}
+
+/// The thesis's spring constant of a body for its bumper springs: k = Y·l.
+fn bumper_stiffness(body: &Body) -> Real {
+    body.material.young_modulus() * body.cell_size
+}
+
+/// Largest ω² of a body's lattice, `2·λ_max(Σ k n nᵀ)/m` per particle.
+fn lattice_omega_sq(body: &Body, classic_extension: Option<Real>) -> Real {
+    let p = &body.particles;
+    let s = &body.springs;
+    let mut w2: Real = 0.0;
+    for i in 0..p.len() {
+        let mut m = [0.0; 6];
+        for &sp in body.spring_table.of(i as u32) {
+            let sp = sp as usize;
+            let [a, b] = s.ends[sp];
+            let d = p.position[b as usize] - p.position[a as usize];
+            let mut k = s.stiffness[sp];
+            if let Some(e) = classic_extension {
+                k /= e * e;
+            }
+            add_outer(&mut m, k, d.normalize_or_zero());
+        }
+        w2 = w2.max(omega_sq(m, p.mass[i]));
+    }
+    w2
+}
+
+/// Two distinct elements of a slice, mutably.
+fn two_mut<T>(v: &mut [T], i: usize, j: usize) -> (&mut T, &mut T) {
+    assert_ne!(i, j, "a body cannot touch itself here");
+    if i < j {
+        let (a, b) = v.split_at_mut(j);
+        (&mut a[i], &mut b[0])
+    } else {
+        let (a, b) = v.split_at_mut(i);
+        (&mut b[0], &mut a[j])
+    }
+}
+
+fn validate_config(c: &SimConfig) -> Result<(), SimError> {
+    let bad = |field: &'static str, reason: String| Err(SimError::InvalidParameter { field, reason });
+    match c.timestep {
+        TimestepRule::Displacement { trial, rho } => {
+            if !(trial.is_finite() && trial > 0.0) {
+                return bad("timestep.trial", format!("must be positive and finite, got {trial}"));
+            }
+            if !(rho.is_finite() && rho > 0.0 && rho <= 1.0) {
+                return bad("timestep.rho", format!("must be in (0, 1], got {rho}"));
+            }
+        }
+        TimestepRule::Stable { rho, safety } => {
+            if !(rho.is_finite() && rho > 0.0 && rho <= 1.0) {
+                return bad("timestep.rho", format!("must be in (0, 1], got {rho}"));
+            }
+            if !(safety.is_finite() && safety > 0.0 && safety < 1.0) {
+                return bad("timestep.safety", format!("must be in (0, 1), got {safety}"));
+            }
+        }
+        TimestepRule::Fixed(dt) | TimestepRule::FixedUnchecked(dt) => {
+            if !(dt.is_finite() && dt > 0.0) {
+                return bad("timestep", format!("a fixed step must be positive and finite, got {dt}"));
+            }
+        }
+    }
+    match c.contact {
+        ContactModel::Bumper { tolerance: Some(t) } if !(t.is_finite() && t > 0.0) => {
+            return bad("contact.tolerance", format!("must be positive and finite, got {t}"));
+        }
+        ContactModel::Surface { beta } if !(beta.is_finite() && beta > 0.0) => {
+            return bad("contact.beta", format!("must be positive and finite, got {beta}"));
+        }
+        _ => {}
+    }
+    if let Some(z) = c.internal_damping
+        && !(z.is_finite() && z >= 0.0)
+    {
+        return bad("internal_damping", format!("must be ≥ 0 and finite, got {z}"));
+    }
+    if !c.gravity.is_finite() {
+        return bad("gravity", "must be finite".into());
+    }
+    if !(c.energy_blowup.is_finite() && c.energy_blowup > 1.0) {
+        return bad("energy_blowup", format!("must be > 1, got {}", c.energy_blowup));
+    }
+    if c.voxels_per_axis == 0 {
+        return bad("voxels_per_axis", "must be at least 1".into());
+    }
+    Ok(())
+}
