@@ -26,10 +26,18 @@
 //! `c = 2·√(5/6)·ζ·√(S·m*)`, S = 1.5·F/δ (Hertz's tangent stiffness). The patch forces are
 //! scaled by the factor this gives, so the dissipative force acts where the contact does.
 
+use std::collections::{BTreeMap, BTreeSet, HashMap, HashSet};
+
+use acme_collide::{Broadphase, PointCloud, classic_tolerance, obstacle_contacts};
+use acme_core::{Body, BodyHandle};
 use acme_shape::{Real, Vector};
 use glam::DMat3;
 
+use crate::SimError;
+use crate::config::ContactModel;
 use crate::dissipation::{ContactDamping, WaltonBraun, dashpot_ratio};
+use crate::events::Partner;
+use crate::world::{BodyState, BumperKey, ObstacleKey, Simulation, bumper_stiffness, two_mut};
 
 /// History of one body pair (or body–obstacle) contact for pair-level damping.
 #[derive(Clone, Debug, Default)]
@@ -137,7 +145,11 @@ pub(crate) fn bumper_force(
 /// Weights of patch `weights`/`gradients` linearised to a reference offset `dx`:
 /// `w_i + ∇w_i·dx`. They sum to 1 and reproduce affine fields exactly.
 #[inline]
-pub(crate) fn linearised_weights(weights: &[Real; 8], gradients: &[Vector; 8], dx: Vector) -> [Real; 8] {
+pub(crate) fn linearised_weights(
+    weights: &[Real; 8],
+    gradients: &[Vector; 8],
+    dx: Vector,
+) -> [Real; 8] {
     let mut w = *weights;
     for (wi, g) in w.iter_mut().zip(gradients) {
         *wi += g.dot(dx);
@@ -149,5 +161,404 @@ pub(crate) fn linearised_weights(weights: &[Real; 8], gradients: &[Vector; 8], d
 #[inline]
 pub(crate) fn solve(f: DMat3, v: Vector) -> Vector {
     let det = f.determinant();
-    if det.abs() > 1e-12 { f.inverse() * v } else { v }
+    if det.abs() > 1e-12 {
+        f.inverse() * v
+    } else {
+        v
+    }
+}
+
+impl Simulation {
+    /// The contact tolerance d_t of the bumper model.
+    pub(crate) fn tolerance(&self) -> Result<Real, SimError> {
+        match self.config.contact {
+            ContactModel::Bumper { tolerance: Some(t) } => Ok(t),
+            _ => {
+                let sizes: Vec<Real> = self.scene.bodies.iter().map(|(_, b)| b.cell_size).collect();
+                if sizes.is_empty() {
+                    return Ok(1.0);
+                }
+                Ok(classic_tolerance(&sizes)?)
+            }
+        }
+    }
+
+    /// Whether a body meets others through its surface patches.
+    pub(crate) fn uses_surface(&self, body: &Body) -> bool {
+        matches!(self.config.contact, ContactModel::Surface { .. }) && !body.surface.is_empty()
+    }
+
+    pub(crate) fn body_contacts(
+        &mut self,
+        dt: Real,
+        touching: &mut BTreeSet<(BodyHandle, Partner)>,
+    ) -> Result<(), SimError> {
+        if self.scene.bodies.len() < 2 {
+            return Ok(());
+        }
+        self.bumper_contacts(dt, touching)?;
+        if let ContactModel::Surface { beta } = self.config.contact {
+            self.surface_contacts(beta, dt, touching)?;
+        }
+        Ok(())
+    }
+
+    /// Bumper springs between peripheral particles (all bodies in the bumper model; in the
+    /// surface model, bodies without patches).
+    pub(crate) fn bumper_contacts(
+        &mut self,
+        dt: Real,
+        touching: &mut BTreeSet<(BodyHandle, Partner)>,
+    ) -> Result<(), SimError> {
+        let d_t = self.tolerance()?;
+        let handles: Vec<BodyHandle> = self
+            .scene
+            .bodies
+            .iter()
+            .filter(|(_, b)| !self.uses_surface(b))
+            .map(|(h, _)| h)
+            .collect();
+        if handles.len() < 2 {
+            return Ok(());
+        }
+        let list = {
+            let clouds: Vec<PointCloud<'_>> = handles
+                .iter()
+                .map(|h| {
+                    let body = self.scene.bodies.get(*h).expect("body");
+                    let st = self.states[h.index as usize].as_ref().expect("state");
+                    PointCloud::new(h.index, &body.particles.position, &st.peripheral)
+                })
+                .collect();
+            match self.voxel.as_mut() {
+                Some(v) => v.find_contacts(&clouds, d_t)?,
+                None => self.grid.find_contacts(&clouds, d_t)?,
+            }
+        };
+        let damping = self.config.damping;
+        let by_index: HashMap<u32, BodyHandle> = handles.iter().map(|h| (h.index, *h)).collect();
+        let mut live: HashMap<BumperKey, WaltonBraun> = HashMap::new();
+        for bc in &list.contacts {
+            let (ha, hb) = (by_index[&bc.a], by_index[&bc.b]);
+            let ba = self.scene.bodies.get(ha).expect("body");
+            let bb = self.scene.bodies.get(hb).expect("body");
+            let (ka, kb) = (bumper_stiffness(ba), bumper_stiffness(bb));
+            let k = ka * kb / (ka + kb);
+            let e = ba.material.restitution().min(bb.material.restitution());
+            let (ia, ib) = (ha.index as usize, hb.index as usize);
+            let (sa, sb) = two_mut(&mut self.states, ia, ib);
+            let (sa, sb) = (sa.as_mut().expect("state"), sb.as_mut().expect("state"));
+            for pair in &bc.pairs {
+                let (i, j) = (pair.a as usize, pair.b as usize);
+                let (mi, mj) = (ba.particles.mass[i], bb.particles.mass[j]);
+                let vi = ba.particles.velocity[i] + sa.accel_old[i] * (0.5 * dt);
+                let vj = bb.particles.velocity[j] + sb.accel_old[j] * (0.5 * dt);
+                let rate = -(vj - vi).dot(pair.normal);
+                let key = (bc.a, pair.a, bc.b, pair.b);
+                let mut hist = self.bumper_history.get(&key).copied().unwrap_or_default();
+                let overlap = d_t - pair.distance;
+                let mag =
+                    bumper_force(damping, &mut hist, k, e, mi * mj / (mi + mj), overlap, rate);
+                live.insert(key, hist);
+                let f = pair.normal * mag;
+                sa.force[i] -= f;
+                sb.force[j] += f;
+                sa.contact_k[i] += k;
+                sb.contact_k[j] += k;
+                sa.affected[i] = true;
+                sb.affected[j] = true;
+                self.contact_force += mag;
+            }
+            touching.insert((ha, Partner::Body(hb)));
+        }
+        // Histories of pairs that separated are dropped.
+        self.bumper_history = live;
+        Ok(())
+    }
+
+    /// The modern embedded-surface contact between bodies that carry patches.
+    pub(crate) fn surface_contacts(
+        &mut self,
+        beta: Real,
+        dt: Real,
+        touching: &mut BTreeSet<(BodyHandle, Partner)>,
+    ) -> Result<(), SimError> {
+        let handles: Vec<BodyHandle> = self
+            .scene
+            .bodies
+            .iter()
+            .filter(|(_, b)| self.uses_surface(b))
+            .map(|(h, _)| h)
+            .collect();
+        if handles.len() < 2 {
+            return Ok(());
+        }
+        let mut search: Real = 0.0;
+        for h in &handles {
+            let body = self.scene.bodies.get(*h).expect("body");
+            let st = self.states[h.index as usize].as_mut().expect("state");
+            st.patches = body.surface.current_patches(&body.particles);
+            st.patch_pos = st.patches.iter().map(|p| p.centroid).collect();
+            st.patch_ids = (0..st.patches.len() as u32).collect();
+            search = search.max(body.cell_size);
+        }
+        let list = {
+            let clouds: Vec<PointCloud<'_>> = handles
+                .iter()
+                .map(|h| {
+                    let st = self.states[h.index as usize].as_ref().expect("state");
+                    PointCloud::new(h.index, &st.patch_pos, &st.patch_ids)
+                })
+                .collect();
+            self.patch_grid.find_contacts(&clouds, search)?
+        };
+        let by_index: HashMap<u32, BodyHandle> = handles.iter().map(|h| (h.index, *h)).collect();
+        for bc in &list.contacts {
+            let (ha, hb) = (by_index[&bc.a], by_index[&bc.b]);
+            // Nearest partner of each patch on either side.
+            let mut near_a: BTreeMap<u32, (u32, Real)> = BTreeMap::new();
+            let mut near_b: BTreeMap<u32, (u32, Real)> = BTreeMap::new();
+            for p in &bc.pairs {
+                let ea = near_a.entry(p.a).or_insert((p.b, Real::INFINITY));
+                if p.distance < ea.1 {
+                    *ea = (p.b, p.distance);
+                }
+                let eb = near_b.entry(p.b).or_insert((p.a, Real::INFINITY));
+                if p.distance < eb.1 {
+                    *eb = (p.a, p.distance);
+                }
+            }
+            let ba = self.scene.bodies.get(ha).expect("body");
+            let bb = self.scene.bodies.get(hb).expect("body");
+            let ka = beta * ba.material.young_modulus() / ba.cell_size;
+            let kb = beta * bb.material.young_modulus() / bb.cell_size;
+            let kappa = ka * kb / (ka + kb);
+            let (ia, ib) = (ha.index as usize, hb.index as usize);
+            let (sa, sb) = two_mut(&mut self.states, ia, ib);
+            let (sa, sb) = (sa.as_mut().expect("state"), sb.as_mut().expect("state"));
+            // Elastic patch forces first; the pair's damping then scales them.
+            let mut pushes: Vec<Push> = Vec::new();
+            collect_pushes(ba, sa, bb, sb, &near_a, kappa, Side::A, &mut pushes);
+            collect_pushes(bb, sb, ba, sa, &near_b, kappa, Side::B, &mut pushes);
+            if pushes.is_empty() {
+                continue;
+            }
+            let key = (ha, Partner::Body(hb));
+            touching.insert(key);
+            let (ca, cb) = (ba.centre_of_mass(), bb.centre_of_mass());
+            let hist = self.pair_history.entry(key).or_insert_with(|| {
+                let d = cb - ca;
+                let n = d.normalize_or_zero();
+                PairHistory::new(n, d.dot(n))
+            });
+            let delta = hist.touch - (cb - ca).dot(hist.normal);
+            let rate = -(bb.momentum() / bb.total_mass() - ba.momentum() / ba.total_mass())
+                .dot(hist.normal);
+            let f_el: Real = pushes.iter().map(|p| p.force.dot(hist.normal).abs()).sum();
+            let (ma, mb) = (ba.total_mass(), bb.total_mass());
+            let e = ba.material.restitution().min(bb.material.restitution());
+            let lambda = hist.scale(
+                self.config.damping,
+                e,
+                ma * mb / (ma + mb),
+                delta,
+                rate,
+                f_el,
+            );
+            let _ = dt;
+            for push in &pushes {
+                let f = push.force * lambda;
+                let (on, other) = match push.side {
+                    Side::A => (&mut *sa, &mut *sb),
+                    Side::B => (&mut *sb, &mut *sa),
+                };
+                for (c, w) in push.own.iter() {
+                    on.force[*c as usize] += *w * f;
+                    on.contact_k[*c as usize] += w.abs() * push.stiffness;
+                }
+                for (c, w) in push.other.iter() {
+                    other.force[*c as usize] -= *w * f;
+                    other.contact_k[*c as usize] += w.abs() * push.stiffness;
+                }
+            }
+            self.contact_force += f_el * lambda;
+        }
+        Ok(())
+    }
+
+    /// Obstacles against every body: patches in the surface model, peripheral particles with
+    /// their bumpers otherwise.
+    pub(crate) fn obstacle_contacts(
+        &mut self,
+        dt: Real,
+        touching: &mut BTreeSet<(BodyHandle, Partner)>,
+    ) -> Result<(), SimError> {
+        if self.obstacles.is_empty() {
+            return Ok(());
+        }
+        let d_t = self.tolerance()?;
+        let damping = self.config.damping;
+        let beta = match self.config.contact {
+            ContactModel::Surface { beta } => Some(beta),
+            ContactModel::Bumper { .. } => None,
+        };
+        let handles: Vec<BodyHandle> = self.scene.bodies.handles();
+        let mut live: HashSet<ObstacleKey> = HashSet::new();
+        for h in handles {
+            let body = self.scene.bodies.get(h).expect("body");
+            let surface = beta.is_some() && !body.surface.is_empty();
+            let st = self.states[h.index as usize].as_mut().expect("state");
+            let e = body.material.restitution();
+            for (oi, obstacle) in self.obstacles.iter().enumerate() {
+                let key = (h, Partner::Obstacle(oi));
+                if surface {
+                    let kappa =
+                        beta.unwrap_or(1.0) * body.material.young_modulus() / body.cell_size;
+                    if st.patches.len() != body.surface.len() || st.patch_pos.is_empty() {
+                        st.patches = body.surface.current_patches(&body.particles);
+                        st.patch_pos = st.patches.iter().map(|p| p.centroid).collect();
+                        st.patch_ids = (0..st.patches.len() as u32).collect();
+                    }
+                    let mut pushes: Vec<(usize, Vector, Real)> = Vec::new();
+                    let mut f_el = 0.0;
+                    let mut normal_sum = Vector::ZERO;
+                    for (pi, patch) in st.patches.iter().enumerate() {
+                        let (d, n) = obstacle.signed_distance(patch.centroid)?;
+                        if d < 0.0 {
+                            let mag = kappa * patch.area * (-d);
+                            pushes.push((pi, n * mag, kappa * patch.area));
+                            f_el += mag;
+                            normal_sum += n * mag;
+                        }
+                    }
+                    if pushes.is_empty() {
+                        continue;
+                    }
+                    touching.insert(key);
+                    let com = body.centre_of_mass();
+                    let hist = self.pair_history.entry(key).or_insert_with(|| {
+                        let n = normal_sum.normalize_or_zero();
+                        PairHistory::new(n, com.dot(n))
+                    });
+                    let delta = hist.touch - com.dot(hist.normal);
+                    let rate = -(body.momentum() / body.total_mass()).dot(hist.normal);
+                    let lambda = hist.scale(damping, e, body.total_mass(), delta, rate, f_el);
+                    for (pi, f, k) in pushes {
+                        body.surface.spread(pi, f * lambda, &mut st.force);
+                        for (c, w) in body.surface.corners[pi]
+                            .iter()
+                            .zip(&body.surface.weights[pi])
+                        {
+                            st.contact_k[*c as usize] += w.abs() * k;
+                        }
+                    }
+                } else {
+                    let cloud = PointCloud::new(h.index, &body.particles.position, &st.peripheral);
+                    let contacts = obstacle_contacts(obstacle, &cloud, 0.5 * d_t)?;
+                    if contacts.is_empty() {
+                        continue;
+                    }
+                    let k = bumper_stiffness(body);
+                    let mut any = false;
+                    for c in contacts {
+                        let i = c.point as usize;
+                        let overlap = 0.5 * d_t - c.distance;
+                        let v = body.particles.velocity[i] + st.accel_old[i] * (0.5 * dt);
+                        let rate = -v.dot(c.normal);
+                        let hkey = (h.index, c.point, oi);
+                        live.insert(hkey);
+                        let hist = self.obstacle_history.entry(hkey).or_default();
+                        let m = body.particles.mass[i];
+                        let mag = bumper_force(damping, hist, k, e, m, overlap, rate);
+                        if overlap <= 0.0 {
+                            continue;
+                        }
+                        any = true;
+                        st.force[i] += c.normal * mag;
+                        st.contact_k[i] += k;
+                        if self.config.skip_unaffected {
+                            st.affected[i] = true;
+                        }
+                    }
+                    if any {
+                        touching.insert(key);
+                    }
+                }
+            }
+        }
+        // A particle that left the obstacle starts its next contact afresh.
+        self.obstacle_history.retain(|k, _| live.contains(k));
+        Ok(())
+    }
+}
+
+/// Which body of a pair a push acts on.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Side {
+    A,
+    B,
+}
+
+/// One patch's elastic contact force: on its own body through its weights, and the reaction on
+/// the other body at the same point.
+struct Push {
+    side: Side,
+    force: Vector,
+    stiffness: Real,
+    own: Vec<(u32, Real)>,
+    other: Vec<(u32, Real)>,
+}
+
+/// The pushes of `own`'s patches against `other`'s surface.
+#[allow(clippy::too_many_arguments)]
+fn collect_pushes(
+    own: &Body,
+    own_state: &BodyState,
+    other: &Body,
+    other_state: &BodyState,
+    nearest: &BTreeMap<u32, (u32, Real)>,
+    kappa: Real,
+    side: Side,
+    out: &mut Vec<Push>,
+) {
+    for (&p, &(q, _)) in nearest {
+        let (p, q) = (p as usize, q as usize);
+        let pp = &own_state.patches[p];
+        let pq = &other_state.patches[q];
+        // Only surfaces that face each other touch (not the far wall of a thin shell).
+        if pp.normal.dot(pq.normal) > -0.2 {
+            continue;
+        }
+        let gap = (pp.centroid - pq.centroid).dot(pq.normal);
+        if gap >= 0.0 {
+            continue;
+        }
+        let stiffness = 0.5 * kappa * pp.area;
+        let force = pq.normal * (stiffness * -gap);
+        let own_w: Vec<(u32, Real)> = own.surface.corners[p]
+            .iter()
+            .zip(&own.surface.weights[p])
+            .filter(|(_, w)| **w != 0.0)
+            .map(|(c, w)| (*c, *w))
+            .collect();
+        // The reaction acts at x_p: q's weights linearised to x_p's reference point.
+        let f = other.surface.deformation_gradient(q, &other.particles);
+        let dx = solve(f, pp.centroid - pq.centroid);
+        let w = linearised_weights(&other.surface.weights[q], &other.surface.gradients[q], dx);
+        let other_w: Vec<(u32, Real)> = other.surface.corners[q]
+            .iter()
+            .zip(&w)
+            .zip(&other.surface.weights[q])
+            .zip(&other.surface.gradients[q])
+            .filter(|(((_, _), w0), g)| **w0 != 0.0 || **g != Vector::ZERO)
+            .map(|(((c, w), _), _)| (*c, *w))
+            .collect();
+        out.push(Push {
+            side,
+            force,
+            stiffness,
+            own: own_w,
+            other: other_w,
+        });
+    }
 }

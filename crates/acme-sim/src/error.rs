@@ -15,7 +15,9 @@ pub enum SimError {
         reason: String,
     },
     /// A user-fixed timestep is above the explicit integrator's stability bound.
-    #[error("fixed timestep {dt:e} s is above the stability bound {bound:e} s (2/ω_max); the run would blow up")]
+    #[error(
+        "fixed timestep {dt:e} s is above the stability bound {bound:e} s (2/ω_max); the run would blow up"
+    )]
     UnstableTimestep {
         /// The requested step.
         dt: Real,
@@ -23,7 +25,9 @@ pub enum SimError {
         bound: Real,
     },
     /// The instability watchdog stopped the run.
-    #[error("instability at step {step} (t = {time:e} s): body `{body}`, particle {particle}: {reason}")]
+    #[error(
+        "instability at step {step} (t = {time:e} s): body `{body}`, particle {particle}: {reason}"
+    )]
     Unstable {
         /// The body's name.
         body: String,

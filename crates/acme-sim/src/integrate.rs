@@ -73,7 +73,10 @@ mod tests {
         let r = energy_ratio(Integrator::Classic, 1.0, 0.01, 10);
         let per_period = r.powf(0.1);
         let expected = (std::f64::consts::PI * 0.01_f64).exp();
-        assert!(((per_period - 1.0) / (expected - 1.0) - 1.0).abs() < 0.02, "{per_period}");
+        assert!(
+            ((per_period - 1.0) / (expected - 1.0) - 1.0).abs() < 0.02,
+            "{per_period}"
+        );
     }
 
     #[test]

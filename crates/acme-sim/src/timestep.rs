@@ -159,7 +159,10 @@ mod tests {
         let t = b.classic_step(1.0, 0.5).unwrap();
         let travel = |t: Real| b.s_max * t + 0.5 * b.a_max() * t * t;
         assert!(travel(t) < 0.45);
-        assert!(travel(2.0 * t) >= 0.45, "the step before the last halving failed the rule");
+        assert!(
+            travel(2.0 * t) >= 0.45,
+            "the step before the last halving failed the rule"
+        );
     }
 
     #[test]
@@ -170,7 +173,11 @@ mod tests {
             add_outer(&mut s, 1.0, d);
             add_outer(&mut s, 1.0, -d);
         }
-        for (a, b) in [(Vector::X, Vector::Y), (Vector::X, Vector::Z), (Vector::Y, Vector::Z)] {
+        for (a, b) in [
+            (Vector::X, Vector::Y),
+            (Vector::X, Vector::Z),
+            (Vector::Y, Vector::Z),
+        ] {
             for (sa, sb) in [(1.0, 1.0), (1.0, -1.0), (-1.0, 1.0), (-1.0, -1.0)] {
                 add_outer(&mut s, 1.0, (a * sa + b * sb).normalize());
             }

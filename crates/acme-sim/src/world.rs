@@ -2,47 +2,44 @@
 
 use std::collections::{BTreeMap, BTreeSet, HashMap};
 
-use acme_collide::{
-    Broadphase, GridBroadphase, Obstacle, PointCloud, SceneExtents, VoxelBroadphase,
-    classic_tolerance, obstacle_contacts,
-};
+use acme_collide::{GridBroadphase, Obstacle, SceneExtents, VoxelBroadphase};
 use acme_core::{Body, BodyHandle, Mode, Scene};
 use acme_shape::{Real, SurfacePatch, Vector};
 
+use crate::SimError;
 use crate::config::{ContactModel, SimConfig, TimestepRule};
-use crate::contact::{PairHistory, bumper_force, linearised_weights, solve};
+use crate::contact::PairHistory;
 use crate::dissipation::{ContactDamping, WaltonBraun};
 use crate::events::{Event, Partner};
 use crate::forces::{SpringExtremes, SpringLaw, spring_energy, spring_forces};
 use crate::integrate::{Integrator, drift, kick_classic, kick_verlet};
 use crate::timestep::{DisplacementBound, add_outer, max_relative_speed, omega_sq};
-use crate::SimError;
 
 /// Per-body state the simulation keeps beside the body.
 #[derive(Clone, Debug, Default)]
-struct BodyState {
+pub(crate) struct BodyState {
     /// Acceleration at the current positions.
-    accel: Vec<Vector>,
+    pub(crate) accel: Vec<Vector>,
     /// Acceleration at the start of the step.
-    accel_old: Vec<Vector>,
+    pub(crate) accel_old: Vec<Vector>,
     /// Force scratch.
-    force: Vec<Vector>,
+    pub(crate) force: Vec<Vector>,
     /// Contact stiffness acting on each particle this step (for ω_max).
-    contact_k: Vec<Real>,
+    pub(crate) contact_k: Vec<Real>,
     /// Classic affected front.
-    affected: Vec<bool>,
+    pub(crate) affected: Vec<bool>,
     /// Largest ω² of the lattice alone.
-    lattice_omega_sq: Real,
+    pub(crate) lattice_omega_sq: Real,
     /// Peripheral particles.
-    peripheral: Vec<u32>,
+    pub(crate) peripheral: Vec<u32>,
     /// Current surface patches.
-    patches: Vec<SurfacePatch>,
+    pub(crate) patches: Vec<SurfacePatch>,
     /// Their centroids (for the broadphase).
-    patch_pos: Vec<Vector>,
+    pub(crate) patch_pos: Vec<Vector>,
     /// 0..patches.len().
-    patch_ids: Vec<u32>,
+    pub(crate) patch_ids: Vec<u32>,
     /// Spring extremes of the last force pass.
-    extremes: Option<SpringExtremes>,
+    pub(crate) extremes: Option<SpringExtremes>,
 }
 
 /// Totals of one energy account (J).
@@ -78,30 +75,30 @@ pub struct StepReport {
 }
 
 /// A key of a bumper contact's history: body slot and particle on each side.
-type BumperKey = (u32, u32, u32, u32);
+pub(crate) type BumperKey = (u32, u32, u32, u32);
 
 /// A key of a particle–obstacle bumper's history: body slot, particle, obstacle.
-type ObstacleKey = (u32, u32, usize);
+pub(crate) type ObstacleKey = (u32, u32, usize);
 
 /// A scene stepped in time. See the crate docs for an example.
 pub struct Simulation {
-    scene: Scene,
-    config: SimConfig,
-    obstacles: Vec<Obstacle>,
-    states: Vec<Option<BodyState>>,
-    time: Real,
-    step: u64,
-    started: bool,
-    events: Vec<Event>,
-    touching: BTreeSet<(BodyHandle, Partner)>,
-    bumper_history: HashMap<BumperKey, WaltonBraun>,
-    obstacle_history: HashMap<ObstacleKey, WaltonBraun>,
-    pair_history: BTreeMap<(BodyHandle, Partner), PairHistory>,
-    grid: GridBroadphase,
-    patch_grid: GridBroadphase,
-    voxel: Option<VoxelBroadphase>,
-    energy_peak: f64,
-    contact_force: Real,
+    pub(crate) scene: Scene,
+    pub(crate) config: SimConfig,
+    pub(crate) obstacles: Vec<Obstacle>,
+    pub(crate) states: Vec<Option<BodyState>>,
+    pub(crate) time: Real,
+    pub(crate) step: u64,
+    pub(crate) started: bool,
+    pub(crate) events: Vec<Event>,
+    pub(crate) touching: BTreeSet<(BodyHandle, Partner)>,
+    pub(crate) bumper_history: HashMap<BumperKey, WaltonBraun>,
+    pub(crate) obstacle_history: HashMap<ObstacleKey, WaltonBraun>,
+    pub(crate) pair_history: BTreeMap<(BodyHandle, Partner), PairHistory>,
+    pub(crate) grid: GridBroadphase,
+    pub(crate) patch_grid: GridBroadphase,
+    pub(crate) voxel: Option<VoxelBroadphase>,
+    pub(crate) energy_peak: f64,
+    pub(crate) contact_force: Real,
 }
 
 impl Simulation {
@@ -269,7 +266,8 @@ impl Simulation {
             .map(|(h, _)| h.index as usize + 1)
             .max()
             .unwrap_or(0);
-        self.states.resize_with(n_slots.max(self.states.len()), || None);
+        self.states
+            .resize_with(n_slots.max(self.states.len()), || None);
         for (h, body) in self.scene.bodies.iter() {
             let st = self.states[h.index as usize].get_or_insert_with(BodyState::default);
             let n = body.particle_count();
@@ -280,7 +278,12 @@ impl Simulation {
                 st.contact_k = vec![0.0; n];
                 // A body whose particles all move alike is undisturbed; any other is affected
                 // from the start (a spin or an initial strain already loads its springs).
-                let v0 = body.particles.velocity.first().copied().unwrap_or(Vector::ZERO);
+                let v0 = body
+                    .particles
+                    .velocity
+                    .first()
+                    .copied()
+                    .unwrap_or(Vector::ZERO);
                 let uniform = body.particles.velocity.iter().all(|v| *v == v0);
                 st.affected = vec![!uniform; n];
             }
@@ -311,7 +314,11 @@ impl Simulation {
     /// The step length for the next step.
     fn choose_dt(&self) -> Result<Real, SimError> {
         let w2 = self.omega_max_sq();
-        let bound = if w2 > 0.0 { 2.0 / w2.sqrt() } else { Real::INFINITY };
+        let bound = if w2 > 0.0 {
+            2.0 / w2.sqrt()
+        } else {
+            Real::INFINITY
+        };
         match self.config.timestep {
             TimestepRule::Fixed(dt) => {
                 if dt > bound {
@@ -328,8 +335,7 @@ impl Simulation {
                 if !trial.is_finite() {
                     return Err(SimError::InvalidParameter {
                         field: "timestep",
-                        reason: "no spring and no contact bounds the step: use a fixed step"
-                            .into(),
+                        reason: "no spring and no contact bounds the step: use a fixed step".into(),
                     });
                 }
                 self.displacement_bound().classic_step(trial, rho)
@@ -498,319 +504,6 @@ impl Simulation {
         self.touching = now;
     }
 
-    /// The contact tolerance d_t of the bumper model.
-    fn tolerance(&self) -> Result<Real, SimError> {
-        match self.config.contact {
-            ContactModel::Bumper {
-                tolerance: Some(t),
-            } => Ok(t),
-            _ => {
-                let sizes: Vec<Real> = self.scene.bodies.iter().map(|(_, b)| b.cell_size).collect();
-                if sizes.is_empty() {
-                    return Ok(1.0);
-                }
-                Ok(classic_tolerance(&sizes)?)
-            }
-        }
-    }
-
-    /// Whether a body meets others through its surface patches.
-    fn uses_surface(&self, body: &Body) -> bool {
-        matches!(self.config.contact, ContactModel::Surface { .. }) && !body.surface.is_empty()
-    }
-
-    fn body_contacts(
-        &mut self,
-        dt: Real,
-        touching: &mut BTreeSet<(BodyHandle, Partner)>,
-    ) -> Result<(), SimError> {
-        if self.scene.bodies.len() < 2 {
-            return Ok(());
-        }
-        self.bumper_contacts(dt, touching)?;
-        if let ContactModel::Surface { beta } = self.config.contact {
-            self.surface_contacts(beta, dt, touching)?;
-        }
-        Ok(())
-    }
-
-    /// Bumper springs between peripheral particles (all bodies in the bumper model; in the
-    /// surface model, bodies without patches).
-    fn bumper_contacts(
-        &mut self,
-        dt: Real,
-        touching: &mut BTreeSet<(BodyHandle, Partner)>,
-    ) -> Result<(), SimError> {
-        let d_t = self.tolerance()?;
-        let handles: Vec<BodyHandle> = self
-            .scene
-            .bodies
-            .iter()
-            .filter(|(_, b)| !self.uses_surface(b))
-            .map(|(h, _)| h)
-            .collect();
-        if handles.len() < 2 {
-            return Ok(());
-        }
-        let list = {
-            let clouds: Vec<PointCloud<'_>> = handles
-                .iter()
-                .map(|h| {
-                    let body = self.scene.bodies.get(*h).expect("body");
-                    let st = self.states[h.index as usize].as_ref().expect("state");
-                    PointCloud::new(h.index, &body.particles.position, &st.peripheral)
-                })
-                .collect();
-            match self.voxel.as_mut() {
-                Some(v) => v.find_contacts(&clouds, d_t)?,
-                None => self.grid.find_contacts(&clouds, d_t)?,
-            }
-        };
-        let damping = self.config.damping;
-        let by_index: HashMap<u32, BodyHandle> = handles.iter().map(|h| (h.index, *h)).collect();
-        let mut live: HashMap<BumperKey, WaltonBraun> = HashMap::new();
-        for bc in &list.contacts {
-            let (ha, hb) = (by_index[&bc.a], by_index[&bc.b]);
-            let ba = self.scene.bodies.get(ha).expect("body");
-            let bb = self.scene.bodies.get(hb).expect("body");
-            let (ka, kb) = (bumper_stiffness(ba), bumper_stiffness(bb));
-            let k = ka * kb / (ka + kb);
-            let e = ba.material.restitution().min(bb.material.restitution());
-            let (ia, ib) = (ha.index as usize, hb.index as usize);
-            let (sa, sb) = two_mut(&mut self.states, ia, ib);
-            let (sa, sb) = (sa.as_mut().expect("state"), sb.as_mut().expect("state"));
-            for pair in &bc.pairs {
-                let (i, j) = (pair.a as usize, pair.b as usize);
-                let (mi, mj) = (ba.particles.mass[i], bb.particles.mass[j]);
-                let vi = ba.particles.velocity[i] + sa.accel_old[i] * (0.5 * dt);
-                let vj = bb.particles.velocity[j] + sb.accel_old[j] * (0.5 * dt);
-                let rate = -(vj - vi).dot(pair.normal);
-                let key = (bc.a, pair.a, bc.b, pair.b);
-                let mut hist = self.bumper_history.get(&key).copied().unwrap_or_default();
-                let overlap = d_t - pair.distance;
-                let mag = bumper_force(damping, &mut hist, k, e, mi * mj / (mi + mj), overlap, rate);
-                live.insert(key, hist);
-                let f = pair.normal * mag;
-                sa.force[i] -= f;
-                sb.force[j] += f;
-                sa.contact_k[i] += k;
-                sb.contact_k[j] += k;
-                sa.affected[i] = true;
-                sb.affected[j] = true;
-                self.contact_force += mag;
-            }
-            touching.insert((ha, Partner::Body(hb)));
-        }
-        // Histories of pairs that separated are dropped.
-        self.bumper_history = live;
-        Ok(())
-    }
-
-    /// The modern embedded-surface contact between bodies that carry patches.
-    fn surface_contacts(
-        &mut self,
-        beta: Real,
-        dt: Real,
-        touching: &mut BTreeSet<(BodyHandle, Partner)>,
-    ) -> Result<(), SimError> {
-        let handles: Vec<BodyHandle> = self
-            .scene
-            .bodies
-            .iter()
-            .filter(|(_, b)| self.uses_surface(b))
-            .map(|(h, _)| h)
-            .collect();
-        if handles.len() < 2 {
-            return Ok(());
-        }
-        let mut search: Real = 0.0;
-        for h in &handles {
-            let body = self.scene.bodies.get(*h).expect("body");
-            let st = self.states[h.index as usize].as_mut().expect("state");
-            st.patches = body.surface.current_patches(&body.particles);
-            st.patch_pos = st.patches.iter().map(|p| p.centroid).collect();
-            st.patch_ids = (0..st.patches.len() as u32).collect();
-            search = search.max(body.cell_size);
-        }
-        let list = {
-            let clouds: Vec<PointCloud<'_>> = handles
-                .iter()
-                .map(|h| {
-                    let st = self.states[h.index as usize].as_ref().expect("state");
-                    PointCloud::new(h.index, &st.patch_pos, &st.patch_ids)
-                })
-                .collect();
-            self.patch_grid.find_contacts(&clouds, search)?
-        };
-        let by_index: HashMap<u32, BodyHandle> = handles.iter().map(|h| (h.index, *h)).collect();
-        for bc in &list.contacts {
-            let (ha, hb) = (by_index[&bc.a], by_index[&bc.b]);
-            // Nearest partner of each patch on either side.
-            let mut near_a: BTreeMap<u32, (u32, Real)> = BTreeMap::new();
-            let mut near_b: BTreeMap<u32, (u32, Real)> = BTreeMap::new();
-            for p in &bc.pairs {
-                let ea = near_a.entry(p.a).or_insert((p.b, Real::INFINITY));
-                if p.distance < ea.1 {
-                    *ea = (p.b, p.distance);
-                }
-                let eb = near_b.entry(p.b).or_insert((p.a, Real::INFINITY));
-                if p.distance < eb.1 {
-                    *eb = (p.a, p.distance);
-                }
-            }
-            let ba = self.scene.bodies.get(ha).expect("body");
-            let bb = self.scene.bodies.get(hb).expect("body");
-            let ka = beta * ba.material.young_modulus() / ba.cell_size;
-            let kb = beta * bb.material.young_modulus() / bb.cell_size;
-            let kappa = ka * kb / (ka + kb);
-            let (ia, ib) = (ha.index as usize, hb.index as usize);
-            let (sa, sb) = two_mut(&mut self.states, ia, ib);
-            let (sa, sb) = (sa.as_mut().expect("state"), sb.as_mut().expect("state"));
-            // Elastic patch forces first; the pair's damping then scales them.
-            let mut pushes: Vec<Push> = Vec::new();
-            collect_pushes(ba, sa, bb, sb, &near_a, kappa, Side::A, &mut pushes);
-            collect_pushes(bb, sb, ba, sa, &near_b, kappa, Side::B, &mut pushes);
-            if pushes.is_empty() {
-                continue;
-            }
-            let key = (ha, Partner::Body(hb));
-            touching.insert(key);
-            let (ca, cb) = (ba.centre_of_mass(), bb.centre_of_mass());
-            let hist = self.pair_history.entry(key).or_insert_with(|| {
-                let d = cb - ca;
-                let n = d.normalize_or_zero();
-                PairHistory::new(n, d.dot(n))
-            });
-            let delta = hist.touch - (cb - ca).dot(hist.normal);
-            let rate = -(bb.momentum() / bb.total_mass() - ba.momentum() / ba.total_mass())
-                .dot(hist.normal);
-            let f_el: Real = pushes.iter().map(|p| p.force.dot(hist.normal).abs()).sum();
-            let (ma, mb) = (ba.total_mass(), bb.total_mass());
-            let e = ba.material.restitution().min(bb.material.restitution());
-            let lambda = hist.scale(self.config.damping, e, ma * mb / (ma + mb), delta, rate, f_el);
-            let _ = dt;
-            for push in &pushes {
-                let f = push.force * lambda;
-                let (on, other) = match push.side {
-                    Side::A => (&mut *sa, &mut *sb),
-                    Side::B => (&mut *sb, &mut *sa),
-                };
-                for (c, w) in push.own.iter() {
-                    on.force[*c as usize] += *w * f;
-                    on.contact_k[*c as usize] += w.abs() * push.stiffness;
-                }
-                for (c, w) in push.other.iter() {
-                    other.force[*c as usize] -= *w * f;
-                    other.contact_k[*c as usize] += w.abs() * push.stiffness;
-                }
-            }
-            self.contact_force += f_el * lambda;
-        }
-        Ok(())
-    }
-
-    /// Obstacles against every body: patches in the surface model, peripheral particles with
-    /// their bumpers otherwise.
-    fn obstacle_contacts(
-        &mut self,
-        dt: Real,
-        touching: &mut BTreeSet<(BodyHandle, Partner)>,
-    ) -> Result<(), SimError> {
-        if self.obstacles.is_empty() {
-            return Ok(());
-        }
-        let d_t = self.tolerance()?;
-        let damping = self.config.damping;
-        let beta = match self.config.contact {
-            ContactModel::Surface { beta } => Some(beta),
-            ContactModel::Bumper { .. } => None,
-        };
-        let handles: Vec<BodyHandle> = self.scene.bodies.handles();
-        let mut live: std::collections::HashSet<ObstacleKey> = std::collections::HashSet::new();
-        for h in handles {
-            let body = self.scene.bodies.get(h).expect("body");
-            let surface = beta.is_some() && !body.surface.is_empty();
-            let st = self.states[h.index as usize].as_mut().expect("state");
-            let e = body.material.restitution();
-            for (oi, obstacle) in self.obstacles.iter().enumerate() {
-                let key = (h, Partner::Obstacle(oi));
-                if surface {
-                    let kappa = beta.unwrap_or(1.0) * body.material.young_modulus() / body.cell_size;
-                    if st.patches.len() != body.surface.len() || st.patch_pos.is_empty() {
-                        st.patches = body.surface.current_patches(&body.particles);
-                        st.patch_pos = st.patches.iter().map(|p| p.centroid).collect();
-                        st.patch_ids = (0..st.patches.len() as u32).collect();
-                    }
-                    let mut pushes: Vec<(usize, Vector, Real)> = Vec::new();
-                    let mut f_el = 0.0;
-                    let mut normal_sum = Vector::ZERO;
-                    for (pi, patch) in st.patches.iter().enumerate() {
-                        let (d, n) = obstacle.signed_distance(patch.centroid)?;
-                        if d < 0.0 {
-                            let mag = kappa * patch.area * (-d);
-                            pushes.push((pi, n * mag, kappa * patch.area));
-                            f_el += mag;
-                            normal_sum += n * mag;
-                        }
-                    }
-                    if pushes.is_empty() {
-                        continue;
-                    }
-                    touching.insert(key);
-                    let com = body.centre_of_mass();
-                    let hist = self.pair_history.entry(key).or_insert_with(|| {
-                        let n = normal_sum.normalize_or_zero();
-                        PairHistory::new(n, com.dot(n))
-                    });
-                    let delta = hist.touch - com.dot(hist.normal);
-                    let rate = -(body.momentum() / body.total_mass()).dot(hist.normal);
-                    let lambda =
-                        hist.scale(damping, e, body.total_mass(), delta, rate, f_el);
-                    for (pi, f, k) in pushes {
-                        body.surface.spread(pi, f * lambda, &mut st.force);
-                        for (c, w) in body.surface.corners[pi].iter().zip(&body.surface.weights[pi]) {
-                            st.contact_k[*c as usize] += w.abs() * k;
-                        }
-                    }
-                } else {
-                    let cloud = PointCloud::new(h.index, &body.particles.position, &st.peripheral);
-                    let contacts = obstacle_contacts(obstacle, &cloud, 0.5 * d_t)?;
-                    if contacts.is_empty() {
-                        continue;
-                    }
-                    let k = bumper_stiffness(body);
-                    let mut any = false;
-                    for c in contacts {
-                        let i = c.point as usize;
-                        let overlap = 0.5 * d_t - c.distance;
-                        let v = body.particles.velocity[i] + st.accel_old[i] * (0.5 * dt);
-                        let rate = -v.dot(c.normal);
-                        let hkey = (h.index, c.point, oi);
-                        live.insert(hkey);
-                        let hist = self.obstacle_history.entry(hkey).or_default();
-                        let m = body.particles.mass[i];
-                        let mag = bumper_force(damping, hist, k, e, m, overlap, rate);
-                        if overlap <= 0.0 {
-                            continue;
-                        }
-                        any = true;
-                        st.force[i] += c.normal * mag;
-                        st.contact_k[i] += k;
-                        if self.config.skip_unaffected {
-                            st.affected[i] = true;
-                        }
-                    }
-                    if any {
-                        touching.insert(key);
-                    }
-                }
-            }
-        }
-        // A particle that left the obstacle starts its next contact afresh.
-        self.obstacle_history.retain(|k, _| live.contains(k));
-        Ok(())
-    }
-
     /// The classic affected front: neighbours of affected particles become affected next step.
     fn advance_affected_front(&mut self) {
         for (h, body) in self.scene.bodies.iter() {
@@ -830,7 +523,9 @@ impl Simulation {
     fn watchdog(&mut self) -> Result<(), SimError> {
         for (_, body) in self.scene.bodies.iter() {
             let p = &body.particles;
-            if let Some(i) = (0..p.len()).find(|&i| !(p.position[i].is_finite() && p.velocity[i].is_finite())) {
+            if let Some(i) =
+                (0..p.len()).find(|&i| !(p.position[i].is_finite() && p.velocity[i].is_finite()))
+            {
                 return Err(SimError::Unstable {
                     body: body.name.clone(),
                     particle: i,
@@ -843,7 +538,8 @@ impl Simulation {
         if self.step.is_multiple_of(16) {
             let e = self.energy();
             let total = e.kinetic + e.spring;
-            let limit = self.config.energy_blowup * (self.energy_peak + e.gravity.abs()).max(1e-300);
+            let limit =
+                self.config.energy_blowup * (self.energy_peak + e.gravity.abs()).max(1e-300);
             if total > limit {
                 let (name, particle) = self.fastest_particle();
                 return Err(SimError::Unstable {
@@ -873,79 +569,8 @@ impl Simulation {
     }
 }
 
-/// Which body of a pair a push acts on.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-enum Side {
-    A,
-    B,
-}
-
-/// One patch's elastic contact force: on its own body through its weights, and the reaction on
-/// the other body at the same point.
-struct Push {
-    side: Side,
-    force: Vector,
-    stiffness: Real,
-    own: Vec<(u32, Real)>,
-    other: Vec<(u32, Real)>,
-}
-
-/// The pushes of `own`'s patches against `other`'s surface.
-#[allow(clippy::too_many_arguments)]
-fn collect_pushes(
-    own: &Body,
-    own_state: &BodyState,
-    other: &Body,
-    other_state: &BodyState,
-    nearest: &BTreeMap<u32, (u32, Real)>,
-    kappa: Real,
-    side: Side,
-    out: &mut Vec<Push>,
-) {
-    for (&p, &(q, _)) in nearest {
-        let (p, q) = (p as usize, q as usize);
-        let pp = &own_state.patches[p];
-        let pq = &other_state.patches[q];
-        // Only surfaces that face each other touch (not the far wall of a thin shell).
-        if pp.normal.dot(pq.normal) > -0.2 {
-            continue;
-        }
-        let gap = (pp.centroid - pq.centroid).dot(pq.normal);
-        if gap >= 0.0 {
-            continue;
-        }
-        let stiffness = 0.5 * kappa * pp.area;
-        let force = pq.normal * (stiffness * -gap);
-        let own_w: Vec<(u32, Real)> = own.surface.corners[p]
-            .iter()
-            .zip(&own.surface.weights[p])
-            .filter(|(_, w)| **w != 0.0)
-            .map(|(c, w)| (*c, *w))
-            .collect();
-        // The reaction acts at x_p: q's weights linearised to x_p's reference point.
-        let f = other.surface.deformation_gradient(q, &other.particles);
-        let dx = solve(f, pp.centroid - pq.centroid);
-        let w = linearised_weights(&other.surface.weights[q], &other.surface.gradients[q], dx);
-        let other_w: Vec<(u32, Real)> = other.surface.corners[q]
-            .iter()
-            .zip(&w)
-            .zip(&other.surface.weights[q])
-            .zip(&other.surface.gradients[q])
-            .filter(|(((_, _), w0), g)| **w0 != 0.0 || **g != Vector::ZERO)
-            .map(|(((c, w), _), _)| (*c, *w))
-            .collect();
-        out.push(Push {
-            side,
-            force,
-            stiffness,
-            own: own_w,
-            other: other_w,
-        });
-    }
-}
-
 /// The thesis's spring constant of a body for its bumper springs: k = Y·l.
-fn bumper_stiffness(body: &Body) -> Real {
+pub(crate) fn bumper_stiffness(body: &Body) -> Real {
     body.material.young_modulus() * body.cell_size
 }
 
@@ -972,7 +597,7 @@ fn lattice_omega_sq(body: &Body, classic_extension: Option<Real>) -> Real {
 }
 
 /// Two distinct elements of a slice, mutably.
-fn two_mut<T>(v: &mut [T], i: usize, j: usize) -> (&mut T, &mut T) {
+pub(crate) fn two_mut<T>(v: &mut [T], i: usize, j: usize) -> (&mut T, &mut T) {
     assert_ne!(i, j, "a body cannot touch itself here");
     if i < j {
         let (a, b) = v.split_at_mut(j);
@@ -984,11 +609,15 @@ fn two_mut<T>(v: &mut [T], i: usize, j: usize) -> (&mut T, &mut T) {
 }
 
 fn validate_config(c: &SimConfig) -> Result<(), SimError> {
-    let bad = |field: &'static str, reason: String| Err(SimError::InvalidParameter { field, reason });
+    let bad =
+        |field: &'static str, reason: String| Err(SimError::InvalidParameter { field, reason });
     match c.timestep {
         TimestepRule::Displacement { trial, rho } => {
             if !(trial.is_finite() && trial > 0.0) {
-                return bad("timestep.trial", format!("must be positive and finite, got {trial}"));
+                return bad(
+                    "timestep.trial",
+                    format!("must be positive and finite, got {trial}"),
+                );
             }
             if !(rho.is_finite() && rho > 0.0 && rho <= 1.0) {
                 return bad("timestep.rho", format!("must be in (0, 1], got {rho}"));
@@ -999,34 +628,52 @@ fn validate_config(c: &SimConfig) -> Result<(), SimError> {
                 return bad("timestep.rho", format!("must be in (0, 1], got {rho}"));
             }
             if !(safety.is_finite() && safety > 0.0 && safety < 1.0) {
-                return bad("timestep.safety", format!("must be in (0, 1), got {safety}"));
+                return bad(
+                    "timestep.safety",
+                    format!("must be in (0, 1), got {safety}"),
+                );
             }
         }
         TimestepRule::Fixed(dt) | TimestepRule::FixedUnchecked(dt) => {
             if !(dt.is_finite() && dt > 0.0) {
-                return bad("timestep", format!("a fixed step must be positive and finite, got {dt}"));
+                return bad(
+                    "timestep",
+                    format!("a fixed step must be positive and finite, got {dt}"),
+                );
             }
         }
     }
     match c.contact {
         ContactModel::Bumper { tolerance: Some(t) } if !(t.is_finite() && t > 0.0) => {
-            return bad("contact.tolerance", format!("must be positive and finite, got {t}"));
+            return bad(
+                "contact.tolerance",
+                format!("must be positive and finite, got {t}"),
+            );
         }
         ContactModel::Surface { beta } if !(beta.is_finite() && beta > 0.0) => {
-            return bad("contact.beta", format!("must be positive and finite, got {beta}"));
+            return bad(
+                "contact.beta",
+                format!("must be positive and finite, got {beta}"),
+            );
         }
         _ => {}
     }
     if let Some(z) = c.internal_damping
         && !(z.is_finite() && z >= 0.0)
     {
-        return bad("internal_damping", format!("must be ≥ 0 and finite, got {z}"));
+        return bad(
+            "internal_damping",
+            format!("must be ≥ 0 and finite, got {z}"),
+        );
     }
     if !c.gravity.is_finite() {
         return bad("gravity", "must be finite".into());
     }
     if !(c.energy_blowup.is_finite() && c.energy_blowup > 1.0) {
-        return bad("energy_blowup", format!("must be > 1, got {}", c.energy_blowup));
+        return bad(
+            "energy_blowup",
+            format!("must be > 1, got {}", c.energy_blowup),
+        );
     }
     if c.voxels_per_axis == 0 {
         return bad("voxels_per_axis", "must be at least 1".into());
