@@ -40,7 +40,8 @@ struct Slot {
 ///
 /// 1. Each body's box of active points, inflated by d_t / 2, goes into parry3d's [`Bvh`]
 ///    (converted to f32 with outward rounding, so the culling stays conservative); its
-///    self-traversal gives the pairs of bodies that may touch.
+///    self-traversal gives the pairs of bodies that may touch. The tree is kept between
+///    queries and refitted while the set of bodies stays the same, rebuilt when it changes.
 /// 2. Only the active points lying within d_t of an overlapping partner's box are kept:
 ///    cost follows the points near contact, not the number of distant bodies or the scene's
 ///    size.
@@ -50,7 +51,8 @@ struct Slot {
 ///    and the 26 around it (8 in 2D; no z work), and tests the points of bodies with a higher
 ///    id.
 ///
-/// Nothing persists between queries except scratch memory, so points appended to a cloud's
+/// Nothing persists between queries except scratch memory and the body tree (which only
+/// speeds the culling up; the result never depends on it), so points appended to a cloud's
 /// `active` list (exposed by a fracture) simply take part in the next query.
 #[derive(Clone)]
 pub struct GridBroadphase {
@@ -60,6 +62,9 @@ pub struct GridBroadphase {
     boxes: Vec<Box64>,
     leaves: Vec<(usize, Aabb)>,
     leaf_cloud: Vec<u32>,
+    /// The tree kept from the last query, and which cloud each of its leaves stands for.
+    bvh: Bvh,
+    tree_clouds: Vec<u32>,
     workspace: BvhWorkspace,
     body_pairs: Vec<(u32, u32)>,
     partner_start: Vec<u32>,
@@ -91,6 +96,8 @@ impl GridBroadphase {
             boxes: Vec::new(),
             leaves: Vec::new(),
             leaf_cloud: Vec::new(),
+            bvh: Bvh::new(),
+            tree_clouds: Vec::new(),
             workspace: BvhWorkspace::default(),
             body_pairs: Vec::new(),
             partner_start: Vec::new(),
@@ -129,14 +136,27 @@ impl GridBroadphase {
         }
         self.body_pairs.clear();
         if self.leaves.len() < 2 {
+            self.tree_clouds.clear();
             return;
         }
-        let bvh = Bvh::from_iter(BvhBuildStrategy::Binned, self.leaves.iter().copied());
+        if self.tree_clouds == self.leaf_cloud {
+            // The same bodies as last query: move the leaves, refit, and let parry improve
+            // the tree a little, instead of rebuilding it (a rebuild costs O(B log B)).
+            for &(leaf, aabb) in &self.leaves {
+                self.bvh.update_partially_if_present(aabb, leaf as u32, 0.0);
+            }
+            self.bvh.refit(&mut self.workspace);
+            self.bvh.optimize_incremental(&mut self.workspace);
+        } else {
+            self.bvh = Bvh::from_iter(BvhBuildStrategy::Binned, self.leaves.iter().copied());
+            self.tree_clouds.clone_from(&self.leaf_cloud);
+        }
         let (pairs, cloud) = (&mut self.body_pairs, &self.leaf_cloud);
-        bvh.traverse_bvtt_single_tree::<false>(&mut self.workspace, &mut |x, y| {
-            let (x, y) = (cloud[x as usize], cloud[y as usize]);
-            pairs.push((x.min(y), x.max(y)));
-        });
+        self.bvh
+            .traverse_bvtt_single_tree::<false>(&mut self.workspace, &mut |x, y| {
+                let (x, y) = (cloud[x as usize], cloud[y as usize]);
+                pairs.push((x.min(y), x.max(y)));
+            });
         pairs.sort_unstable();
         pairs.dedup();
     }

@@ -472,3 +472,68 @@ fn regression_bvh_leaf_ids_with_an_empty_cloud_first() {
         .unwrap();
     assert_eq!(list.pair_count(), 1);
 }
+
+#[test]
+fn one_grid_search_reused_over_moving_and_changing_scenes_matches_naive() {
+    // The modern search keeps its body tree between queries (refit while the bodies stay the
+    // same, rebuild when they change): its answers must not depend on that history.
+    let mut seed = 0x9E37_79B9_7F4A_7C15u64;
+    let mut rand = move || {
+        seed ^= seed << 13;
+        seed ^= seed >> 7;
+        seed ^= seed << 17;
+        (seed >> 11) as Real / (1u64 << 53) as Real
+    };
+    let mut grid = GridBroadphase::new(Dim::Three);
+    let mut naive = NaiveBroadphase::new(Dim::Three);
+    let mut bodies: Vec<Vec<Vector>> = Vec::new();
+    let mut total_pairs = 0;
+    for step in 0..60 {
+        if step % 10 == 0 {
+            // A different set of bodies (count, sizes, one sometimes empty).
+            let count = 2 + (rand() * 6.0) as usize;
+            bodies = (0..count)
+                .map(|b| {
+                    let n = if b == 1 && step % 20 == 0 {
+                        0
+                    } else {
+                        1 + (rand() * 20.0) as usize
+                    };
+                    let c = Vector::new(rand(), rand(), rand()) * 1.0;
+                    (0..n)
+                        .map(|_| c + Vector::new(rand(), rand(), rand()) * 0.5)
+                        .collect()
+                })
+                .collect();
+        } else {
+            // The same bodies, moved (rigid shift and jitter).
+            for b in &mut bodies {
+                let shift = (Vector::new(rand(), rand(), rand()) - Vector::splat(0.5)) * 0.4;
+                for p in b.iter_mut() {
+                    *p += shift + (Vector::new(rand(), rand(), rand()) - Vector::splat(0.5)) * 0.02;
+                }
+            }
+        }
+        let actives: Vec<Vec<u32>> = bodies
+            .iter()
+            .map(|b| (0..b.len() as u32).collect())
+            .collect();
+        let clouds: Vec<_> = bodies
+            .iter()
+            .zip(&actives)
+            .enumerate()
+            .map(|(i, (p, a))| PointCloud::new(i as u32, p, a))
+            .collect();
+        let expected = naive.find_contacts(&clouds, 0.15).unwrap();
+        total_pairs += expected.pair_count();
+        assert_eq!(
+            grid.find_contacts(&clouds, 0.15).unwrap(),
+            expected,
+            "step {step}"
+        );
+    }
+    assert!(
+        total_pairs > 50,
+        "too few contacts to test anything: {total_pairs}"
+    );
+}
