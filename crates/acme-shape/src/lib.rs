@@ -22,7 +22,9 @@ mod error;
 mod exact;
 mod grid;
 mod mesh;
+mod nurbs;
 mod polygon;
+mod quadrature;
 mod raster;
 mod shell;
 mod solid;
@@ -32,10 +34,11 @@ pub use analytic::{Circle, Sphere};
 pub use error::ShapeError;
 pub use grid::{CellGrid, CellState, Dim};
 pub use mesh::{MAX_ICOSPHERE_SUBDIVISIONS, PolyMesh};
+pub use nurbs::{MAX_DEGREE, NurbsCurve, NurbsPatch, NurbsProfile, NurbsSurface};
 pub use polygon::Polygon;
 pub use raster::{FillMethod, MAX_GRID_CELLS, RasterOptions};
 pub use shell::Shell;
-pub use solid::Solid;
+pub use solid::{NURBS_RASTER_TOLERANCE, Solid};
 pub use surface::SurfacePatch;
 
 /// The floating-point type of geometry and particle state. One alias, so the precision can be

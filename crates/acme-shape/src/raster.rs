@@ -534,6 +534,63 @@ pub(crate) fn rasterize(lat: &Lattice, shells: &[ScanShell<'_>], fill: FillMetho
     grid
 }
 
+/// The classic sampled shell: cells holding a sample of a `sampled` shell are peripheral; the
+/// other shells add their scan-line shells; then one parity test per region and a flood fill.
+pub(crate) fn rasterize_sampled(
+    lat: &Lattice,
+    shells: &[ScanShell<'_>],
+    sampled: &[bool],
+    samples: &[Vector],
+) -> CellGrid {
+    let mut grid = lat.empty_grid();
+    let nx = lat.dims[0];
+    let scanned: Vec<&ScanShell<'_>> = shells
+        .iter()
+        .zip(sampled)
+        .filter(|(_, s)| !**s)
+        .map(|(x, _)| x)
+        .collect();
+    let mut buf = Vec::new();
+    for axis in 0..lat.axes() {
+        let n = lat.dims[axis];
+        for line in lines(lat, axis) {
+            buf.clear();
+            for s in &scanned {
+                s.toggles(lat, &line, &mut buf);
+            }
+            buf.sort_unstable();
+            runs(&buf, n, |s, e| {
+                grid.states[cell_index(lat, &line, s)] = CellState::Peripheral;
+                grid.states[cell_index(lat, &line, e - 1)] = CellState::Peripheral;
+            });
+        }
+    }
+    for p in samples {
+        let mut c = [0usize; 3];
+        for (a, ca) in c.iter_mut().enumerate().take(lat.axes()) {
+            let x = lat.cell_coord(a, p[a]).floor();
+            *ca = x.clamp(0.0, (lat.dims[a] - 1) as Real) as usize;
+        }
+        let index = grid.index(c[0], c[1], c[2]);
+        grid.states[index] = CellState::Peripheral;
+    }
+    let mut row_offsets = vec![0u32];
+    let mut row_toggles: Vec<u32> = Vec::new();
+    for line in lines(lat, 0) {
+        line_toggles(lat, shells, &line, &mut buf);
+        row_toggles.extend_from_slice(&buf);
+        row_offsets.push(row_toggles.len() as u32);
+    }
+    let parity = |index: usize| {
+        let row = index / nx;
+        let i = (index % nx) as u32;
+        let t = &row_toggles[row_offsets[row] as usize..row_offsets[row + 1] as usize];
+        t.iter().filter(|&&x| x <= i).count() % 2 == 1
+    };
+    flood_regions(&mut grid, parity);
+    grid
+}
+
 /// Filled cells with an empty (or missing) axis neighbour become peripheral.
 fn mark_shell_by_neighbours(grid: &mut CellGrid) {
     let [nx, ny, nz] = grid.dims;

@@ -4,6 +4,7 @@ use glam::DVec2;
 
 use crate::analytic::{Circle, Sphere};
 use crate::mesh::PolyMesh;
+use crate::nurbs::{NurbsCurve, NurbsSurface};
 use crate::polygon::Polygon;
 use crate::{Dim, Real, SurfacePatch, Vector};
 
@@ -19,6 +20,22 @@ pub enum Shell {
     Polygon(Polygon),
     /// A closed triangle mesh.
     Mesh(PolyMesh),
+    /// A closed NURBS curve in the plane z = 0.
+    NurbsCurve(NurbsCurve),
+    /// A closed NURBS surface.
+    NurbsSurface(NurbsSurface),
+}
+
+impl From<NurbsCurve> for Shell {
+    fn from(s: NurbsCurve) -> Self {
+        Shell::NurbsCurve(s)
+    }
+}
+
+impl From<NurbsSurface> for Shell {
+    fn from(s: NurbsSurface) -> Self {
+        Shell::NurbsSurface(s)
+    }
 }
 
 impl From<Circle> for Shell {
@@ -55,8 +72,8 @@ impl Shell {
     #[must_use]
     pub fn dim(&self) -> Dim {
         match self {
-            Shell::Circle(_) | Shell::Polygon(_) => Dim::Two,
-            Shell::Sphere(_) | Shell::Mesh(_) => Dim::Three,
+            Shell::Circle(_) | Shell::Polygon(_) | Shell::NurbsCurve(_) => Dim::Two,
+            Shell::Sphere(_) | Shell::Mesh(_) | Shell::NurbsSurface(_) => Dim::Three,
         }
     }
 
@@ -68,6 +85,8 @@ impl Shell {
             Shell::Sphere(s) => s.aabb(),
             Shell::Polygon(s) => s.aabb(),
             Shell::Mesh(s) => s.aabb(),
+            Shell::NurbsCurve(s) => s.aabb(),
+            Shell::NurbsSurface(s) => s.aabb(),
         }
     }
 
@@ -79,6 +98,8 @@ impl Shell {
             Shell::Sphere(s) => s.contains(p),
             Shell::Polygon(s) => s.contains(xy(p)),
             Shell::Mesh(s) => s.contains(p),
+            Shell::NurbsCurve(s) => s.contains(xy(p)),
+            Shell::NurbsSurface(s) => s.contains(p),
         }
     }
 
@@ -90,6 +111,8 @@ impl Shell {
             Shell::Sphere(s) => s.signed_distance(p),
             Shell::Polygon(s) => s.signed_distance(xy(p)),
             Shell::Mesh(s) => s.signed_distance(p),
+            Shell::NurbsCurve(s) => s.signed_distance(xy(p)),
+            Shell::NurbsSurface(s) => s.signed_distance(p),
         }
     }
 
@@ -101,6 +124,8 @@ impl Shell {
             Shell::Sphere(s) => s.volume(),
             Shell::Polygon(s) => s.area(),
             Shell::Mesh(s) => s.volume(),
+            Shell::NurbsCurve(s) => s.area(),
+            Shell::NurbsSurface(s) => s.volume(),
         }
     }
 
@@ -112,6 +137,8 @@ impl Shell {
             Shell::Sphere(s) => s.area(),
             Shell::Polygon(s) => s.perimeter(),
             Shell::Mesh(s) => s.area(),
+            Shell::NurbsCurve(s) => s.perimeter(),
+            Shell::NurbsSurface(s) => s.area(),
         }
     }
 
@@ -124,6 +151,8 @@ impl Shell {
             Shell::Sphere(s) => s.surface_patches(max_size),
             Shell::Polygon(s) => s.surface_patches(max_size),
             Shell::Mesh(s) => s.surface_patches(max_size),
+            Shell::NurbsCurve(s) => s.surface_patches(max_size),
+            Shell::NurbsSurface(s) => s.surface_patches(max_size),
         }
     }
 }

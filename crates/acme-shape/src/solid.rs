@@ -1,7 +1,10 @@
 //! Solids: one or more closed shells, and what can be asked of them.
 
 use crate::error::{ShapeError, check_positive, invalid};
-use crate::raster::{FillMethod, Lattice, RasterOptions, ScanShell, rasterize};
+use std::sync::Arc;
+
+use crate::nurbs::{CurveTessellation, SurfaceTessellation};
+use crate::raster::{FillMethod, Lattice, RasterOptions, ScanShell, rasterize, rasterize_sampled};
 use crate::shell::Shell;
 use crate::{CellGrid, Dim, Real, SurfacePatch, Vector};
 
@@ -194,8 +197,9 @@ impl Solid {
 
     /// Cuts the solid into cells (the cookie cutter): a grid over [`Solid::aabb`] with
     /// `opts.cells` equal cubic cells along the largest extent; a cell is filled exactly when
-    /// its centre is inside the solid (NURBS: inside a tessellation within a hundredth of a
-    /// cell of the surface), peripheral when an axis neighbour is empty or off the grid.
+    /// its centre is inside the solid (NURBS: inside a tessellation within
+    /// [`NURBS_RASTER_TOLERANCE`] of a cell of the surface), peripheral when an axis neighbour
+    /// is empty or off the grid.
     ///
     /// # Errors
     /// [`ShapeError::InvalidField`] (`cells`) for zero cells or a grid of more than
@@ -206,18 +210,96 @@ impl Solid {
             FillMethod::ScanParity => vec![0],
             FillMethod::SeedFill => (0..lat.axes()).collect(),
         };
-        let scan: Vec<ScanShell<'_>> = self
-            .shells
-            .iter()
-            .map(|s| match s {
-                Shell::Circle(c) => ScanShell::Circle(c),
-                Shell::Sphere(c) => ScanShell::Sphere(c),
-                Shell::Polygon(p) => ScanShell::segments(&lat, p.edges().collect()),
-                Shell::Mesh(m) => ScanShell::triangles(&lat, m.vertices(), m.triangles(), &axes),
-            })
-            .collect();
+        let tess = self.tessellations(&lat);
+        let scan = self.scan_shells(&lat, &tess, &axes);
         Ok(rasterize(&lat, &scan, opts.fill))
     }
+
+    /// The thesis's own rasterisation of NURBS shells: parametric sample points no more than
+    /// half a cell apart (by the derivative bounds of the control net), and every cell holding
+    /// one becomes peripheral; then, as in [`FillMethod::SeedFill`], one parity seed per region
+    /// and a flood fill. Other shells contribute their scan-line shell. The sampled shell
+    /// straddles the surface, so the filled measure overshoots by about half a cell layer
+    /// (≈ area·l/2); the scan-line rule of [`Solid::rasterize`] rounds inward instead and
+    /// converges to the exact measure. The region parity keeps the result correct wherever the
+    /// samples leave no gap; in 2D a spacing below one cell provably leaves none (consecutive
+    /// samples fall in 8-adjacent cells, and a closed 8-connected chain separates 4-connected
+    /// regions), in 3D the closure is checked by tests, not proven.
+    ///
+    /// # Errors
+    /// As [`Solid::rasterize`].
+    pub fn rasterize_sampled(&self, cells: usize) -> Result<CellGrid, ShapeError> {
+        let lat = Lattice::new(self.dim, self.aabb, cells)?;
+        let axes: Vec<usize> = (0..lat.axes()).collect();
+        let tess = self.tessellations(&lat);
+        let scan = self.scan_shells(&lat, &tess, &axes);
+        let spacing = 0.5 * lat.l;
+        let mut samples = Vec::new();
+        let mut sampled = Vec::new();
+        for s in &self.shells {
+            match s {
+                Shell::NurbsCurve(c) => {
+                    samples.extend(c.spaced_samples(spacing).into_iter().map(|p| p.extend(0.0)));
+                    sampled.push(true);
+                }
+                Shell::NurbsSurface(c) => {
+                    samples.extend(c.spaced_samples(spacing));
+                    sampled.push(true);
+                }
+                _ => sampled.push(false),
+            }
+        }
+        Ok(rasterize_sampled(&lat, &scan, &sampled, &samples))
+    }
+
+    /// Tessellations of the NURBS shells fine enough for this lattice.
+    fn tessellations(&self, lat: &Lattice) -> Vec<Tessellation> {
+        let tol = NURBS_RASTER_TOLERANCE * lat.l;
+        self.shells
+            .iter()
+            .map(|s| match s {
+                Shell::NurbsCurve(c) => Tessellation::Curve(c.tessellation(tol)),
+                Shell::NurbsSurface(c) => Tessellation::Surface(c.tessellation(tol)),
+                _ => Tessellation::None,
+            })
+            .collect()
+    }
+
+    fn scan_shells<'a>(
+        &'a self,
+        lat: &Lattice,
+        tess: &'a [Tessellation],
+        axes: &[usize],
+    ) -> Vec<ScanShell<'a>> {
+        self.shells
+            .iter()
+            .zip(tess)
+            .map(|(s, t)| match (s, t) {
+                (Shell::Circle(c), _) => ScanShell::Circle(c),
+                (Shell::Sphere(c), _) => ScanShell::Sphere(c),
+                (Shell::Polygon(p), _) => ScanShell::segments(lat, p.edges().collect()),
+                (Shell::Mesh(m), _) => ScanShell::triangles(lat, m.vertices(), m.triangles(), axes),
+                (_, Tessellation::Curve(c)) => ScanShell::segments(lat, c.edges().collect()),
+                (_, Tessellation::Surface(t)) => {
+                    ScanShell::triangles(lat, t.mesh.vertices(), t.mesh.triangles(), axes)
+                }
+                (Shell::NurbsCurve(_) | Shell::NurbsSurface(_), Tessellation::None) => {
+                    unreachable!("every NURBS shell has a tessellation")
+                }
+            })
+            .collect()
+    }
+}
+
+/// How far (as a fraction of the cell size) the tessellation that stands in for a NURBS shell
+/// during rasterisation may lie from the exact surface: cells whose centre is farther than
+/// this from the surface are classified exactly.
+pub const NURBS_RASTER_TOLERANCE: Real = 0.05;
+
+enum Tessellation {
+    None,
+    Curve(Arc<CurveTessellation>),
+    Surface(Arc<SurfaceTessellation>),
 }
 
 /// A few dozen points on a shell's surface, for nesting tests.

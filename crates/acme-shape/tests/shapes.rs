@@ -243,3 +243,52 @@ fn filled_cells_are_exactly_the_cells_whose_centre_is_inside() {
         }
     }
 }
+
+mod nurbs {
+    use super::*;
+    use acme_shape::{NurbsCurve, NurbsSurface};
+
+    pub fn cases() -> Vec<(&'static str, Solid, Real)> {
+        let circle = Solid::from_shell(NurbsCurve::circle(Vector2::new(0.3, -0.2), 1.0).unwrap());
+        let sphere =
+            Solid::from_shell(NurbsSurface::sphere(Vector::new(0.1, 0.2, 0.3), 1.0).unwrap());
+        let shell = Solid::new(vec![
+            NurbsSurface::sphere(Vector::ZERO, 1.0).unwrap().into(),
+            NurbsSurface::sphere(Vector::ZERO, 0.7).unwrap().into(),
+        ])
+        .unwrap();
+        let egg = Solid::new(vec![
+            NurbsSurface::egg(Vector::ZERO, 1.0, 1.4).unwrap().into(),
+            NurbsSurface::egg(Vector::ZERO, 0.8, 1.4).unwrap().into(),
+        ])
+        .unwrap();
+        vec![
+            ("NURBS circle", circle, PI),
+            ("NURBS sphere", sphere, 4.0 / 3.0 * PI),
+            (
+                "NURBS egg shell (spheres)",
+                shell,
+                4.0 / 3.0 * PI * (1.0 - 0.343),
+            ),
+            (
+                "NURBS egg shell (eggs)",
+                egg,
+                2.0 / 3.0 * PI * 2.4 * (1.0 - 0.512),
+            ),
+        ]
+    }
+
+    #[test]
+    fn rasterised_measure_within_two_percent_at_60_cells() {
+        for (name, solid, exact) in cases() {
+            assert!(
+                (solid.measure() - exact).abs() < 1e-10 * exact,
+                "{name}: measure {}",
+                solid.measure()
+            );
+            let e = rel_error(&solid, exact, 60);
+            println!("{name}: {e:.5}");
+            assert!(e < 0.02, "{name}: relative error {e} at 60 cells");
+        }
+    }
+}

@@ -1,0 +1,16 @@
+//! NURBS curves and surfaces on glam: rational Cox–de Boor evaluation with derivatives,
+//! validation, exact measures by quadrature, and tessellations with a provable tolerance.
+
+// The index loops follow The NURBS Book's algorithms, where indices carry the meaning.
+#![allow(clippy::needless_range_loop)]
+
+mod basis;
+mod bounds;
+mod curve;
+mod surface;
+
+pub use basis::MAX_DEGREE;
+pub(crate) use curve::CurveTessellation;
+pub use curve::{NurbsCurve, NurbsProfile};
+pub(crate) use surface::SurfaceTessellation;
+pub use surface::{NurbsPatch, NurbsSurface};
