@@ -24,6 +24,8 @@ mod grid;
 mod mesh;
 mod nurbs;
 mod polygon;
+#[cfg(any(test, feature = "proptest-support"))]
+pub mod proptest;
 mod quadrature;
 mod raster;
 mod shell;

@@ -41,10 +41,10 @@ pub(crate) fn gauss8() -> &'static (Vec<Real>, Vec<Real>) {
     RULE.get_or_init(|| rule(8))
 }
 
-/// The 4-point rule on [0, 1] (exact for polynomials of degree 7).
-pub(crate) fn gauss4() -> &'static (Vec<Real>, Vec<Real>) {
+/// The 2-point rule on [0, 1] (exact for cubics).
+pub(crate) fn gauss2() -> &'static (Vec<Real>, Vec<Real>) {
     static RULE: OnceLock<(Vec<Real>, Vec<Real>)> = OnceLock::new();
-    RULE.get_or_init(|| rule(4))
+    RULE.get_or_init(|| rule(2))
 }
 
 /// ∫ f over [a, b], cut into `pieces` equal parts with the 8-point rule on each.
@@ -70,9 +70,9 @@ mod tests {
         let (x, w) = gauss8();
         let s: Real = x.iter().zip(w).map(|(x, w)| w * x.powi(15)).sum();
         assert!((s - 1.0 / 16.0).abs() < 1e-15);
-        let (x, w) = gauss4();
-        let s: Real = x.iter().zip(w).map(|(x, w)| w * x.powi(7)).sum();
-        assert!((s - 1.0 / 8.0).abs() < 1e-15);
+        let (x, w) = gauss2();
+        let s: Real = x.iter().zip(w).map(|(x, w)| w * x.powi(3)).sum();
+        assert!((s - 1.0 / 4.0).abs() < 1e-15);
         let pi = integrate(0.0, 1.0, 4, |x| 4.0 / (1.0 + x * x));
         assert!((pi - std::f64::consts::PI).abs() < 1e-14);
     }
