@@ -1,11 +1,11 @@
 //! Bodies: a material's particles and springs, built from a rasterised grid.
 
-use acme_shape::{CellGrid, CellState, Dim, Real, SurfacePatch, Vector};
+use acme_shape::{CellGrid, CellState, Dim, RasterOptions, Real, Solid, SurfacePatch, Vector};
 use glam::DMat3;
 use serde::{Deserialize, Serialize};
 
 use crate::error::finite;
-use crate::lattice::{SpringRecipe, boundary_planes};
+use crate::lattice::{GridLattice, SpringRecipe, boundary_planes, neighbour_masks};
 use crate::particles::SiteIndex;
 use crate::{
     CoreError, EmbeddedSurface, LatticeOptions, Material, ParticleClass, Particles, SpringTable,
@@ -62,6 +62,27 @@ impl Body {
         Self::from_grid_with(grid, material, options, true)
     }
 
+    /// Rasterises a solid (the cookie cutter, [`Solid::rasterize`]), builds the body as
+    /// [`from_grid`](Self::from_grid) does, and embeds the solid's exact surface: its patches,
+    /// sampled in pieces at most one cell across, merged per dual cell (see
+    /// [`EmbeddedSurface`]).
+    ///
+    /// # Errors
+    /// [`CoreError::Shape`] if the solid cannot be rasterised or sampled with these options;
+    /// the errors of [`from_grid`](Self::from_grid).
+    pub fn from_solid(
+        solid: &Solid,
+        raster: &RasterOptions,
+        material: &Material,
+        options: &LatticeOptions,
+    ) -> Result<Self, CoreError> {
+        let grid = solid.rasterize(raster)?;
+        let mut body = Self::from_grid(&grid, material, options)?;
+        let patches = solid.surface_patches(grid.cell_size)?;
+        body.embed_surface(&patches)?;
+        Ok(body)
+    }
+
     pub(crate) fn from_grid_with(
         grid: &CellGrid,
         material: &Material,
@@ -114,24 +135,15 @@ impl Body {
             None
         };
 
-        let mut sites = Vec::with_capacity(count);
-        let mut class = Vec::with_capacity(count);
-        for (n, &state) in grid.states.iter().enumerate() {
-            if state.is_filled() {
-                let [i, j, k] = grid.coords(n);
-                sites.push([i as i32, j as i32, k as i32]);
-                class.push(match state {
-                    CellState::Interior => ParticleClass::Interior,
-                    _ => ParticleClass::Peripheral,
-                });
-            }
-        }
-        let lattice_origin = grid.cell_centre(0, 0, 0);
-        let position: Vec<Vector> = sites
-            .iter()
-            .map(|&s| site_position(lattice_origin, l, s))
-            .collect();
-        let index = SiteIndex::new(&sites);
+        let lattice = GridLattice::new(
+            grid.dims,
+            grid.dim,
+            grid.states
+                .iter()
+                .enumerate()
+                .filter(|(_, s)| s.is_filled())
+                .map(|(n, _)| n),
+        );
         let springs = SpringRecipe {
             dim: grid.dim,
             offsets,
@@ -139,9 +151,30 @@ impl Body {
             factors,
             cell_size: l,
         }
-        .build(&sites, &index, parallel);
+        .build(&lattice, parallel);
+        // A cell marked interior that lacks an axis neighbour is exposed: peripheral.
+        let full = (1u8 << (2 * grid.dim.count())) - 1;
+        let class: Vec<ParticleClass> = lattice
+            .sites
+            .iter()
+            .zip(&lattice.masks)
+            .map(|(s, &mask)| {
+                let state = grid.state(s[0] as usize, s[1] as usize, s[2] as usize);
+                if state == CellState::Interior && mask == full {
+                    ParticleClass::Interior
+                } else {
+                    ParticleClass::Peripheral
+                }
+            })
+            .collect();
+        let sites = lattice.sites;
+        let lattice_origin = grid.cell_centre(0, 0, 0);
+        let position: Vec<Vector> = sites
+            .iter()
+            .map(|&s| site_position(lattice_origin, l, s))
+            .collect();
         let spring_table = SpringTable::build(count, &springs.ends);
-        let mut body = Body {
+        Ok(Body {
             name: material.name().to_owned(),
             material: material.clone(),
             dim: grid.dim,
@@ -158,9 +191,7 @@ impl Body {
             springs,
             spring_table,
             surface: EmbeddedSurface::empty(grid.dim, lattice_origin, l),
-        };
-        body.reclassify_exposed();
-        Ok(body)
+        })
     }
 
     /// Embeds a shape's exact surface (its patches, in the reference configuration): they are
@@ -360,15 +391,15 @@ impl Body {
     /// has a particle at the neighbour site ±m.
     #[must_use]
     pub fn boundary_planes(&self) -> Vec<(u32, u32)> {
-        let index = SiteIndex::new(&self.particles.site);
         let site = &self.particles.site;
+        let masks = neighbour_masks(site, self.dim, &SiteIndex::new(site));
         self.springs
             .ends
             .iter()
             .map(|&[p, q]| {
                 let (sp, sq) = (site[p as usize], site[q as usize]);
                 let o = [sq[0] - sp[0], sq[1] - sp[1], sq[2] - sp[2]];
-                boundary_planes(sp, sq, o, self.dim, &index)
+                boundary_planes(o, masks[p as usize], masks[q as usize], self.dim)
             })
             .collect()
     }

@@ -1,6 +1,6 @@
 //! The crate's one error type.
 
-use acme_shape::{Dim, Real};
+use acme_shape::{Dim, Real, ShapeError};
 use thiserror::Error;
 
 use crate::Stencil;
@@ -116,6 +116,9 @@ pub enum CoreError {
         /// Conjugate-gradient iterations done before the zero-stiffness direction was met.
         iterations: usize,
     },
+    /// The shape could not be rasterised or sampled.
+    #[error(transparent)]
+    Shape(#[from] ShapeError),
     /// The conjugate-gradient solve stopped before reaching its tolerance.
     #[error(
         "static solve did not converge: relative residual {residual:e} after {iterations} iterations"

@@ -147,6 +147,7 @@ impl EmbeddedSurface {
             .collect();
         keyed.sort_by_key(|&([x, y, z], i)| ([z, y, x], i));
         let mut out = Vec::new();
+        let mut groups: Vec<(Real, Vector, Vector, Vector, Vector, usize)> = Vec::new();
         let mut start = 0;
         while start < keyed.len() {
             let key = keyed[start].0;
@@ -156,7 +157,7 @@ impl EmbeddedSurface {
             }
             // Greedy groups by normal within the dual cell: (area, area·centroid, area·normal,
             // first normal, centroid sum, count).
-            let mut groups: Vec<(Real, Vector, Vector, Vector, Vector, usize)> = Vec::new();
+            groups.clear();
             for &(_, i) in &keyed[start..end] {
                 let p = &patches[i];
                 let n = p.normal.normalize();
@@ -181,7 +182,7 @@ impl EmbeddedSurface {
                 g.4 += p.centroid;
                 g.5 += 1;
             }
-            for (area, moment, normal, first, sum, count) in groups {
+            for &(area, moment, normal, first, sum, count) in &groups {
                 out.push(SurfacePatch {
                     centroid: if area > 0.0 {
                         moment / area
@@ -403,21 +404,24 @@ fn bind(
     l: Real,
 ) -> Binding {
     let cell = dual_cell(x, dim, origin, l).map(|c| c as i32);
-    let corners_of = |c: [i32; 3]| -> Vec<Option<u32>> {
-        corner_offsets(dim)
-            .iter()
-            .map(|&q| index.get(add(c, q)))
-            .collect()
+    let offsets = corner_offsets(dim);
+    let corners_of = |c: [i32; 3]| -> [Option<u32>; 8] {
+        let mut found = [None; 8];
+        for (f, &q) in found.iter_mut().zip(offsets) {
+            *f = index.get(add(c, q));
+        }
+        found
     };
     let local = |c: [i32; 3]| (x - site_position(origin, l, c)) / l;
-    let complete = |found: &[Option<u32>]| -> Option<[u32; 8]> {
+    // All used corners present: the corner list, unused 2D slots repeating the first corner.
+    let complete = |found: &[Option<u32>; 8]| -> Option<[u32; 8]> {
         let mut out = [0u32; 8];
-        for (slot, f) in out.iter_mut().zip(found) {
+        for (slot, f) in out.iter_mut().zip(&found[..offsets.len()]) {
             *slot = (*f)?;
         }
-        // Unused 2D slots repeat the first corner with weight 0.
-        for n in found.len()..8 {
-            out[n] = out[0];
+        let first = out[0];
+        for slot in &mut out[offsets.len()..] {
+            *slot = first;
         }
         Some(out)
     };
@@ -428,12 +432,13 @@ fn bind(
         return (corners, w, g, PatchBinding::Trilinear);
     }
 
-    // Nearest complete neighbouring dual cell, by distance from x to the cell's box.
+    // Nearest complete neighbouring dual cell, by the distance from x to the cell's box (in
+    // cells, squared); ties go to the first in z, y, x order.
     let zs: &[i32] = match dim {
         Dim::Two => &[0],
         Dim::Three => &[-1, 0, 1],
     };
-    let mut best: Option<(Real, [i32; 3], [u32; 8])> = None;
+    let mut candidates: Vec<(Real, [i32; 3])> = Vec::with_capacity(26);
     for &dz in zs {
         for dy in -1..=1 {
             for dx in -1..=1 {
@@ -441,35 +446,28 @@ fn bind(
                     continue;
                 }
                 let c = add(cell, [dx, dy, dz]);
-                let Some(corners) = complete(&corners_of(c)) else {
-                    continue;
-                };
                 let xi = local(c);
                 let outside: Real = (0..dim.count())
                     .map(|a| {
-                        let e = if xi[a] < 0.0 {
-                            -xi[a]
-                        } else if xi[a] > 1.0 {
-                            xi[a] - 1.0
-                        } else {
-                            0.0
-                        };
+                        let e = (-xi[a]).max(xi[a] - 1.0).max(0.0);
                         e * e
                     })
                     .sum();
-                if best.as_ref().is_none_or(|b| outside < b.0) {
-                    best = Some((outside, c, corners));
-                }
+                candidates.push((outside, c));
             }
         }
     }
-    if let Some((_, c, corners)) = best {
-        let (w, g) = trilinear(local(c), dim, l);
-        return (corners, w, g, PatchBinding::Extrapolated);
+    candidates.sort_by(|a, b| a.0.total_cmp(&b.0));
+    for &(_, c) in &candidates {
+        if let Some(corners) = complete(&corners_of(c)) {
+            let (w, g) = trilinear(local(c), dim, l);
+            return (corners, w, g, PatchBinding::Extrapolated);
+        }
     }
 
     // Renormalised weights over the present corners of the own cell.
     let (w, g) = trilinear(local(cell), dim, l);
+    let own = &own[..offsets.len()];
     let present: Real = own
         .iter()
         .zip(&w)

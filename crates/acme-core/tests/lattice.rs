@@ -959,3 +959,80 @@ proptest! {
         }
     }
 }
+
+// ---------------------------------------------------------------------------------------------
+// Bodies from acme-shape solids.
+
+#[test]
+fn bodies_from_solids_carry_their_exact_surface() {
+    use acme_shape::{Circle, RasterOptions, Solid, Sphere};
+    let r = 0.05;
+    let ball = Solid::from_shell(Sphere::new(Vector::new(0.1, 0.0, -0.2), r).unwrap());
+    let m = Material::builder("ball")
+        .mass(0.6)
+        .young_modulus(Y)
+        .build()
+        .unwrap();
+    let b = Body::from_solid(
+        &ball,
+        &RasterOptions::with_cells(30),
+        &m,
+        &LatticeOptions::modern(),
+    )
+    .unwrap();
+    assert!((b.total_mass() - 0.6).abs() < 1e-12);
+    let area = 4.0 * std::f64::consts::PI * r * r;
+    // The patches tile the sphere exactly (acme-shape's areas are exact); merging keeps it.
+    assert!((b.surface.total_area() / area - 1.0).abs() < 1e-9);
+    assert!(b.surface.len() < 6 * 30 * 30);
+    // Every patch follows particles of its own or a neighbouring dual cell (at most 2√3·l
+    // away), and a sphere this size needs no renormalised fallback.
+    assert!(
+        b.surface
+            .binding
+            .iter()
+            .all(|b| matches!(b, PatchBinding::Trilinear | PatchBinding::Extrapolated))
+    );
+    for k in 0..b.surface.len() {
+        let x = b.surface.current_position(k, &b.particles);
+        for (&c, &w) in b.surface.corners[k].iter().zip(&b.surface.weights[k]) {
+            if w != 0.0 {
+                let d = (b.particles.position[c as usize] - x).length();
+                assert!(d <= 2.0 * 3f64.sqrt() * b.cell_size, "{d}");
+            }
+        }
+    }
+
+    let disc = Solid::from_shell(Circle::new(glam::DVec2::new(0.0, 0.0), r).unwrap());
+    let b = Body::from_solid(
+        &disc,
+        &RasterOptions::with_cells(30),
+        &material(),
+        &LatticeOptions::modern(),
+    )
+    .unwrap();
+    assert_eq!(b.dim, Dim::Two);
+    assert!((b.surface.total_area() / (2.0 * std::f64::consts::PI * r) - 1.0).abs() < 1e-9);
+    assert!(
+        b.surface
+            .reference
+            .iter()
+            .all(|p| p.centroid.z == 0.0 && p.normal.z == 0.0)
+    );
+    assert!(
+        b.surface
+            .weights
+            .iter()
+            .all(|w| w[4..].iter().all(|&v| v == 0.0))
+    );
+    // A bad raster request is the shape crate's error, passed through.
+    assert!(matches!(
+        Body::from_solid(
+            &disc,
+            &RasterOptions::with_cells(0),
+            &material(),
+            &LatticeOptions::modern()
+        ),
+        Err(CoreError::Shape(_))
+    ));
+}
