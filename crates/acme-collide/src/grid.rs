@@ -309,7 +309,8 @@ impl Broadphase for GridBroadphase {
 
         let z_range = if dim == Dim::Three { -1..=1 } else { 0..=0 };
         let (sorted, starts) = (&self.sorted, &self.starts);
-        let raw = gather_pairs(sorted, |p: &Slot, out: &mut Vec<RawPair>| {
+        // About a microsecond per point: below a few thousand, threads cost more than they save.
+        let raw = gather_pairs(sorted, 4096, |p: &Slot, out: &mut Vec<RawPair>| {
             for dz in z_range.clone() {
                 for dy in -1..=1 {
                     for dx in -1..=1 {

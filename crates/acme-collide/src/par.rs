@@ -3,19 +3,22 @@
 
 use crate::cloud::RawPair;
 
-/// Runs `work` on every item of `items` and gathers the pairs. With the `parallel` feature the
-/// items are split into chunks run by rayon; the set of pairs is the same either way, and the
-/// collision list sorts it.
-pub(crate) fn gather_pairs<T, F>(items: &[T], work: F) -> Vec<RawPair>
+/// Runs `work` on every item of `items` and gathers the pairs. With the `parallel` feature and
+/// at least `min_parallel` items, the items are split into chunks run by rayon; the set of
+/// pairs is the same either way, and the collision list sorts it.
+pub(crate) fn gather_pairs<T, F>(items: &[T], min_parallel: usize, work: F) -> Vec<RawPair>
 where
     T: Sync,
     F: Fn(&T, &mut Vec<RawPair>) + Sync,
 {
+    #[cfg(not(feature = "parallel"))]
+    let _ = min_parallel;
     #[cfg(feature = "parallel")]
     {
         use rayon::prelude::*;
-        // Small inputs are not worth a thread hand-off.
-        if items.len() >= 64 && rayon::current_num_threads() > 1 {
+        // Small inputs are not worth waking the pool (on a loaded machine a hand-off can cost
+        // more than the whole search).
+        if items.len() >= min_parallel.max(2) && rayon::current_num_threads() > 1 {
             let chunk = items
                 .len()
                 .div_ceil(4 * rayon::current_num_threads())

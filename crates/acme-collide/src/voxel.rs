@@ -315,7 +315,8 @@ impl Broadphase for VoxelBroadphase {
         }
 
         let this = &*self;
-        let raw = gather_pairs(&this.examined, |&v, out: &mut Vec<RawPair>| {
+        // Voxels are heavy work items: split as soon as there are two.
+        let raw = gather_pairs(&this.examined, 2, |&v, out: &mut Vec<RawPair>| {
             let v = v as usize;
             let c = [
                 v % dims[0],

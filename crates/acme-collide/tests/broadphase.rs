@@ -172,12 +172,13 @@ fn planted_pairs_at_exactly_d_t_are_in_and_one_ulp_beyond_is_out() {
 
 #[test]
 fn parallel_and_serial_runs_give_identical_lists() {
-    // A dense scene: two interpenetrating lattices, many pairs across many voxels and cells.
+    // A dense scene: two interpenetrating lattices of 4000 points, many pairs across many
+    // voxels and cells (enough points for the grid search to split its work).
     let lattice = |offset: Vector| -> Vec<Vector> {
         let mut v = Vec::new();
         for i in 0..20 {
             for j in 0..20 {
-                for k in 0..5 {
+                for k in 0..10 {
                     v.push(offset + Vector::new(i as Real, j as Real, k as Real) * 0.05);
                 }
             }
