@@ -370,10 +370,30 @@ pub fn obstacle_contacts(
         d_t,
         &mut boxes,
     )?;
+    // Per-obstacle constants once, not per point.
+    let eval: Box<dyn Fn(Vector) -> Option<(Real, Vector)> + '_> = match obstacle {
+        Obstacle::HalfSpace { point, normal } => {
+            let (point, n) = (*point, *normal / normal.length());
+            Box::new(move |p| Some(((p - point).dot(n), n)))
+        }
+        Obstacle::Cuboid {
+            centre,
+            half_extents,
+            rotation,
+        } => {
+            let (centre, half, rotation, inverse) =
+                (*centre, *half_extents, *rotation, rotation.inverse());
+            Box::new(move |p| {
+                let (d, n) = cuboid_local(inverse * (p - centre), half);
+                Some((d, rotation * n))
+            })
+        }
+        _ => Box::new(|p| obstacle.query(p, d_t)),
+    };
     let mut contacts: Vec<ObstacleContact> = cloud
         .active_points()
         .filter_map(|(point, p)| {
-            let (distance, normal) = obstacle.query(p, d_t)?;
+            let (distance, normal) = eval(p)?;
             (distance <= d_t).then_some(ObstacleContact {
                 point,
                 distance,

@@ -89,6 +89,24 @@ fn rotated_box_distances_match_analytic_values_and_parry() {
         // parry3d's f32 cuboid agrees to f32 precision.
         assert!((d - parry_signed(&cuboid, p)).abs() < 1e-5, "{local}");
     }
+    // The contact query (which prepares the box once) gives the same values.
+    let points: Vec<Vector> = cases.iter().map(|c| world(c.0)).collect();
+    let found = obstacle_contacts(
+        &cuboid,
+        &PointCloud::new(0, &points, &[0, 1, 2, 3, 4]),
+        0.45,
+    )
+    .unwrap();
+    assert_eq!(
+        found.iter().map(|c| c.point).collect::<Vec<_>>(),
+        vec![1, 2, 3]
+    );
+    for c in found {
+        assert_eq!(
+            (c.distance, c.normal),
+            cuboid.signed_distance(points[c.point as usize]).unwrap()
+        );
+    }
 }
 
 /// A closed, outward-facing cube mesh of half edge `h` centred at `c`.
