@@ -110,6 +110,21 @@ pub(crate) fn orient2d(a: [f64; 2], b: [f64; 2], c: [f64; 2]) -> i8 {
     let bcy = two_diff(b[1], c[1]);
     let acy = two_diff(a[1], c[1]);
     let bcx = two_diff(b[0], c[0]);
+    // Exact differences and products (axis-aligned edges, points on grid lines): the two
+    // products are exact, so comparing them is exact, without expansions.
+    if acx[0] == 0.0 && bcy[0] == 0.0 && acy[0] == 0.0 && bcx[0] == 0.0 {
+        let (l, le) = two_prod(acx[1], bcy[1]);
+        let (r, re) = two_prod(acy[1], bcx[1]);
+        if le == 0.0 && re == 0.0 {
+            return if l > r {
+                1
+            } else if l < r {
+                -1
+            } else {
+                0
+            };
+        }
+    }
     let l = product(&acx, &bcy);
     let r = product(&acy, &bcx);
     sign(&sum(&l, &negate(&r)))

@@ -208,20 +208,37 @@ fn polygon_with_hole_fills_between() {
     assert!(g.count(CellState::Peripheral) > 0);
 }
 
+/// Prints the accuracy table of docs/shapes.md:
+/// `cargo test -p acme-shape --test shapes accuracy_table -- --ignored --nocapture`.
 #[test]
-#[ignore]
-fn explore_errors() {
-    for (name, solid, exact) in cases() {
-        let e: Vec<String> = [20, 24, 28, 34, 40, 48, 57, 60, 68, 80]
+#[ignore = "prints the documentation's accuracy table"]
+fn accuracy_table() {
+    let mut all = cases();
+    all.extend(nurbs::cases());
+    println!("| shape | 20 | 40 | 60 | 80 |\n|---|---|---|---|---|");
+    for (name, solid, exact) in &all {
+        let e: Vec<String> = [20, 40, 60, 80]
             .iter()
             .map(|&n| {
                 format!(
-                    "{n}:{:.2e}",
-                    (raster(&solid, n, FillMethod::ScanParity).filled_measure() - exact) / exact
+                    "{:+.2e}",
+                    (raster(solid, n, FillMethod::ScanParity).filled_measure() - exact) / exact
                 )
             })
             .collect();
-        println!("{name}: {}", e.join(" "));
+        println!("| {name} | {} |", e.join(" | "));
+    }
+    for (name, solid, exact) in &nurbs::cases() {
+        let e: Vec<String> = [20, 40, 60, 80]
+            .iter()
+            .map(|&n| {
+                format!(
+                    "{:+.2e}",
+                    (solid.rasterize_sampled(n).unwrap().filled_measure() - exact) / exact
+                )
+            })
+            .collect();
+        println!("| {name}, classic sampled shell | {} |", e.join(" | "));
     }
 }
 
