@@ -6,11 +6,12 @@
 //!   each stage alone (`rasterise`; `springs_*` = `Body::from_grid`; `surface` = sample the
 //!   patches and embed them) and the whole `Body::from_solid`, for the classic (6 axis
 //!   springs) and modern (6 + 12, surface correction) lattices.
+//! - `nurbs60/*`: the same sphere as an exact rational NURBS surface (`NurbsSurface::sphere`).
 
 use std::hint::black_box;
 
 use acme::core::{Body, LatticeOptions, Material};
-use acme::shape::{RasterOptions, Solid, Sphere, Vector};
+use acme::shape::{NurbsSurface, RasterOptions, Solid, Sphere, Vector};
 use criterion::{BatchSize, Criterion, criterion_group, criterion_main};
 
 fn rubber() -> Material {
@@ -69,5 +70,30 @@ fn sphere60(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, sphere60);
+fn nurbs60(c: &mut Criterion) {
+    let solid = Solid::from_shell(NurbsSurface::sphere(Vector::ZERO, 0.05).expect("valid sphere"));
+    let raster = RasterOptions::with_cells(60);
+    let material = rubber();
+    let mut g = c.benchmark_group("nurbs60");
+    g.sample_size(10);
+    g.bench_function("rasterise", |b| {
+        b.iter(|| black_box(solid.rasterize(black_box(&raster)).expect("rasterises")))
+    });
+    g.bench_function("from_solid_modern", |b| {
+        b.iter(|| {
+            black_box(
+                Body::from_solid(
+                    &solid,
+                    black_box(&raster),
+                    &material,
+                    &LatticeOptions::modern(),
+                )
+                .expect("builds"),
+            )
+        })
+    });
+    g.finish();
+}
+
+criterion_group!(benches, sphere60, nurbs60);
 criterion_main!(benches);

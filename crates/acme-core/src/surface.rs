@@ -145,7 +145,8 @@ impl EmbeddedSurface {
             .enumerate()
             .map(|(i, p)| (dual_cell(p.centroid, dim, lattice_origin, cell_size), i))
             .collect();
-        keyed.sort_by_key(|&([x, y, z], i)| ([z, y, x], i));
+        // (cell, index) pairs are unique, so an unstable sort is deterministic.
+        keyed.sort_unstable_by_key(|&([x, y, z], i)| ([z, y, x], i));
         let mut out = Vec::new();
         let mut groups: Vec<(Real, Vector, Vector, Vector, Vector, usize)> = Vec::new();
         let mut start = 0;
@@ -438,7 +439,8 @@ fn bind(
         Dim::Two => &[0],
         Dim::Three => &[-1, 0, 1],
     };
-    let mut candidates: Vec<(Real, [i32; 3])> = Vec::with_capacity(26);
+    let mut candidates = [(Real::INFINITY, [0i32; 3]); 26];
+    let mut count = 0;
     for &dz in zs {
         for dy in -1..=1 {
             for dx in -1..=1 {
@@ -453,12 +455,29 @@ fn bind(
                         e * e
                     })
                     .sum();
-                candidates.push((outside, c));
+                candidates[count] = (outside, c);
+                count += 1;
             }
         }
     }
-    candidates.sort_by(|a, b| a.0.total_cmp(&b.0));
-    for &(_, c) in &candidates {
+    // Nearest first (usually the first or second is complete): select, don't sort.
+    let candidates = &mut candidates[..count];
+    for _ in 0..count {
+        let (best, _) =
+            candidates
+                .iter()
+                .enumerate()
+                .fold(
+                    (0, Real::INFINITY),
+                    |(bi, bd), (i, &(d, _))| {
+                        if d < bd { (i, d) } else { (bi, bd) }
+                    },
+                );
+        let (distance, c) = candidates[best];
+        if distance == Real::INFINITY {
+            break;
+        }
+        candidates[best].0 = Real::INFINITY;
         if let Some(corners) = complete(&corners_of(c)) {
             let (w, g) = trilinear(local(c), dim, l);
             return (corners, w, g, PatchBinding::Extrapolated);

@@ -394,9 +394,11 @@ fn axis_stencil_is_exact_along_an_axis_with_zero_poisson() {
 #[ignore = "about 10 s: the 40³ blocks"]
 fn blocks_of_forty_cells() {
     let (e, nu) = young_ratio(Dim::Three, 40, Stencil::FaceDiagonal, false);
+    println!("40³ uncorrected: E/Y = {e:.5}, ν = {nu:.4}");
     assert!(((1.0 - e) * 40.0 - 0.6).abs() < 0.05, "{e}");
     assert!((nu - 0.25).abs() < 0.01);
     let (e, nu) = young_ratio(Dim::Three, 40, Stencil::FaceDiagonal, true);
+    println!("40³ corrected: E/Y = {e:.5}, ν = {nu:.4}");
     assert!((e - 1.0).abs() < 0.005, "{e}");
     assert!((nu - 0.25).abs() < 0.01);
 }
@@ -423,9 +425,11 @@ fn cantilever_at_h_over_l_eight() {
 }
 
 #[test]
-#[ignore = "about 30 s: h/l = 16"]
+#[ignore = "about a minute: h/l = 16"]
 fn cantilever_at_h_over_l_sixteen() {
     let corrected = cantilever_ratio(16, Stencil::FaceDiagonal, true).unwrap();
+    let raw = cantilever_ratio(16, Stencil::FaceDiagonal, false).unwrap();
+    println!("h/l = 16: tip / reference {corrected:.4} corrected, {raw:.4} uncorrected");
     assert!((corrected - 1.0).abs() < 0.05, "{corrected}");
 }
 
@@ -477,6 +481,41 @@ fn surface_correction_table() {
             row += &format!(" {:.3} |", c.tip_deflection / c.reference_deflection);
         }
         println!("{row}");
+    }
+
+    // Every diagonal stencil, without and with its derived correction.
+    println!();
+    println!("| stencil | correction | E/Y n=10 | E/Y n=20 | E/Y 40×10 | tip h/l=8 |");
+    println!("|---|---|---|---|---|---|");
+    for (stencil, dim) in [
+        (Stencil::FaceDiagonal, Dim::Two),
+        (Stencil::FaceDiagonal, Dim::Three),
+        (Stencil::BodyDiagonal, Dim::Three),
+    ] {
+        let cells = |n: usize, m: usize| match dim {
+            Dim::Two => [n, m, 1],
+            Dim::Three => [n, m, m],
+        };
+        for corrected in [false, true] {
+            let mut row = format!("| {stencil:?} {dim:?} | {corrected} |");
+            for c in [cells(10, 10), cells(20, 20), cells(40, 10)] {
+                let m = uniaxial_stress(
+                    &block(dim, c, stencil, corrected),
+                    1e-3,
+                    &CgOptions::default(),
+                )
+                .unwrap();
+                row += &format!(" {:.4} |", m.young_modulus / Y);
+            }
+            let c = cantilever(
+                &block(dim, cells(81, 8), stencil, corrected),
+                0.1,
+                &CgOptions::default(),
+            )
+            .unwrap();
+            row += &format!(" {:.3} |", c.tip_deflection / c.reference_deflection);
+            println!("{row}");
+        }
     }
 }
 
@@ -1035,4 +1074,32 @@ fn bodies_from_solids_carry_their_exact_surface() {
         ),
         Err(CoreError::Shape(_))
     ));
+}
+
+#[test]
+fn body_from_a_nurbs_sphere() {
+    use acme_shape::{NurbsSurface, RasterOptions, Solid};
+    let r = 0.05;
+    let ball = Solid::from_shell(NurbsSurface::sphere(Vector::ZERO, r).unwrap());
+    let m = Material::builder("ball")
+        .mass(0.6)
+        .young_modulus(Y)
+        .build()
+        .unwrap();
+    let b = Body::from_solid(
+        &ball,
+        &RasterOptions::with_cells(20),
+        &m,
+        &LatticeOptions::modern(),
+    )
+    .unwrap();
+    assert!((b.total_mass() - 0.6).abs() < 1e-12);
+    // acme-shape's patches sum to the surface area within 1 % (its contract); merging keeps it.
+    let area = 4.0 * std::f64::consts::PI * r * r;
+    assert!(
+        (b.surface.total_area() / area - 1.0).abs() < 0.01,
+        "{}",
+        b.surface.total_area() / area
+    );
+    check_table(&b);
 }
