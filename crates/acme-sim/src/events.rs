@@ -33,4 +33,36 @@ pub enum Event {
         /// Step number.
         step: u64,
     },
+    /// Springs of a body dented this step: their rest lengths moved (docs/fracture.md). One
+    /// event per body and step.
+    Dented {
+        /// The body.
+        body: BodyHandle,
+        /// How many of its springs dented.
+        springs: usize,
+        /// Step number.
+        step: u64,
+    },
+    /// A spring broke (fracture).
+    Fractured {
+        /// The body it belonged to.
+        body: BodyHandle,
+        /// Its index in the body's spring list at the start of the step (all the springs that
+        /// break in one step are removed together, after their events are recorded).
+        spring: u32,
+        /// The two particles it joined (indices in that body).
+        particles: [u32; 2],
+        /// Step number.
+        step: u64,
+    },
+    /// A body fell apart into pieces; the parent's handle is no longer live.
+    Split {
+        /// The body that split.
+        parent: BodyHandle,
+        /// The new bodies, one per connected component, in the order of their lowest particle
+        /// index in the parent (named `parent/1`, `parent/2`, ...).
+        pieces: Vec<BodyHandle>,
+        /// Step number.
+        step: u64,
+    },
 }

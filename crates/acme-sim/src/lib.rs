@@ -32,6 +32,7 @@
 
 mod config;
 mod contact;
+pub mod damage;
 pub mod dissipation;
 mod error;
 mod events;

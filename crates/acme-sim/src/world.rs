@@ -420,6 +420,8 @@ impl Simulation {
         if self.config.skip_unaffected {
             self.advance_affected_front();
         }
+        // Dents, fractures and splits (damage/mod.rs) on the positions at the end of the step.
+        self.damage_step()?;
         self.watchdog()?;
         Ok(StepReport {
             dt,
