@@ -117,14 +117,20 @@ impl<'a> Network<'a> {
     }
 
     fn product(&self, u: &[Vector], out: &mut [Vector]) {
+        self.product_with(u, out, true);
+    }
+
+    /// `parallel` only changes who computes each particle's sum, never its order.
+    fn product_with(&self, u: &[Vector], out: &mut [Vector], parallel: bool) {
         #[cfg(feature = "parallel")]
-        if out.len() >= PARALLEL_FROM {
+        if parallel && out.len() >= PARALLEL_FROM {
             use rayon::prelude::*;
             out.par_iter_mut()
                 .enumerate()
                 .for_each(|(p, o)| *o = self.at(p, u));
             return;
         }
+        let _ = parallel;
         for (p, o) in out.iter_mut().enumerate() {
             *o = self.at(p, u);
         }
@@ -612,4 +618,47 @@ pub fn cantilever(
         height,
         iterations: sol.iterations,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{LatticeOptions, Material};
+
+    #[cfg(feature = "parallel")]
+    #[test]
+    fn parallel_stiffness_product_is_bit_identical() {
+        let grid = block_grid(Dim::Three, [26, 26, 26], 0.01);
+        let m = Material::builder("m")
+            .density(1.0)
+            .young_modulus(1e7)
+            .build()
+            .unwrap();
+        let body = Body::from_grid(&grid, &m, &LatticeOptions::modern()).unwrap();
+        let n = body.particle_count();
+        assert!(n >= PARALLEL_FROM);
+        let u: Vec<Vector> = (0..n)
+            .map(|p| {
+                let t = p as Real;
+                1e-4 * Vector::new(t.sin(), (1.7 * t).cos(), (0.3 * t).sin())
+            })
+            .collect();
+        let net = Network::new(&body);
+        let mut serial = vec![Vector::ZERO; n];
+        let mut parallel = vec![Vector::ZERO; n];
+        net.product_with(&u, &mut serial, false);
+        net.product_with(&u, &mut parallel, true);
+        let bits = |v: &[Vector]| -> Vec<[u64; 3]> {
+            v.iter().map(|x| x.to_array().map(Real::to_bits)).collect()
+        };
+        assert_eq!(bits(&serial), bits(&parallel));
+    }
+
+    #[test]
+    fn cantilever_reference_matches_validation() {
+        // VALIDATION.md §7A: L = 0.2, b = h = 0.02, E = 10 MPa, ν = 0.25, F = 0.1 N gives
+        // 2.000 mm bending plus 0.015 mm shear.
+        let d = cantilever_reference(1e7, 0.25, 0.2, 0.02, 0.02, 0.1);
+        assert!((d - 2.015e-3).abs() < 0.0005e-3, "{d}");
+    }
 }
