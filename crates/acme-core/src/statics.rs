@@ -230,7 +230,8 @@ fn check_len(field: &'static str, got: usize, expected: usize) -> Result<(), Cor
 /// # Errors
 /// [`CoreError::InvalidLoadCase`] for a bad particle, axis or non-finite value;
 /// [`CoreError::Mechanism`] when the constrained network has a zero-stiffness mode that the
-/// loads excite; [`CoreError::NotConverged`] when the iteration limit is reached.
+/// loads excite (a search direction whose stiffness is below 1e-13 of the stiffest spring's,
+/// per unit length squared); [`CoreError::NotConverged`] when the iteration limit is reached.
 pub fn solve(
     body: &Body,
     case: &LoadCase,
