@@ -68,6 +68,14 @@ impl Box64 {
         }
     }
 
+    /// Inflated by `by` and by a few ulps of the box's coordinates, so that the rounding of
+    /// `min − by` and `max + by` never shrinks it below the exact inflation.
+    #[inline]
+    pub fn inflated_safely(&self, by: Real) -> Box64 {
+        let size = self.min.abs().max(self.max.abs()).max_element();
+        self.inflated(by + 4.0 * Real::EPSILON * size)
+    }
+
     #[inline]
     pub fn contains(&self, p: Vector) -> bool {
         p.cmpge(self.min).all() && p.cmple(self.max).all()

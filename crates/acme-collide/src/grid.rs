@@ -10,9 +10,9 @@ use crate::par::gather_pairs;
 use crate::{Broadphase, CollideError, CollisionList};
 
 /// The largest span, in cells of size d_t, that the points near contact may cover along one
-/// axis. Cell indices come from f64 quotients whose rounding grows with the span; below this
-/// limit it stays far under the cell's margin (see [`GridBroadphase`]).
-pub const MAX_GRID_SPAN: Real = (1u64 << 30) as Real;
+/// axis (2²⁶). Cell indices come from f64 quotients whose rounding grows with the span (about
+/// span · 2⁻⁵¹ cells); below this limit it stays 16 times under the cell's margin of 2⁻²⁰.
+pub const MAX_GRID_SPAN: Real = (1u64 << 26) as Real;
 
 /// The grid cell is this much longer than d_t, so that rounding in cell indices never puts two
 /// points within d_t two cells apart.
@@ -34,6 +34,9 @@ struct Slot {
     point: u32,
     position: Vector,
     cell: [i32; 3],
+    /// The point's body overlaps a body of higher id: only such points search their cells
+    /// (each pair is reported from its lower body's point).
+    searches: bool,
 }
 
 /// The modern broadphase.
@@ -69,6 +72,7 @@ pub struct GridBroadphase {
     body_pairs: Vec<(u32, u32)>,
     partner_start: Vec<u32>,
     partners: Vec<Box64>,
+    searches: Vec<bool>,
     slots: Vec<Slot>,
     buckets: Vec<u32>,
     starts: Vec<u32>,
@@ -102,6 +106,7 @@ impl GridBroadphase {
             body_pairs: Vec::new(),
             partner_start: Vec::new(),
             partners: Vec::new(),
+            searches: Vec::new(),
             slots: Vec::new(),
             buckets: Vec::new(),
             starts: Vec::new(),
@@ -124,7 +129,7 @@ impl GridBroadphase {
         self.leaf_cloud.clear();
         for (i, b) in self.boxes.iter().enumerate() {
             if b.min.x <= b.max.x {
-                let b = b.inflated(pad);
+                let b = b.inflated_safely(pad);
                 let aabb = Aabb::new(
                     glam::Vec3::new(down(b.min.x), down(b.min.y), down(b.min.z)),
                     glam::Vec3::new(up(b.max.x), up(b.max.y), up(b.max.z)),
@@ -227,11 +232,23 @@ impl Broadphase for GridBroadphase {
             fill.extend_from_slice(&self.partner_start[..clouds.len()]);
             for &(x, y) in &self.body_pairs {
                 let (x, y) = (x as usize, y as usize);
-                self.partners[fill[x] as usize] = self.boxes[y].inflated(reach);
+                self.partners[fill[x] as usize] = self.boxes[y].inflated_safely(reach);
                 fill[x] += 1;
-                self.partners[fill[y] as usize] = self.boxes[x].inflated(reach);
+                self.partners[fill[y] as usize] = self.boxes[x].inflated_safely(reach);
                 fill[y] += 1;
             }
+        }
+
+        self.searches.clear();
+        self.searches.resize(clouds.len(), false);
+        for &(x, y) in &self.body_pairs {
+            let (x, y) = (x as usize, y as usize);
+            let lower = if clouds[x].body < clouds[y].body {
+                x
+            } else {
+                y
+            };
+            self.searches[lower] = true;
         }
 
         self.slots.clear();
@@ -252,6 +269,7 @@ impl Broadphase for GridBroadphase {
                         point,
                         position,
                         cell: [0; 3],
+                        searches: self.searches[i],
                     });
                 }
             }
@@ -295,6 +313,7 @@ impl Broadphase for GridBroadphase {
                 point: 0,
                 position: Vector::ZERO,
                 cell: [0; 3],
+                searches: false,
             },
         );
         {
@@ -311,6 +330,9 @@ impl Broadphase for GridBroadphase {
         let (sorted, starts) = (&self.sorted, &self.starts);
         // About a microsecond per point: below a few thousand, threads cost more than they save.
         let raw = gather_pairs(sorted, 4096, |p: &Slot, out: &mut Vec<RawPair>| {
+            if !p.searches {
+                return;
+            }
             for dz in z_range.clone() {
                 for dy in -1..=1 {
                     for dx in -1..=1 {

@@ -113,12 +113,14 @@ impl MeshObstacle {
     /// Distance (signed when closed) and outward unit normal at `p`; `None` when `p` is
     /// farther than `max_dist` from the surface (and, if closed, outside).
     fn query(&self, p: Vector, max_dist: Real) -> Option<(Real, Vector)> {
-        let outside_box = !self.bounds.inflated(max_dist).contains(p);
+        // The f32 mesh may stand about 1e-7 of its size off the f64 vertices: pad for it.
+        let slack = 1e-6 * (self.bounds.max - self.bounds.min).max_element();
+        let outside_box = !self.bounds.inflated_safely(max_dist + slack).contains(p);
         if outside_box {
             return None;
         }
         let local = (p - self.origin).as_vec3();
-        let limit = max_dist as f32 * (1.0 + 1e-5) + 1e-6;
+        let limit = (max_dist + slack) as f32 * (1.0 + 1e-5);
         let hit = self
             .mesh
             .project_local_point_and_get_location_with_max_dist(local, false, limit);

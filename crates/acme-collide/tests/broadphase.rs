@@ -97,7 +97,11 @@ fn scene_strategy(dim: Dim) -> impl Strategy<Value = (Scene, Real, usize, Real)>
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 48, ..ProptestConfig::default() })]
+    // 48 cases in the suite; set PROPTEST_CASES for a longer search.
+    #![proptest_config(ProptestConfig {
+        cases: std::env::var("PROPTEST_CASES").ok().and_then(|v| v.parse().ok()).unwrap_or(48),
+        ..ProptestConfig::default()
+    })]
 
     #[test]
     fn classic_modern_and_naive_agree_in_3d((scene, d_t, voxels, half) in scene_strategy(Dim::Three)) {
@@ -537,4 +541,37 @@ fn one_grid_search_reused_over_moving_and_changing_scenes_matches_naive() {
         total_pairs > 50,
         "too few contacts to test anything: {total_pairs}"
     );
+}
+
+#[test]
+fn far_from_the_origin_the_searches_still_agree() {
+    // Coordinates near 10⁷ with d_t = 10⁻³: ulps of 2·10⁻⁹, boxes and cells must not round
+    // pairs away. Planted pairs at d_t (offsets of 2⁻¹⁰ along x from x = 2²³ are exact) and
+    // 2⁻²⁸ (two ulps of the coordinate) beyond.
+    let base = Vector::new(8_388_608.0, 1.0e7, -3.0e6);
+    let d_t = 1.0 / 1024.0;
+    let ulp = 2.0 * f64::EPSILON * 8_388_608.0;
+    let a = vec![
+        base,
+        base + Vector::new(0.0, 0.01, 0.0),
+        base + Vector::new(0.0, -0.01, 0.0),
+    ];
+    let b = vec![
+        base + Vector::new(d_t, 0.0, 0.0),
+        base + Vector::new(d_t + ulp, 0.01, 0.0),
+        base + Vector::new(-d_t, -0.01, 0.0),
+    ];
+    assert_eq!(point_distance(a[0], b[0]), d_t);
+    assert!(point_distance(a[1], b[1]) > d_t);
+    let scene = Scene {
+        dim: Dim::Three,
+        bodies: vec![(0, a, vec![0, 1, 2]), (1, b, vec![0, 1, 2])],
+    };
+    let extents = SceneExtents {
+        min: base - Vector::splat(1.0),
+        max: base + Vector::splat(1.0),
+    };
+    let list = all_agree(&scene, d_t, extents, 8);
+    let pairs: Vec<_> = list.contacts[0].pairs.iter().map(|p| (p.a, p.b)).collect();
+    assert_eq!(pairs, vec![(0, 0), (2, 2)]);
 }
