@@ -75,20 +75,34 @@ fn main() -> Result<(), ShapeError> {
         ),
     ];
     println!(
-        "{:<22} {:>3} {:>6} {:>9} {:>10} {:>10} {:>10} {:>9} {:>8}",
-        "shape", "dim", "cells", "particles", "peripheral", "measured", "exact", "rel.err", "ms"
+        "{:<22} {:>3} {:>6} {:>9} {:>10} {:>10} {:>10} {:>9} {:>8} {:>8}",
+        "shape",
+        "dim",
+        "cells",
+        "particles",
+        "peripheral",
+        "measured",
+        "exact",
+        "rel.err",
+        "ms",
+        "ms again"
     );
     for (name, solid, exact) in &shapes {
+        let opts = RasterOptions::with_cells(CELLS);
         let start = Instant::now();
-        let grid = solid.rasterize(&RasterOptions::with_cells(CELLS))?;
-        let ms = start.elapsed().as_secs_f64() * 1e3;
+        let grid = solid.rasterize(&opts)?;
+        let first_ms = start.elapsed().as_secs_f64() * 1e3;
+        let start = Instant::now();
+        let again = solid.rasterize(&opts)?;
+        let again_ms = start.elapsed().as_secs_f64() * 1e3;
+        assert_eq!(grid, again, "rasterising is deterministic");
         let measured = grid.filled_measure();
         let dim = match solid.dim() {
             Dim::Two => "2D",
             Dim::Three => "3D",
         };
         println!(
-            "{:<22} {:>3} {:>6} {:>9} {:>10} {:>10.5} {:>10.5} {:>+9.2e} {:>8.2}",
+            "{:<22} {:>3} {:>6} {:>9} {:>10} {:>10.5} {:>10.5} {:>+9.2e} {:>8.2} {:>8.2}",
             name,
             dim,
             CELLS,
@@ -97,11 +111,13 @@ fn main() -> Result<(), ShapeError> {
             measured,
             exact,
             (measured - exact) / exact,
-            ms
+            first_ms,
+            again_ms
         );
     }
     println!(
-        "(ms: rasterisation time; a NURBS surface's first use includes building its tessellation)"
+        "(ms: rasterisation time, first and second call; a NURBS surface's first use builds the \
+         tessellation it keeps)"
     );
     Ok(())
 }

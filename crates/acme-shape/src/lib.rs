@@ -1,20 +1,39 @@
 //! # acme-shape
 //!
-//! Geometry for acme, knowing nothing of physics: the shapes an object is cut from (circle,
-//! sphere, polygon, closed polygonal mesh, NURBS curve, NURBS surface), solids made of one or
-//! more closed shells, and the cookie-cutter grid ([`CellGrid`]) that a solid is rasterised onto.
+//! Geometry for acme, knowing nothing of physics: the shapes an object is cut from, solids made
+//! of one or more closed shells, and the cookie cutter that cuts a solid into a [`CellGrid`].
 //!
-//! 2D shapes live in the plane z = 0; a 2D grid has one cell along z.
+//! * Shapes: [`Circle`], [`Sphere`], [`Polygon`], [`PolyMesh`] (closed polygonal mesh),
+//!   [`NurbsCurve`] (closed, planar), [`NurbsSurface`] of [`NurbsPatch`]es (closed), with
+//!   [`NurbsProfile`] for surfaces of revolution. Each is validated at construction
+//!   ([`ShapeError`] names the field and the reason). 2D shapes live in the plane z = 0.
+//! * [`Shell`]: one closed boundary; [`Solid`]: shells of one dimension, a point being inside
+//!   when it is inside an odd number of them (nested shells make hollow bodies).
+//! * [`Solid::rasterize`] with [`RasterOptions`] and [`FillMethod`]: a cell is filled exactly
+//!   when its centre is inside; filled cells with an empty axis neighbour are peripheral.
+//!   Scan-line crossings use exact predicates with symbolic perturbation, NURBS a tessellation
+//!   within [`NURBS_RASTER_TOLERANCE`] of a cell with a proved sampling step.
+//! * The exact surface: [`Solid::signed_distance`], [`Solid::surface_patches`]
+//!   ([`SurfacePatch`]), [`Solid::measure`], [`Solid::surface_measure`].
 //!
 //! ```
-//! use acme_shape::{RasterOptions, Solid, Sphere, Vector};
+//! use acme_shape::{FillMethod, RasterOptions, Solid, Sphere, Vector};
 //!
-//! let ball = Solid::from_shell(Sphere::new(Vector::ZERO, 1.0)?);
-//! let grid = ball.rasterize(&RasterOptions::with_cells(40))?;
-//! let error = (grid.filled_measure() - ball.measure()).abs() / ball.measure();
+//! // An egg shell of two spheres: the fill lies between them.
+//! let shell = Solid::new(vec![
+//!     Sphere::new(Vector::ZERO, 1.0)?.into(),
+//!     Sphere::new(Vector::ZERO, 0.7)?.into(),
+//! ])?;
+//! let grid = shell.rasterize(&RasterOptions { cells: 40, fill: FillMethod::SeedFill })?;
+//! let error = (grid.filled_measure() - shell.measure()).abs() / shell.measure();
 //! assert!(error < 0.02);
+//! assert!(!shell.contains(Vector::ZERO));
 //! # Ok::<(), acme_shape::ShapeError>(())
 //! ```
+//!
+//! ## Feature flags
+//! - `proptest-support`: the `proptest` module of strategies for shapes,
+//!   solids and raster options, for other crates' property tests.
 
 mod analytic;
 mod bvh;

@@ -582,3 +582,73 @@ fn classic_sampled_shell_is_closed_and_straddles_the_surface() {
         }
     }
 }
+
+#[test]
+fn bad_nurbs_and_profile_input_is_rejected() {
+    use acme_shape::{NurbsProfile, NurbsSurface};
+    assert!(matches!(
+        NurbsSurface::sphere(Vector::new(Real::NAN, 0.0, 0.0), 1.0),
+        Err(ShapeError::InvalidField {
+            field: "centre",
+            ..
+        })
+    ));
+    assert!(matches!(
+        NurbsSurface::sphere(Vector::ZERO, -1.0),
+        Err(ShapeError::InvalidField {
+            field: "radius",
+            ..
+        })
+    ));
+    assert!(matches!(
+        NurbsSurface::egg(Vector::ZERO, 1.0, 0.0),
+        Err(ShapeError::InvalidField {
+            field: "elongation",
+            ..
+        })
+    ));
+    let knots = vec![0.0, 0.0, 0.0, 1.0, 1.0, 1.0];
+    let w = vec![1.0; 3];
+    // A control point left of the axis, and a profile that ends off the axis.
+    let left = vec![
+        Vector2::new(0.0, -1.0),
+        Vector2::new(-1.0, 0.0),
+        Vector2::new(0.0, 1.0),
+    ];
+    assert!(matches!(
+        NurbsProfile::new(2, knots.clone(), left, w.clone()),
+        Err(ShapeError::InvalidField {
+            field: "control_points",
+            ..
+        })
+    ));
+    let off = vec![
+        Vector2::new(0.0, -1.0),
+        Vector2::new(1.0, 0.0),
+        Vector2::new(0.5, 1.0),
+    ];
+    assert!(matches!(
+        NurbsProfile::new(2, knots.clone(), off, w.clone()),
+        Err(ShapeError::InvalidField {
+            field: "control_points",
+            ..
+        })
+    ));
+    let ok = vec![
+        Vector2::new(0.0, -1.0),
+        Vector2::new(1.0, 0.0),
+        Vector2::new(0.0, 1.0),
+    ];
+    let lens = NurbsProfile::new(2, knots, ok, w).unwrap();
+    let solid = Solid::from_shell(NurbsSurface::revolve(&lens, Vector::ZERO).unwrap());
+    // A parabolic lens: the quadratic Bézier gives x = (1 − z²)/2, so
+    // V = ∫π(1 − z²)²/4 dz over [−1, 1] = 4π/15.
+    let exact = 4.0 * PI / 15.0;
+    assert!(
+        (solid.measure() - exact).abs() < 1e-10 * exact,
+        "{}",
+        solid.measure()
+    );
+    let e = rel_error(&solid, exact, 60);
+    assert!(e < 0.02, "{e}");
+}

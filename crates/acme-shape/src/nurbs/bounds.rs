@@ -218,6 +218,35 @@ pub(crate) fn patch_allowed_steps(
     counts: [usize; 2],
     allow: impl Fn(PatchBounds) -> (Real, Real),
 ) -> Vec<(Real, Real)> {
+    let (su, sv) = (ku.spans(), kv.spans());
+    let mut out = vec![(Real::INFINITY, Real::INFINITY); su.len() * sv.len()];
+    let locate = |spans: &[(usize, Real, Real)], m: Real| {
+        spans
+            .iter()
+            .position(|&(_, lo, hi)| lo <= m && m < hi)
+            .unwrap_or(spans.len() - 1)
+    };
+    for ((a, b), (c, d), (du, dv)) in refined_patch_steps(ku, kv, points, weights, counts, allow) {
+        let o = &mut out[locate(&su, 0.5 * (a + b)) * sv.len() + locate(&sv, 0.5 * (c + d))];
+        o.0 = o.0.min(du);
+        o.1 = o.1.min(dv);
+    }
+    out
+}
+
+/// A refined span pair: its u interval, v interval, and largest steps (Δu, Δv).
+pub(crate) type RefinedSpan = ((Real, Real), (Real, Real), (Real, Real));
+
+/// The refined span pairs of the patch, each with its u and v intervals and the largest steps
+/// (Δu, Δv) `allow` permits there.
+pub(crate) fn refined_patch_steps(
+    ku: &KnotVector,
+    kv: &KnotVector,
+    points: &[Vector],
+    weights: &[Real],
+    counts: [usize; 2],
+    allow: impl Fn(PatchBounds) -> (Real, Real),
+) -> Vec<RefinedSpan> {
     let [nu, nv] = counts;
     let pw: Vec<DVec4> = points
         .iter()
@@ -225,12 +254,11 @@ pub(crate) fn patch_allowed_steps(
         .map(|(&p, &w)| (p * w).extend(w))
         .collect();
     // Refine along u, column by column.
-    let ins_u = ku.refinement(REFINE_LEVELS);
     let mut rku = ku.clone();
     let mut cols: Vec<Vec<DVec4>> = (0..nv)
         .map(|j| (0..nu).map(|i| pw[i * nv + j]).collect())
         .collect();
-    for &u in &ins_u {
+    for u in ku.refinement(REFINE_LEVELS) {
         let mut next_k = None;
         for c in &mut cols {
             let (k, q) = rku.insert(u, c);
@@ -241,12 +269,11 @@ pub(crate) fn patch_allowed_steps(
     }
     let rnu = cols[0].len();
     // Then along v, row by row.
-    let ins_v = kv.refinement(REFINE_LEVELS);
     let mut rkv = kv.clone();
     let mut rows: Vec<Vec<DVec4>> = (0..rnu)
         .map(|i| cols.iter().map(|c| c[i]).collect())
         .collect();
-    for &v in &ins_v {
+    for v in kv.refinement(REFINE_LEVELS) {
         let mut next_k = None;
         for r in &mut rows {
             let (k, q) = rkv.insert(v, r);
@@ -261,22 +288,14 @@ pub(crate) fn patch_allowed_steps(
         .flatten()
         .map(|q| (q.truncate() / q.w, q.w))
         .unzip();
-    let (su, sv) = (ku.spans(), kv.spans());
-    let mut out = vec![(Real::INFINITY, Real::INFINITY); su.len() * sv.len()];
-    let locate = |spans: &[(usize, Real, Real)], m: Real| {
-        spans
-            .iter()
-            .position(|&(_, lo, hi)| lo <= m && m < hi)
-            .unwrap_or(spans.len() - 1)
-    };
+    let mut out = Vec::new();
     for (s, a, b) in rku.spans() {
-        let ku_idx = locate(&su, 0.5 * (a + b));
         for (t, c, d) in rkv.spans() {
-            let kv_idx = locate(&sv, 0.5 * (c + d));
-            let (du, dv) = allow(patch_bounds(&rku, &rkv, &rp, &rw, rnv, s, t));
-            let o = &mut out[ku_idx * sv.len() + kv_idx];
-            o.0 = o.0.min(du);
-            o.1 = o.1.min(dv);
+            out.push((
+                (a, b),
+                (c, d),
+                allow(patch_bounds(&rku, &rkv, &rp, &rw, rnv, s, t)),
+            ));
         }
     }
     out

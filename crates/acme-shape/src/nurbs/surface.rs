@@ -5,7 +5,7 @@ use std::sync::{Arc, OnceLock};
 use glam::{DVec2, DVec4};
 
 use super::basis::KnotVector;
-use super::bounds::{PatchBounds, patch_allowed_steps, patch_step, steps};
+use super::bounds::{PatchBounds, patch_allowed_steps, patch_step, refined_patch_steps, steps};
 use super::curve::{NurbsProfile, check_degree, check_weights, unit_circle};
 use crate::error::{ShapeError, check_finite, invalid};
 use crate::mesh::{PolyMesh, check_topology};
@@ -673,32 +673,37 @@ impl NurbsSurface {
             (f(b.m1u), f(b.m1v))
         };
         for patch in &self.patches {
-            let allowed = patch.allowed_steps(allow);
-            let sv = patch.kv.spans();
-            for (iu, &(_, a, b)) in patch.ku.spans().iter().enumerate() {
-                for (iv, &(_, c, d)) in sv.iter().enumerate() {
-                    let (du, dv) = allowed[iu * sv.len() + iv];
-                    let (mu, mv) = (steps(b - a, du), steps(d - c, dv));
-                    let (hu, hv) = ((b - a) / mu as Real, (d - c) / mv as Real);
-                    for i in 0..mu {
-                        for j in 0..mv {
-                            let (u0, v0) = (a + i as Real * hu, c + j as Real * hv);
-                            let mut area = 0.0;
-                            let mut normal = Vector::ZERO;
-                            for (xi, wi) in x.iter().zip(w) {
-                                for (xj, wj) in x.iter().zip(w) {
-                                    let [_, su, sv, ..] = patch.eval(u0 + xi * hu, v0 + xj * hv, 1);
-                                    let n = su.cross(sv);
-                                    area += wi * wj * n.length();
-                                    normal += wi * wj * n;
-                                }
+            // Per refined span pair, so pieces near a pole or where the parametrisation is
+            // slow are not cut finer than they need to be.
+            let refined = refined_patch_steps(
+                &patch.ku,
+                &patch.kv,
+                &patch.points,
+                &patch.weights,
+                patch.counts,
+                allow,
+            );
+            for ((a, b), (c, d), (du, dv)) in refined {
+                let (mu, mv) = (steps(b - a, du), steps(d - c, dv));
+                let (hu, hv) = ((b - a) / mu as Real, (d - c) / mv as Real);
+                for i in 0..mu {
+                    for j in 0..mv {
+                        let (u0, v0) = (a + i as Real * hu, c + j as Real * hv);
+                        let mut area = 0.0;
+                        let mut normal = Vector::ZERO;
+                        for (xi, wi) in x.iter().zip(w) {
+                            for (xj, wj) in x.iter().zip(w) {
+                                let [_, su, sv, ..] = patch.eval(u0 + xi * hu, v0 + xj * hv, 1);
+                                let n = su.cross(sv);
+                                area += wi * wj * n.length();
+                                normal += wi * wj * n;
                             }
-                            out.push(SurfacePatch {
-                                centroid: patch.point(u0 + 0.5 * hu, v0 + 0.5 * hv),
-                                normal: normal.normalize_or_zero(),
-                                area: area * hu * hv,
-                            });
                         }
+                        out.push(SurfacePatch {
+                            centroid: patch.point(u0 + 0.5 * hu, v0 + 0.5 * hv),
+                            normal: normal.normalize_or_zero(),
+                            area: area * hu * hv,
+                        });
                     }
                 }
             }
@@ -866,10 +871,11 @@ impl NurbsSurface {
         }
     }
 
-    /// Bounding box: vertices of a coarse tessellation, the few most extreme per axis and
-    /// direction refined by Newton on the coordinate (never shrunk below the vertices').
+    /// Bounding box: vertices of a coarse tessellation (within 1 % of the extent), the eight
+    /// most extreme per axis and direction refined by Newton on the coordinate (never shrunk
+    /// below the vertices').
     fn refined_aabb(&self) -> (Vector, Vector) {
-        let t = self.tessellate(1e-3 * self.extent, None);
+        let t = self.tessellate(1e-2 * self.extent, None);
         let v = t.mesh.vertices();
         let (mut lo, mut hi) = t.mesh.aabb();
         // Each vertex's parameters, from any triangle using it.
