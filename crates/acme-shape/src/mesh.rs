@@ -2,6 +2,7 @@
 
 use std::collections::HashMap;
 use std::f64::consts::TAU;
+use std::sync::OnceLock;
 
 use crate::bvh::{Bvh, closest_point_on_triangle, other_axes};
 use crate::error::{ShapeError, check_finite, check_positive, invalid};
@@ -22,7 +23,8 @@ pub struct PolyMesh {
     volume: Real,
     area: Real,
     aabb: (Vector, Vector),
-    bvh: Bvh,
+    /// Built on the first nearest-point or containment query (rasterising does not need it).
+    bvh: OnceLock<Bvh>,
 }
 
 impl PolyMesh {
@@ -118,14 +120,13 @@ impl PolyMesh {
             volume += (a - o).dot((b - o).cross(c - o));
             area += (b - a).cross(c - a).length();
         }
-        let bvh = Bvh::new(&vertices, &triangles);
         Self {
             vertices,
             triangles,
             volume: volume / 6.0,
             area: 0.5 * area,
             aabb,
-            bvh,
+            bvh: OnceLock::new(),
         }
     }
 
@@ -285,6 +286,11 @@ impl PolyMesh {
         Self::new(vertices, faces)
     }
 
+    fn bvh(&self) -> &Bvh {
+        self.bvh
+            .get_or_init(|| Bvh::new(&self.vertices, &self.triangles))
+    }
+
     /// The vertices.
     #[inline]
     #[must_use]
@@ -325,7 +331,7 @@ impl PolyMesh {
     #[must_use]
     pub fn contains(&self, p: Vector) -> bool {
         let mut inside = false;
-        self.bvh.for_each_on_line(0, p, true, |t| {
+        self.bvh().for_each_on_line(0, p, true, |t| {
             let [a, b, c] = corners(&self.vertices, self.triangles[t as usize]);
             if let Some(before) = triangle_crossing_before(a, b, c, p, 0) {
                 inside ^= before;
@@ -338,7 +344,7 @@ impl PolyMesh {
     #[must_use]
     pub fn closest_point(&self, p: Vector) -> (Vector, usize) {
         let (t, _) = self
-            .bvh
+            .bvh()
             .nearest(p, |t| {
                 let [a, b, c] = corners(&self.vertices, self.triangles[t as usize]);
                 (closest_point_on_triangle(p, a, b, c) - p).length_squared()

@@ -215,14 +215,25 @@ impl Buckets {
             if a == 2 && lat.dim == Dim::Two {
                 return Some((0, 0));
             }
-            // Lines whose centre coordinate may lie in [x_lo, x_hi], one extra on each side:
-            // the exact predicates decide, this only has to be generous.
-            let lo = (lat.cell_coord(a, x_lo) - 0.5).ceil() - 1.0;
-            let hi = (lat.cell_coord(a, x_hi) - 0.5).floor() + 1.0;
-            if hi < 0.0 || lo > (n - 1) as Real {
-                return None;
+            // Exactly the lines whose centre coordinate lies in [x_lo, x_hi] (compared with the
+            // very values the predicates see): a primitive whose box misses a line cannot
+            // contain its perturbed point. Estimate, then settle by comparison.
+            let last = (n - 1) as isize;
+            let mut lo = ((lat.cell_coord(a, x_lo) - 0.5).ceil() as isize).clamp(0, last);
+            while lo > 0 && lat.centre(a, (lo - 1) as usize) >= x_lo {
+                lo -= 1;
             }
-            Some((lo.max(0.0) as usize, (hi as usize).min(n - 1)))
+            while lo <= last && lat.centre(a, lo as usize) < x_lo {
+                lo += 1;
+            }
+            let mut hi = ((lat.cell_coord(a, x_hi) - 0.5).floor() as isize).clamp(-1, last);
+            while hi < last && lat.centre(a, (hi + 1) as usize) <= x_hi {
+                hi += 1;
+            }
+            while hi >= 0 && lat.centre(a, hi as usize) > x_hi {
+                hi -= 1;
+            }
+            (lo <= hi).then_some((lo as usize, hi as usize))
         };
         let mut spans = Vec::with_capacity(count);
         let mut counts = vec![0u32; nu * nv + 1];
