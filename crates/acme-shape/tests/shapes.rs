@@ -539,20 +539,13 @@ fn point_triangle_distance(p: Vector, a: Vector, b: Vector, c: Vector) -> Real {
 }
 
 #[test]
-fn flood_fill_of_a_150_cube_grid_uses_no_recursion() {
-    let s = Solid::from_shell(Sphere::new(Vector::ZERO, 1.0).unwrap());
-    let g = raster(&s, 150, FillMethod::SeedFill);
-    assert_eq!(g.dims, [150, 150, 150]);
-    let e = (g.filled_measure() - s.measure()).abs() / s.measure();
-    assert!(e < 0.005, "{e}");
-}
-
-#[test]
-#[ignore = "300³ cells: about a second in release, slower in the dev profile"]
 fn flood_fill_of_a_300_cube_grid_does_not_overflow_the_stack() {
+    // 27 million cells through the explicit-stack flood fill (a few seconds in the dev profile).
     let s = Solid::from_shell(Sphere::new(Vector::ZERO, 1.0).unwrap());
     let g = raster(&s, 300, FillMethod::SeedFill);
     assert_eq!(g.len(), 27_000_000);
+    let e = (g.filled_measure() - s.measure()).abs() / s.measure();
+    assert!(e < 0.001, "{e}");
     assert_eq!(g, raster(&s, 300, FillMethod::ScanParity));
 }
 
