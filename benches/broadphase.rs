@@ -5,11 +5,12 @@
 
 use std::hint::black_box;
 
+use acme::collide::raster::{MeshRasterizer, rasterize_mesh};
 use acme::collide::{
     Broadphase, GridBroadphase, NaiveBroadphase, Obstacle, PointCloud, SceneExtents,
     VoxelBroadphase, obstacle_contacts,
 };
-use acme::shape::{Dim, Real, Vector};
+use acme::shape::{Dim, PolyMesh, RasterOptions, Real, Vector};
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 
 /// The peripheral particles of a sphere `cells` cells across (cell `l`) centred at `centre`:
@@ -17,8 +18,8 @@ use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 fn sphere_surface(cells: usize, l: Real, centre: Vector) -> Vec<Vector> {
     let r = 0.5 * cells as Real * l;
     let inside = |i: i64, j: i64, k: i64| {
-        let p = Vector::new(i as Real + 0.5, j as Real + 0.5, k as Real + 0.5) * l
-            - Vector::splat(r);
+        let p =
+            Vector::new(i as Real + 0.5, j as Real + 0.5, k as Real + 0.5) * l - Vector::splat(r);
         p.length() <= r
     };
     let n = cells as i64;
@@ -27,9 +28,16 @@ fn sphere_surface(cells: usize, l: Real, centre: Vector) -> Vec<Vector> {
         for j in 0..n {
             for i in 0..n {
                 if inside(i, j, k)
-                    && [(1, 0, 0), (-1, 0, 0), (0, 1, 0), (0, -1, 0), (0, 0, 1), (0, 0, -1)]
-                        .iter()
-                        .any(|&(a, b, c)| !inside(i + a, j + b, k + c))
+                    && [
+                        (1, 0, 0),
+                        (-1, 0, 0),
+                        (0, 1, 0),
+                        (0, -1, 0),
+                        (0, 0, 1),
+                        (0, 0, -1),
+                    ]
+                    .iter()
+                    .any(|&(a, b, c)| !inside(i + a, j + b, k + c))
                 {
                     let p = Vector::new(i as Real + 0.5, j as Real + 0.5, k as Real + 0.5) * l;
                     out.push(centre + p - Vector::splat(r));
@@ -50,7 +58,10 @@ struct Scene {
 
 impl Scene {
     fn new(bodies: Vec<Vec<Vector>>, d_t: Real) -> Self {
-        let active = bodies.iter().map(|b| (0..b.len() as u32).collect()).collect();
+        let active = bodies
+            .iter()
+            .map(|b| (0..b.len() as u32).collect())
+            .collect();
         let mut min = Vector::splat(Real::INFINITY);
         let mut max = Vector::splat(Real::NEG_INFINITY);
         for p in bodies.iter().flatten() {
@@ -115,8 +126,7 @@ fn spread_bodies(side: usize) -> Scene {
                     // Touch the previous body: outermost points (1.5 cells from the centre)
                     // half a cell apart, within d_t = one cell.
                     let prev: &Vec<Vector> = &bodies[n - 1];
-                    let prev_centre =
-                        prev.iter().copied().sum::<Vector>() / prev.len() as Real;
+                    let prev_centre = prev.iter().copied().sum::<Vector>() / prev.len() as Real;
                     c = prev_centre + Vector::new(3.5 * l, 0.0, 0.0);
                 }
                 bodies.push(sphere_surface(4, l, c));
@@ -156,7 +166,10 @@ fn run_scene(c: &mut Criterion, group: &str, scenes: Vec<(String, Scene)>, naive
         let pairs = grid.find_contacts(&clouds, scene.d_t).unwrap().pair_count();
         assert_eq!(
             pairs,
-            voxel.find_contacts(&clouds, scene.d_t).unwrap().pair_count()
+            voxel
+                .find_contacts(&clouds, scene.d_t)
+                .unwrap()
+                .pair_count()
         );
         eprintln!(
             "{group}/{label}: {} bodies, {} points, {pairs} pairs, grid candidates {}",
@@ -221,6 +234,36 @@ fn benches(c: &mut Criterion) {
         g.bench_function(BenchmarkId::new("obstacle", format!("{n}-cells")), |b| {
             b.iter(|| black_box(obstacle_contacts(&ground, &cloud, l).unwrap()))
         });
+    }
+    g.finish();
+
+    // Rasterising a mesh at 60 cells: acme-shape's scan lines vs parry3d row parity.
+    let mut g = c.benchmark_group("mesh-raster-60");
+    g.sample_size(10);
+    let meshes = [
+        (
+            "cube",
+            PolyMesh::cube(Vector::new(0.3, -0.2, 0.1), 1.0).unwrap(),
+        ),
+        (
+            "icosphere",
+            PolyMesh::icosphere(Vector::ZERO, 1.0, 3).unwrap(),
+        ),
+        (
+            "torus",
+            PolyMesh::torus(Vector::ZERO, 1.0, 0.4, 32, 16).unwrap(),
+        ),
+    ];
+    let opts = RasterOptions::with_cells(60);
+    for (name, mesh) in &meshes {
+        for (label, method) in [
+            ("scan-line", MeshRasterizer::ScanLine),
+            ("parry-parity", MeshRasterizer::ParryParity),
+        ] {
+            g.bench_function(BenchmarkId::new(label, name), |b| {
+                b.iter(|| black_box(rasterize_mesh(mesh, &opts, method).unwrap()))
+            });
+        }
     }
     g.finish();
 }
