@@ -23,6 +23,8 @@
 
 use acme_core::Mode;
 
+pub mod fracture;
+
 /// How large a case runs.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Size {

@@ -1,0 +1,939 @@
+//! Dent and fracture cases (VALIDATION.md §5; docs/fracture.md).
+//!
+//! - `dent-classic`: a thesis (6-spring) bar pulled quasi-statically with the classic dent
+//!   rule; the force must drop to zero at every dent event.
+//! - `yield-plateau`: a 6 + 12 bar with a yield stress and the modern return map; the force
+//!   must level off at σ_y·A (±2 %).
+//! - `fracture-energy`: a block with an edge pre-crack pulled apart in mode I in the
+//!   simulation; the elastic energy of the springs that broke, per new crack area, against
+//!   G_c (±10 %), at two resolutions.
+//! - `griffith`, `griffith-refinement`: a 2D plate with a central crack 2a under rising
+//!   remote tension fails at σ_c = √(E·G_c/(π·a)) (plane stress; with Feddersen's
+//!   finite-width factor) within 15 % at a/l = 20, and σ_c moves by less than 10 % when l is
+//!   halved.
+//! - `fracture-classic-mesh-dependence` (EXPECTED-FAIL): the same with a fixed breaking
+//!   strain; σ_c falls with l as the toughness ∝ l predicts (√½ per halving).
+//! - `split-conservation`: a spinning block whose ligament breaks: particle count, mass,
+//!   linear and angular momentum kept to round-off, and the pieces are exactly the connected
+//!   components a naive oracle finds.
+//!
+//! The quasi-static cases solve linear statics ([`acme_core::statics`]) about the reference
+//! configuration, the rest lengths left by denting entering as pre-stress, and call the
+//! simulation's own damage pass ([`acme_sim::damage::damage_body`]) on the deformed positions
+//! after every solve, until nothing changes.
+
+use std::collections::HashMap;
+
+use acme_core::statics::{self, CgOptions, LoadCase, Prescribed, block_grid};
+use acme_core::{Body, DentThreshold, FractureThreshold, LatticeOptions, Material, Mode};
+use acme_shape::{Dim, Real, Vector};
+use acme_sim::damage::{DamageReport, Thresholds, damage_body};
+use acme_sim::{Event, SimConfig, Simulation};
+
+use crate::{CaseResult, Check, Size};
+
+/// Every case of the group.
+#[must_use]
+pub fn cases(size: Size) -> Vec<CaseResult> {
+    let mut out = vec![dent_classic(size), yield_plateau(size)];
+    out.extend(fracture_energy(size));
+    out.extend(griffith(size));
+    out.push(fracture_classic_mesh_dependence(size));
+    out.push(split_conservation(size));
+    out
+}
+
+/// A failed run as a FAIL line that says why.
+fn failed(case: &str, mode: Mode, reference: Real, check: Check, why: &str) -> CaseResult {
+    CaseResult::new(case, mode, Real::NAN, reference, check).with_note(format!("error: {why}"))
+}
+
+/// A body under linear quasi-static loading with the damage pass between solves.
+struct QuasiStatic {
+    body: Body,
+    reference: Vec<Vector>,
+    thresholds: Thresholds,
+    cg: CgOptions,
+}
+
+impl QuasiStatic {
+    fn new(body: Body) -> Result<Self, String> {
+        let thresholds = Thresholds::for_body(&body)
+            .map_err(|e| e.to_string())?
+            .ok_or("the material sets no threshold")?;
+        let reference = body.particles.position.clone();
+        Ok(Self {
+            body,
+            reference,
+            thresholds,
+            cg: CgOptions {
+                relative_tolerance: 1e-9,
+                max_iterations: 0,
+            },
+        })
+    }
+
+    /// The as-built direction and length of spring `s`.
+    fn built(&self, s: usize) -> (Vector, Real) {
+        let [a, b] = self.body.springs.ends[s];
+        let d = self.reference[b as usize] - self.reference[a as usize];
+        let len = d.length();
+        (d / len, len)
+    }
+
+    /// Equilibrium displacement under `prescribed` and `loads`: `K u = f + f_pre`, with the
+    /// pre-stress `f_pre` of springs whose rest length differs from their as-built length.
+    fn solve(
+        &self,
+        prescribed: &[Prescribed],
+        loads: &[(u32, Vector)],
+    ) -> Result<Vec<Vector>, String> {
+        let mut all = loads.to_vec();
+        for (s, &[a, b]) in self.body.springs.ends.iter().enumerate() {
+            let (n, r0) = self.built(s);
+            let excess = r0 - self.body.springs.rest_length[s];
+            if excess != 0.0 {
+                let f = self.body.springs.stiffness[s] * excess * n;
+                all.push((a, f));
+                all.push((b, -f));
+            }
+        }
+        let case = LoadCase {
+            prescribed: prescribed.to_vec(),
+            loads: all,
+        };
+        statics::solve(&self.body, &case, &self.cg)
+            .map(|s| s.displacement)
+            .map_err(|e| e.to_string())
+    }
+
+    /// Runs the damage pass at the positions `X + scale·u`.
+    fn judge(&mut self, u: &[Vector], scale: Real) -> Result<DamageReport, String> {
+        for ((x, x0), u) in self
+            .body
+            .particles
+            .position
+            .iter_mut()
+            .zip(&self.reference)
+            .zip(u)
+        {
+            *x = *x0 + scale * *u;
+        }
+        let r = damage_body(&mut self.body, &self.thresholds, None).map_err(|e| e.to_string());
+        self.body.particles.position.clone_from(&self.reference);
+        r
+    }
+
+    /// The as-built length between particles `a` and `b`.
+    fn built_length(&self, a: u32, b: u32) -> Real {
+        (self.reference[b as usize] - self.reference[a as usize]).length()
+    }
+
+    /// Linear stretch of every spring under the small-strain solution `u`: `n·Δu / r0`.
+    fn linear_stretches(&self, u: &[Vector]) -> Vec<Real> {
+        (0..self.body.spring_count())
+            .map(|s| {
+                let [a, b] = self.body.springs.ends[s];
+                let (n, r0) = self.built(s);
+                n.dot(u[b as usize] - u[a as usize]) / r0
+            })
+            .collect()
+    }
+
+    /// Breaking strain of every spring (one strain for all, the thresholds' own).
+    fn breaking_strains(&self) -> Result<Vec<Real>, String> {
+        let f = self.thresholds.fracture.ok_or("no breaking strain")?;
+        Ok(vec![f; self.body.spring_count()])
+    }
+
+    /// The smallest amplitude of `u` at which a spring reaches its breaking strain.
+    fn critical_scale(&self, u: &[Vector]) -> Result<Real, String> {
+        let th = self.breaking_strains()?;
+        Ok(self
+            .linear_stretches(u)
+            .iter()
+            .zip(&th)
+            .filter(|(e, _)| **e > 0.0)
+            .map(|(e, t)| t / e)
+            .fold(Real::INFINITY, Real::min))
+    }
+
+    /// Breaks the springs whose linear stretch at amplitude `scale` reaches the breaking
+    /// strain to within 10⁻⁹ (a linear solve is judged on its linear stretches: at a finite
+    /// amplitude the squares of rotations, which a linear solve gets wrong near loose
+    /// particles, would count too). Returns the broken springs (indices before removal).
+    fn break_linear(&mut self, u: &[Vector], scale: Real) -> Result<Vec<u32>, String> {
+        let th = self.breaking_strains()?;
+        let broken: Vec<u32> = self
+            .linear_stretches(u)
+            .iter()
+            .enumerate()
+            .filter(|(s, e)| scale * **e >= th[*s] * (1.0 - 1e-9))
+            .map(|(s, _)| s as u32)
+            .collect();
+        self.body
+            .remove_springs(&broken)
+            .map_err(|e| e.to_string())?;
+        self.body.reclassify_exposed();
+        Ok(broken)
+    }
+
+    /// Spring force through the plane between sites `cut − 1` and `cut` of `axis`, at the
+    /// positions `X + u`, along the axis (N).
+    fn section_force(&self, u: &[Vector], axis: usize, cut: i32) -> Real {
+        let (site, sp) = (&self.body.particles.site, &self.body.springs);
+        let mut f = 0.0;
+        for (s, &[a, b]) in sp.ends.iter().enumerate() {
+            let (a, b) = (a as usize, b as usize);
+            let (sa, sb) = (site[a][axis], site[b][axis]);
+            if sa.min(sb) < cut && sa.max(sb) >= cut {
+                let d = (self.reference[b] + u[b]) - (self.reference[a] + u[a]);
+                let len = d.length();
+                let t = sp.stiffness[s] * (len - sp.rest_length[s]);
+                // Component along +axis of the pull on the upper side.
+                let sign = if sb > sa { 1.0 } else { -1.0 };
+                f += sign * t * d[axis] / len;
+            }
+        }
+        f
+    }
+}
+
+fn material(name: &str, young: Real, dent: DentThreshold, fracture: FractureThreshold) -> Material {
+    Material::builder(name)
+        .density(1000.0)
+        .young_modulus(young)
+        .dent(dent)
+        .fracture(fracture)
+        .build()
+        .unwrap_or_else(|e| unreachable!("the validation materials are valid: {e}"))
+}
+
+fn particles_at(body: &Body, axis: usize, site: i32) -> Vec<u32> {
+    (0..body.particle_count() as u32)
+        .filter(|&p| body.particles.site[p as usize][axis] == site)
+        .collect()
+}
+
+/// A bar along x, its ends gripped in x (0 and δ), pinned against rigid motion.
+struct Bar {
+    qs: QuasiStatic,
+    nx: i32,
+    area: Real,
+    length: Real,
+}
+
+impl Bar {
+    fn new(
+        cells: [usize; 3],
+        l: Real,
+        m: &Material,
+        options: LatticeOptions,
+    ) -> Result<Self, String> {
+        let body = Body::from_grid(&block_grid(Dim::Three, cells, l), m, &options)
+            .map_err(|e| e.to_string())?;
+        Ok(Self {
+            qs: QuasiStatic::new(body)?,
+            nx: cells[0] as i32,
+            area: (cells[1] * cells[2]) as Real * l * l,
+            length: (cells[0] - 1) as Real * l,
+        })
+    }
+
+    fn grips(&self, delta: Real) -> Vec<Prescribed> {
+        let b = &self.qs.body;
+        let mut out = Vec::new();
+        for (site, d) in [(0, 0.0), (self.nx - 1, delta)] {
+            for p in particles_at(b, 0, site) {
+                out.push(Prescribed {
+                    particle: p,
+                    axis: 0,
+                    displacement: d,
+                });
+            }
+        }
+        // Particle 0 (site 0, 0, 0) in y and z; the one above it in z: no rigid motion.
+        out.push(Prescribed {
+            particle: 0,
+            axis: 1,
+            displacement: 0.0,
+        });
+        out.push(Prescribed {
+            particle: 0,
+            axis: 2,
+            displacement: 0.0,
+        });
+        if let Some(p) =
+            (0..b.particle_count() as u32).find(|&p| b.particles.site[p as usize] == [0, 1, 0])
+        {
+            out.push(Prescribed {
+                particle: p,
+                axis: 2,
+                displacement: 0.0,
+            });
+        }
+        out
+    }
+
+    /// Solves at grip displacement δ and runs the damage pass until no spring changes
+    /// (rest lengths stable to 1e-12·l). Returns (force before the first change, force
+    /// after, number of springs that dented or broke).
+    fn load(&mut self, delta: Real) -> Result<(Real, Real, usize), String> {
+        let grips = self.grips(delta);
+        let mid = self.nx / 2;
+        let mut u = self.qs.solve(&grips, &[])?;
+        let before = self.qs.section_force(&u, 0, mid);
+        let mut changed = 0;
+        for _ in 0..60 {
+            let rest = self.qs.body.springs.rest_length.clone();
+            let r = self.qs.judge(&u, 1.0)?;
+            let moved = rest
+                .iter()
+                .zip(&self.qs.body.springs.rest_length)
+                .map(|(a, b)| (a - b).abs())
+                .fold(0.0, Real::max);
+            if r.broken.is_empty() && moved <= 1e-12 * self.qs.body.cell_size {
+                break;
+            }
+            changed += r.dented + r.broken.len();
+            u = self.qs.solve(&grips, &[])?;
+        }
+        Ok((before, self.qs.section_force(&u, 0, mid), changed))
+    }
+}
+
+/// `dent-classic`: the thesis's bar with the thesis's dent rule.
+#[must_use]
+pub fn dent_classic(size: Size) -> CaseResult {
+    const CASE: &str = "dent-classic";
+    let check = Check::Absolute(0.01);
+    let cells = match size {
+        Size::Fast => [12, 2, 2],
+        Size::Full => [24, 4, 4],
+    };
+    let (l, y, s) = (0.01, 1e6, 0.01);
+    let m = material("bar", y, DentThreshold::Strain(s), FractureThreshold::None);
+    let run = || -> Result<CaseResult, String> {
+        let mut bar = Bar::new(cells, l, &m, LatticeOptions::classic())?;
+        let (mut events, mut worst, mut peak) = (0, 0.0 as Real, 0.0 as Real);
+        let steps = 40;
+        let end = 3.5 * s * bar.length;
+        for k in 1..=steps {
+            let delta = end * k as Real / steps as Real;
+            let (before, after, changed) = bar.load(delta)?;
+            peak = peak.max(before);
+            if changed > 0 {
+                events += 1;
+                worst = worst.max(after / before);
+            }
+        }
+        if events < 2 {
+            return Err(format!("{events} dent events"));
+        }
+        // Each of the n_y·n_z chains carries k·s·l at a dent (k = Y·l).
+        let chain = y * l * s * l * (cells[1] * cells[2]) as Real;
+        Ok(
+            CaseResult::new(CASE, Mode::Classic, worst, 0.0, check).with_note(format!(
+                "6-spring bar {}×{}×{} cells, dent 1 %, quasi-static: {events} dent events; \
+             largest force after a dent / before = {worst:.2e}; peak {:.4} × n·k·s·l",
+                cells[0],
+                cells[1],
+                cells[2],
+                peak / chain
+            )),
+        )
+    };
+    run().unwrap_or_else(|e| failed(CASE, Mode::Classic, 0.0, check, &e))
+}
+
+/// `yield-plateau`: a 6 + 12 bar with a yield stress and the modern return map.
+#[must_use]
+pub fn yield_plateau(size: Size) -> CaseResult {
+    const CASE: &str = "yield-plateau";
+    let check = Check::Relative(0.02);
+    let cells = match size {
+        Size::Fast => [12, 4, 4],
+        Size::Full => [24, 8, 8],
+    };
+    let (l, y, sy) = (0.01, 1e6, 1e4);
+    let eps = sy / y;
+    let m = material(
+        "bar",
+        y,
+        DentThreshold::YieldStress(sy),
+        FractureThreshold::None,
+    );
+    let run = || -> Result<CaseResult, String> {
+        let mut bar = Bar::new(cells, l, &m, LatticeOptions::modern())?;
+        let steps = 30;
+        let end = 3.0 * eps * bar.length;
+        let mut curve = Vec::with_capacity(steps);
+        let mut onset = None;
+        for k in 1..=steps {
+            let delta = end * k as Real / steps as Real;
+            let (_, after, changed) = bar.load(delta)?;
+            if changed > 0 && onset.is_none() {
+                onset = Some(delta / bar.length);
+            }
+            curve.push(after / bar.area);
+        }
+        let tail = &curve[2 * steps / 3..];
+        let plateau = tail.iter().sum::<Real>() / tail.len() as Real;
+        let spread = tail
+            .iter()
+            .fold(0.0 as Real, |a, &s| a.max((s / plateau - 1.0).abs()));
+        let onset = onset.ok_or("nothing dented")?;
+        Ok(
+            CaseResult::new(CASE, Mode::Modern, plateau, sy, check).with_note(format!(
+                "6 + 12 bar {}×{}×{} cells, σ_y/Y = 1 %, pulled to 3 ε_y quasi-statically: \
+             first dent at strain {:.3} ε_y, mean stress over the last third {:.4} σ_y \
+             (flat to {:.1e})",
+                cells[0],
+                cells[1],
+                cells[2],
+                onset / eps,
+                plateau / sy,
+                spread
+            )),
+        )
+    };
+    run().unwrap_or_else(|e| failed(CASE, Mode::Modern, sy, check, &e))
+}
+
+/// One pull-apart run of `fracture-energy`.
+struct PullApart {
+    /// Elastic energy of the broken springs at their breaking strain, per ligament area
+    /// (J/m²): the threshold formula times the springs that broke.
+    energy: Real,
+    /// Work of the grips per ligament area (J/m²): everything released, lattice trapping
+    /// included (the pieces end unstressed).
+    work: Real,
+    /// The share of `energy` in springs that crossed the crack plane.
+    in_plane: Real,
+    /// Springs broken off the crack plane.
+    off_plane: usize,
+    /// Springs broken.
+    broken: usize,
+    /// Particles.
+    particles: usize,
+    /// Static solves.
+    solves: usize,
+}
+
+/// A block `cells` (x, y, z) on cells of `l`, with a pre-crack on its mid z-plane over
+/// x < width/2, pulled apart quasi-statically in z by its clamped top and bottom layers: the
+/// grip opening is raised just enough for the next spring to break (linear elasticity: the
+/// stretches scale with it), the most stretched spring breaks, the block is solved again, and
+/// so on until the two halves are apart.
+fn pull_apart(cells: [usize; 3], l: Real, gc: Real) -> Result<PullApart, String> {
+    let [nx, ny, nz] = cells;
+    let m = material(
+        "block",
+        1e7,
+        DentThreshold::None,
+        FractureThreshold::Energy(gc),
+    );
+    let mut body = Body::from_grid(
+        &block_grid(Dim::Three, cells, l),
+        &m,
+        &LatticeOptions::modern(),
+    )
+    .map_err(|e| e.to_string())?;
+    // Crack plane between z sites zc − 1 and zc; the pre-crack covers x < nx/2.
+    let (zc, xc, top) = (nz as i32 / 2, nx as i32 / 2, nz as i32 - 1);
+    let crosses = |site: &[[i32; 3]], [a, b]: [u32; 2]| {
+        let (sa, sb) = (site[a as usize], site[b as usize]);
+        sa[2].min(sb[2]) < zc && sa[2].max(sb[2]) >= zc
+    };
+    let precrack: Vec<u32> = (0..body.spring_count())
+        .filter(|&s| {
+            let [a, b] = body.springs.ends[s];
+            let (sa, sb) = (
+                body.particles.site[a as usize],
+                body.particles.site[b as usize],
+            );
+            crosses(&body.particles.site, [a, b]) && sa[0].min(sb[0]) < xc
+        })
+        .map(|s| s as u32)
+        .collect();
+    body.remove_springs(&precrack).map_err(|e| e.to_string())?;
+    body.reclassify_exposed();
+    let ligament = ((nx as i32 - xc) as Real) * ny as Real * l * l;
+    let mut qs = QuasiStatic::new(body)?;
+    // Which spring is the most stretched decides the crack path: solve tightly.
+    qs.cg.relative_tolerance = 1e-12;
+    let s0 = qs.thresholds.fracture.ok_or("no breaking strain")?;
+    // Unit grip opening: bottom layer held, top layer moved by 1 in z, both clamped.
+    let mut grips = Vec::new();
+    for p in 0..qs.body.particle_count() as u32 {
+        let z = qs.body.particles.site[p as usize][2];
+        if z == 0 || z == top {
+            for axis in 0..3 {
+                let d = if z == top && axis == 2 { 1.0 } else { 0.0 };
+                grips.push(Prescribed {
+                    particle: p,
+                    axis,
+                    displacement: d,
+                });
+            }
+        }
+    }
+    let (mut delta, mut work, mut energy, mut plane_energy) = (0.0 as Real, 0.0, 0.0, 0.0);
+    let (mut broken, mut off_plane, mut solves) = (0, 0, 0);
+    let mut scale = None;
+    loop {
+        let u = qs.solve(&grips, &[])?;
+        solves += 1;
+        // Force per unit opening through a plane between the grips and the crack.
+        let force = qs.section_force(&u, 2, top);
+        let initial = *scale.get_or_insert(force);
+        if force <= 1e-9 * initial {
+            break;
+        }
+        let critical = qs.critical_scale(&u)?;
+        let next = delta.max(critical);
+        // The elastic segment from δ to the next break: F = force·δ.
+        work += 0.5 * force * (next * next - delta * delta);
+        delta = next;
+        let before = qs.body.springs.clone();
+        // One break at a time: the most stretched spring, with its symmetric twins.
+        let broken_now = qs.break_linear(&u, critical)?;
+        for &s in &broken_now {
+            let s = s as usize;
+            let [a, b] = before.ends[s];
+            // A spring stretched slowly breaks as it reaches s0, whatever the cascade of one
+            // solve shows: its energy then is ½·k·(s0·r0)².
+            let elongation = s0 * qs.built_length(a, b);
+            let e = 0.5 * before.stiffness[s] * elongation * elongation;
+            energy += e;
+            broken += 1;
+            if crosses(&qs.body.particles.site, [a, b]) {
+                plane_energy += e;
+            } else {
+                off_plane += 1;
+            }
+        }
+        if solves > 40 * nx * ny {
+            return Err(format!("still joined after {solves} solves"));
+        }
+    }
+    Ok(PullApart {
+        energy: energy / ligament,
+        work: work / ligament,
+        in_plane: plane_energy / energy,
+        off_plane,
+        broken,
+        particles: nx * ny * nz,
+        solves,
+    })
+}
+
+/// `fracture-energy`: energy of the broken springs per new crack area, against G_c.
+#[must_use]
+pub fn fracture_energy(size: Size) -> Vec<CaseResult> {
+    const CASE: &str = "fracture-energy";
+    let check = Check::Relative(0.10);
+    let gc = 20.0;
+    // The same block at l and l/2.
+    let runs: &[([usize; 3], Real)] = match size {
+        Size::Fast => &[([8, 4, 12], 0.01)],
+        Size::Full => &[([8, 4, 12], 0.01), ([16, 8, 24], 0.005)],
+    };
+    runs.iter()
+        .map(|&(cells, l)| match pull_apart(cells, l, gc) {
+            Ok(r) => CaseResult::new(CASE, Mode::Modern, r.energy, gc, check).with_note(format!(
+                "6 + 12 block {}×{}×{} ({} particles), edge pre-crack over half the width, pulled apart \
+                 quasi-statically ({} solves); ½k·(s0·r0)² of the {} broken springs per ligament area \
+                 ({} off the crack plane, {:.1} % of the energy in it); grip work per area {:.3} G_c",
+                cells[0],
+                cells[1],
+                cells[2],
+                r.particles,
+                r.solves,
+                r.broken,
+                r.off_plane,
+                100.0 * r.in_plane,
+                r.work / gc
+            )),
+            Err(e) => failed(CASE, Mode::Modern, gc, check, &e),
+        })
+        .collect()
+}
+
+/// Result of one Griffith plate.
+struct PlateRun {
+    /// Largest remote stress reached before the crack ran (Pa).
+    sigma_c: Real,
+    /// √(E·G/(π·a)) with Feddersen's finite-width factor (Pa).
+    reference: Real,
+    particles: usize,
+    solves: usize,
+}
+
+/// A 2D plate (4 + 4 lattice, plane stress) 6a wide and tall with a central crack 2a along x
+/// on the plate's mid-line, `a_cells` = a/l, under remote tension σ along y applied as loads on
+/// the top and bottom rows, raised just enough for the next spring to break (load control,
+/// linear elasticity: the stretches scale with σ); every spring past its breaking strain at
+/// that load breaks, and the plate is solved again. The crack has run when each tip has
+/// advanced 3 cells; σ_c is the largest σ needed until then.
+fn griffith_plate(
+    a_cells: usize,
+    a: Real,
+    fracture: FractureThreshold,
+    g_ref: Real,
+) -> Result<PlateRun, String> {
+    let l = a / a_cells as Real;
+    let y = 1e9;
+    let (w, h) = (6 * a_cells + 1, 6 * a_cells);
+    let m = Material::builder("plate")
+        .density(1000.0)
+        .young_modulus(y)
+        .fracture(fracture)
+        .build()
+        .map_err(|e| e.to_string())?;
+    let mut body = Body::from_grid(
+        &block_grid(Dim::Two, [w, h, 1], l),
+        &m,
+        &LatticeOptions::modern(),
+    )
+    .map_err(|e| e.to_string())?;
+    let (ic, jc) = (((w - 1) / 2) as i32, (h / 2) as i32);
+    // The crack: springs across the mid-line whose midpoint lies within a of the centre.
+    let cut_mid = |body: &Body, s: usize| -> Option<Real> {
+        let [p, q] = body.springs.ends[s];
+        let (sp, sq) = (
+            body.particles.site[p as usize],
+            body.particles.site[q as usize],
+        );
+        (sp[1].min(sq[1]) < jc && sp[1].max(sq[1]) >= jc)
+            .then(|| 0.5 * (sp[0] + sq[0]) as Real - ic as Real)
+    };
+    let crack: Vec<u32> = (0..body.spring_count())
+        .filter(|&s| cut_mid(&body, s).is_some_and(|x| x.abs() < a_cells as Real))
+        .map(|s| s as u32)
+        .collect();
+    body.remove_springs(&crack).map_err(|e| e.to_string())?;
+    let mut qs = QuasiStatic::new(body)?;
+    // Unit remote stress: each edge particle carries its cell's width l of a plate l thick.
+    let b = &qs.body;
+    let mut loads = Vec::new();
+    let mut prescribed = Vec::new();
+    for p in 0..b.particle_count() as u32 {
+        let s = b.particles.site[p as usize];
+        if s[1] == h as i32 - 1 {
+            loads.push((p, Vector::new(0.0, l * l, 0.0)));
+        } else if s[1] == 0 {
+            loads.push((p, Vector::new(0.0, -l * l, 0.0)));
+        }
+        if s[0] == ic && (s[1] == 0 || s[1] == h as i32 - 1) {
+            prescribed.push(Prescribed {
+                particle: p,
+                axis: 0,
+                displacement: 0.0,
+            });
+            if s[1] == 0 {
+                prescribed.push(Prescribed {
+                    particle: p,
+                    axis: 1,
+                    displacement: 0.0,
+                });
+            }
+        }
+    }
+    let mut sigma: Real = 0.0;
+    let mut solves = 0;
+    let mut reach = [a_cells as Real - 0.5; 2];
+    loop {
+        let u = qs.solve(&prescribed, &loads)?;
+        solves += 1;
+        let critical = qs.critical_scale(&u)?;
+        if !critical.is_finite() {
+            return Err("no spring in tension".into());
+        }
+        sigma = sigma.max(critical);
+        let before = qs.body.spring_count();
+        let ends: Vec<[u32; 2]> = qs.body.springs.ends.clone();
+        // Every spring past its breaking strain at the load reached breaks (load control).
+        let broken = qs.break_linear(&u, sigma)?;
+        if broken.is_empty() {
+            return Err(format!("nothing broke at σ = {sigma:e} (springs {before})"));
+        }
+        for &s in &broken {
+            let [p, q] = ends[s as usize];
+            let (sp, sq) = (
+                qs.body.particles.site[p as usize],
+                qs.body.particles.site[q as usize],
+            );
+            if sp[1].min(sq[1]) < jc && sp[1].max(sq[1]) >= jc {
+                let x = 0.5 * (sp[0] + sq[0]) as Real - ic as Real;
+                let side = usize::from(x > 0.0);
+                reach[side] = reach[side].max(x.abs());
+            }
+        }
+        let advanced =
+            reach.iter().fold(Real::INFINITY, |m, &r| m.min(r)) - (a_cells as Real - 0.5);
+        if advanced >= 3.0 {
+            break;
+        }
+        if solves > 400 {
+            return Err(format!("crack still stable after {solves} solves"));
+        }
+    }
+    let width = w as Real * l;
+    let feddersen = (1.0 / (std::f64::consts::PI * a / width).cos()).sqrt();
+    let reference = (y * g_ref / (std::f64::consts::PI * a)).sqrt() / feddersen;
+    Ok(PlateRun {
+        sigma_c: sigma,
+        reference,
+        particles: qs.body.particle_count(),
+        solves,
+    })
+}
+
+/// Half-crack length of the Griffith plates (m) and their fracture energy (J/m²).
+const GRIFFITH_A: Real = 0.1;
+const GRIFFITH_G: Real = 100.0;
+
+fn griffith_sizes(size: Size) -> [usize; 2] {
+    match size {
+        Size::Fast => [5, 10],
+        Size::Full => [20, 40],
+    }
+}
+
+/// `griffith` and `griffith-refinement` (modern, G_c-derived breaking strain).
+#[must_use]
+pub fn griffith(size: Size) -> Vec<CaseResult> {
+    let [coarse, fine] = griffith_sizes(size);
+    let fracture = FractureThreshold::Energy(GRIFFITH_G);
+    let check = Check::Relative(0.15);
+    let runs = [coarse, fine].map(|n| griffith_plate(n, GRIFFITH_A, fracture, GRIFFITH_G));
+    let mut out = Vec::new();
+    for (n, r) in [coarse, fine].iter().zip(&runs) {
+        out.push(match r {
+            Ok(r) => CaseResult::new("griffith", Mode::Modern, r.sigma_c, r.reference, check).with_note(format!(
+                "4 + 4 plate, plane stress, a/l = {n}, 6a × 6a ({} particles), load control, {} solves; \
+                 reference √(E·G_c/(π·a)) / √sec(π·a/W)",
+                r.particles, r.solves
+            )),
+            Err(e) => failed("griffith", Mode::Modern, Real::NAN, check, e),
+        });
+    }
+    let check = Check::Relative(0.10);
+    out.push(match &runs {
+        [Ok(c), Ok(f)] => CaseResult::new(
+            "griffith-refinement",
+            Mode::Modern,
+            f.sigma_c / c.sigma_c,
+            1.0,
+            check,
+        )
+        .with_note(format!(
+            "σ_c(a/l = {fine}) / σ_c(a/l = {coarse}) at fixed a"
+        )),
+        _ => failed(
+            "griffith-refinement",
+            Mode::Modern,
+            1.0,
+            check,
+            "a plate run failed",
+        ),
+    });
+    out
+}
+
+/// `fracture-classic-mesh-dependence`: a fixed breaking strain (the strain the fracture
+/// energy gives at the coarse cell size), plates at l and l/2.
+#[must_use]
+pub fn fracture_classic_mesh_dependence(size: Size) -> CaseResult {
+    const CASE: &str = "fracture-classic-mesh-dependence";
+    let check = Check::Relative(0.10);
+    let [coarse, fine] = griffith_sizes(size);
+    let l = GRIFFITH_A / coarse as Real;
+    // 4 + 4: G = 9/8·Y·l·s², so s = √(8G/(9Yl)) matches G_c at the coarse size.
+    let s = (8.0 * GRIFFITH_G / (9.0 * 1e9 * l)).sqrt();
+    let fracture = FractureThreshold::Strain(s);
+    let runs = [coarse, fine].map(|n| griffith_plate(n, GRIFFITH_A, fracture, GRIFFITH_G));
+    match &runs {
+        [Ok(c), Ok(f)] => CaseResult::expected_fail(CASE, Mode::Classic, f.sigma_c / c.sigma_c, 1.0, check)
+            .with_note(format!(
+                "fixed breaking strain {s:.3e}: σ_c(a/l = {fine}) / σ_c(a/l = {coarse}); toughness ∝ l predicts √½ = 0.707 \
+                 (σ_c/reference {:.3} and {:.3})",
+                c.sigma_c / c.reference,
+                f.sigma_c / f.reference
+            )),
+        _ => failed(CASE, Mode::Classic, 1.0, check, "a plate run failed"),
+    }
+}
+
+/// Connected components by repeated relaxation of labels over the springs: the naive oracle.
+fn naive_components(n: usize, ends: &[[u32; 2]]) -> Vec<u32> {
+    let mut label: Vec<u32> = (0..n as u32).collect();
+    loop {
+        let mut changed = false;
+        for &[a, b] in ends {
+            let m = label[a as usize].min(label[b as usize]);
+            for p in [a, b] {
+                if label[p as usize] != m {
+                    label[p as usize] = m;
+                    changed = true;
+                }
+            }
+        }
+        if !changed {
+            return label;
+        }
+    }
+}
+
+/// `split-conservation`: a spinning, translating block whose halves fly apart.
+#[must_use]
+pub fn split_conservation(size: Size) -> CaseResult {
+    const CASE: &str = "split-conservation";
+    let check = Check::Absolute(1e-12);
+    let cells = match size {
+        Size::Fast => [8, 4, 4],
+        Size::Full => [16, 8, 8],
+    };
+    let run = || -> Result<CaseResult, String> {
+        let l = 0.01;
+        let m = material(
+            "block",
+            1e6,
+            DentThreshold::None,
+            FractureThreshold::Strain(0.02),
+        );
+        let mut body = Body::from_grid(
+            &block_grid(Dim::Three, cells, l),
+            &m,
+            &LatticeOptions::modern(),
+        )
+        .map_err(|e| e.to_string())?;
+        // Cut across x at the middle, except the springs of one particle column (a ligament).
+        let xc = cells[0] as i32 / 2;
+        let cut: Vec<u32> = (0..body.spring_count())
+            .filter(|&s| {
+                let [a, b] = body.springs.ends[s];
+                let (sa, sb) = (
+                    body.particles.site[a as usize],
+                    body.particles.site[b as usize],
+                );
+                let crosses = sa[0].min(sb[0]) < xc && sa[0].max(sb[0]) >= xc;
+                let ligament = [sa, sb].iter().all(|s| s[1] == 1 && s[2] == 1);
+                crosses && !ligament
+            })
+            .map(|s| s as u32)
+            .collect();
+        body.remove_springs(&cut).map_err(|e| e.to_string())?;
+        body.reclassify_exposed();
+        body.set_velocity(Vector::new(0.3, -0.2, 0.1), Vector::new(2.0, -1.0, 3.0))
+            .map_err(|e| e.to_string())?;
+        // Halves pulled apart at 1 m/s on top of the rigid motion.
+        for (v, s) in body.particles.velocity.iter_mut().zip(&body.particles.site) {
+            v.x += if s[0] < xc { -0.5 } else { 0.5 };
+        }
+        let totals = |sim: &Simulation| {
+            let (mut n, mut mass, mut p, mut ang, mut scale_p, mut scale_l) =
+                (0usize, 0.0, Vector::ZERO, Vector::ZERO, 0.0, 0.0);
+            for (_, b) in sim.scene().bodies.iter() {
+                n += b.particle_count();
+                mass += b.total_mass();
+                p += b.momentum();
+                ang += b.angular_momentum_about(Vector::ZERO);
+                for ((x, v), m) in b
+                    .particles
+                    .position
+                    .iter()
+                    .zip(&b.particles.velocity)
+                    .zip(&b.particles.mass)
+                {
+                    scale_p += m * v.length();
+                    scale_l += m * x.length() * v.length();
+                }
+            }
+            (n, mass, p, ang, scale_p, scale_l)
+        };
+        let mut scene =
+            acme_core::Scene::new(Dim::Three, (Vector::splat(-1.0), Vector::splat(1.0)))
+                .map_err(|e| e.to_string())?;
+        scene.bodies.insert(body);
+        let mut sim = Simulation::new(scene, SimConfig::modern()).map_err(|e| e.to_string())?;
+        let (n0, m0, p0, l0, sp, sl) = totals(&sim);
+        for _ in 0..5000 {
+            let parents: HashMap<_, Body> = sim
+                .scene()
+                .bodies
+                .iter()
+                .map(|(h, b)| (h, b.clone()))
+                .collect();
+            sim.step().map_err(|e| e.to_string())?;
+            let events = sim.drain_events();
+            let Some((parent, pieces)) = events.iter().find_map(|e| match e {
+                Event::Split { parent, pieces, .. } => Some((*parent, pieces.clone())),
+                _ => None,
+            }) else {
+                continue;
+            };
+            // The oracle: the parent's springs less those that broke this step.
+            let before = &parents[&parent];
+            let broken: Vec<u32> = events
+                .iter()
+                .filter_map(|e| match e {
+                    Event::Fractured { body, spring, .. } if *body == parent => Some(*spring),
+                    _ => None,
+                })
+                .collect();
+            let mut oracle_body = before.clone();
+            oracle_body
+                .remove_springs(&broken)
+                .map_err(|e| e.to_string())?;
+            let label = naive_components(oracle_body.particle_count(), &oracle_body.springs.ends);
+            let mut oracle: HashMap<u32, Vec<[i32; 3]>> = HashMap::new();
+            for (p, &c) in label.iter().enumerate() {
+                oracle.entry(c).or_default().push(before.particles.site[p]);
+            }
+            let mut want: Vec<Vec<[i32; 3]>> = oracle.into_values().collect();
+            let mut got: Vec<Vec<[i32; 3]>> = pieces
+                .iter()
+                .map(|h| {
+                    sim.scene()
+                        .bodies
+                        .get(*h)
+                        .map(|b| b.particles.site.clone())
+                        .unwrap_or_default()
+                })
+                .collect();
+            for v in want.iter_mut().chain(got.iter_mut()) {
+                v.sort_unstable();
+            }
+            want.sort();
+            got.sort();
+            let (n1, m1, p1, l1, _, _) = totals(&sim);
+            let same = want == got && n1 == n0;
+            let err = [
+                (m1 - m0).abs() / m0,
+                (p1 - p0).length() / sp,
+                (l1 - l0).length() / sl,
+            ]
+            .into_iter()
+            .fold(0.0, Real::max);
+            let measured = if same { err } else { 1.0 };
+            return Ok(CaseResult::new(CASE, Mode::Modern, measured, 0.0, check).with_note(format!(
+                "6 + 12 block {}×{}×{} spinning, halves pulled apart, ligament breaks at step {}: \
+                 {} pieces ({}), particle count {} → {}, pieces {} the naive components; \
+                 largest relative error of mass, momentum, angular momentum shown",
+                cells[0],
+                cells[1],
+                cells[2],
+                sim.steps(),
+                pieces.len(),
+                got.iter().map(|v| v.len().to_string()).collect::<Vec<_>>().join(" + "),
+                n0,
+                n1,
+                if want == got { "equal" } else { "differ from" }
+            )));
+        }
+        Err("the block never split".into())
+    };
+    run().unwrap_or_else(|e| failed(CASE, Mode::Modern, 0.0, check, &e))
+}
