@@ -251,8 +251,10 @@ impl Simulation {
             for pair in &bc.pairs {
                 let (i, j) = (pair.a as usize, pair.b as usize);
                 let (mi, mj) = (ba.particles.mass[i], bb.particles.mass[j]);
-                let vi = ba.particles.velocity[i] + sa.accel_old[i] * (0.5 * dt);
-                let vj = bb.particles.velocity[j] + sb.accel_old[j] * (0.5 * dt);
+                // The velocity at the new positions to first order (v + a·dt): the half-step
+                // velocity lags them by dt/2 and biases a dashpot's e by O(ω·dt).
+                let vi = ba.particles.velocity[i] + sa.accel_old[i] * dt;
+                let vj = bb.particles.velocity[j] + sb.accel_old[j] * dt;
                 let rate = -(vj - vi).dot(pair.normal);
                 let key = (bc.a, pair.a, bc.b, pair.b);
                 let mut hist = self.bumper_history.get(&key).copied().unwrap_or_default();
@@ -463,7 +465,8 @@ impl Simulation {
                     for c in contacts {
                         let i = c.point as usize;
                         let overlap = 0.5 * d_t - c.distance;
-                        let v = body.particles.velocity[i] + st.accel_old[i] * (0.5 * dt);
+                        // At the new positions, as for body pairs above.
+                        let v = body.particles.velocity[i] + st.accel_old[i] * dt;
                         let rate = -v.dot(c.normal);
                         let hkey = (h.index, c.point, oi);
                         live.insert(hkey);

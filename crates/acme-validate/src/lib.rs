@@ -23,7 +23,10 @@
 
 use acme_core::Mode;
 
+pub mod damping;
+pub mod dynamics;
 pub mod fracture;
+pub mod lattice;
 
 /// How large a case runs.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
