@@ -6,6 +6,8 @@
 //! `k = E·l`, rest length `d_t/2`, so the cell's face touches the plane). The restitution is
 //! the normal speed after the particle has left over the speed before.
 
+use std::fmt::Write as _;
+
 use acme_collide::Obstacle;
 use acme_core::{LatticeOptions, Mode, Real, Vector};
 use acme_sim::{ContactDamping, ContactModel, Integrator, SimConfig, Simulation, TimestepRule};
@@ -16,12 +18,50 @@ use crate::{CaseResult, Check, Size};
 /// Cell size of the bouncing particle (m).
 const CELL: Real = 0.01;
 
-/// Every case of this group.
+/// Every case of this group and, at Full size, the restitution against the step (markdown).
 #[must_use]
-pub fn cases(size: Size) -> Vec<CaseResult> {
+pub fn cases(size: Size) -> (Vec<CaseResult>, Vec<String>) {
     let mut out = damping_classic(size);
     out.extend(restitution(size));
-    out
+    let tables = match size {
+        Size::Fast => Vec::new(),
+        Size::Full => vec![restitution_table(&[0.005, 0.01, 0.02, 0.05, 0.1, 0.3, 0.7])],
+    };
+    (out, tables)
+}
+
+/// Measured restitution of the particle bounce for both modern laws against the step ω·t
+/// (markdown). The modern step rule gives ω·t ≈ 0.71 for a lone bumper contact (safety 0.5 of
+/// the bound 2/√(2k/m)).
+#[must_use]
+pub fn restitution_table(omega_t: &[Real]) -> String {
+    let mut t = String::from(
+        "### Particle on a wall: restitution against the step\n\n\
+         One particle (l = 1 cm, E = 10 MPa, ρ = 1100 kg/m³) at 1 m/s on a half-space, bumper \
+         contact k = E·l, velocity Verlet at a fixed step; ω = √(k/m). The modern step rule \
+         (safety 0.5) gives ω·t ≈ 0.71 here.\n\n\
+         | ω·t | WB 0.9 | WB 0.7 | WB 0.5 | dashpot 0.9 | dashpot 0.7 | dashpot 0.5 |\n\
+         |---|---|---|---|---|---|---|\n",
+    );
+    for &w in omega_t {
+        let _ = write!(t, "| {w} |");
+        for damping in [ContactDamping::WaltonBraun, ContactDamping::Dashpot] {
+            for e in [0.9, 0.7, 0.5] {
+                let mut config = SimConfig::modern();
+                config.contact = ContactModel::Bumper { tolerance: None };
+                config.damping = damping;
+                config.timestep = TimestepRule::FixedUnchecked(w / contact_omega());
+                match bounce(config, e) {
+                    Ok((m, _)) => {
+                        let _ = write!(t, " {m:.4} |");
+                    }
+                    Err(_) => t.push_str(" – |"),
+                }
+            }
+        }
+        t.push('\n');
+    }
+    t
 }
 
 /// The contact's angular frequency `√(k/m)` with `k = E·l`, `m = ρ·l³`.
