@@ -6,8 +6,13 @@
 //!
 //! ```text
 //! cargo run --release --example two_spheres -- [--cells-per-radius N] [--align site|corner]
-//!     [--classic] [--out DIR] [--no-frames] [--restitution E]
+//!     [--classic] [--out DIR] [--no-frames] [--restitution E] [--damping wb|dashpot|none]
 //! ```
+//!
+//! The default, 20 cells per radius with the centre on a lattice site (41 cells across, 72 274
+//! particles), is the resolution of the validation cases (docs/contact.md): t_c, F_max and δ_max
+//! within 2.1 %, 0.4 % and 5.8 % of Hertz. `--restitution 0.5` rebounds with e = 0.500 under
+//! either pair damping model (Walton–Braun by default).
 
 use std::error::Error;
 use std::path::PathBuf;
@@ -18,7 +23,7 @@ use acme::shape::{RasterOptions, Solid, Sphere, Vector};
 use acme::sim::frames::{
     FrameFormats, FrameOptions, FrameSchedule, PngOptions, Progress, ProgressOptions, View,
 };
-use acme::sim::{FrameWriter, SimConfig, Simulation};
+use acme::sim::{ContactDamping, FrameWriter, SimConfig, Simulation};
 
 /// Hertz, VALIDATION.md §1.2 (ν = 0.25, v = 1 m/s).
 const HERTZ_TC: f64 = 7.430e-3;
@@ -32,16 +37,18 @@ struct Args {
     out: PathBuf,
     frames: bool,
     restitution: f64,
+    damping: Option<ContactDamping>,
 }
 
 fn parse_args() -> Result<Args, Box<dyn Error>> {
     let mut a = Args {
-        cells_per_radius: 12,
+        cells_per_radius: 20,
         corner: false,
         mode: Mode::Modern,
         out: PathBuf::from("out/two_spheres"),
         frames: true,
         restitution: 1.0,
+        damping: None,
     };
     let mut it = std::env::args().skip(1);
     while let Some(arg) = it.next() {
@@ -58,10 +65,20 @@ fn parse_args() -> Result<Args, Box<dyn Error>> {
             "--out" => a.out = PathBuf::from(it.next().ok_or("missing DIR")?),
             "--no-frames" => a.frames = false,
             "--restitution" => a.restitution = it.next().ok_or("missing E")?.parse()?,
+            "--damping" => {
+                a.damping = Some(match it.next().as_deref() {
+                    Some("wb") => ContactDamping::WaltonBraun,
+                    Some("dashpot") => ContactDamping::Dashpot,
+                    Some("none") => ContactDamping::None,
+                    other => {
+                        return Err(format!("--damping wb|dashpot|none, got {other:?}").into());
+                    }
+                })
+            }
             "-h" | "--help" => {
                 println!(
                     "two_spheres [--cells-per-radius N] [--align site|corner] [--classic] \
-                     [--out DIR] [--no-frames] [--restitution E]"
+                     [--out DIR] [--no-frames] [--restitution E] [--damping wb|dashpot|none]"
                 );
                 std::process::exit(0);
             }
@@ -110,8 +127,24 @@ fn main() -> Result<(), Box<dyn Error>> {
     let gap = 0.5 * l;
     let ca = Vector::new(-(r + 0.5 * gap), 0.0, 0.0);
     let cb = Vector::new(r + 0.5 * gap, 0.0, 0.0);
-    let mut a = sphere("left", [220, 60, 50], ca, r, cells, args.mode, args.restitution)?;
-    let mut b = sphere("right", [50, 110, 220], cb, r, cells, args.mode, args.restitution)?;
+    let mut a = sphere(
+        "left",
+        [220, 60, 50],
+        ca,
+        r,
+        cells,
+        args.mode,
+        args.restitution,
+    )?;
+    let mut b = sphere(
+        "right",
+        [50, 110, 220],
+        cb,
+        r,
+        cells,
+        args.mode,
+        args.restitution,
+    )?;
     a.set_velocity(Vector::new(0.5 * v, 0.0, 0.0), Vector::ZERO)?;
     b.set_velocity(Vector::new(-0.5 * v, 0.0, 0.0), Vector::ZERO)?;
     let particles = a.particle_count() + b.particle_count();
@@ -119,7 +152,11 @@ fn main() -> Result<(), Box<dyn Error>> {
     let mut scene = Scene::new(acme::shape::Dim::Three, (-extent, extent))?;
     let ha = scene.bodies.insert(a);
     let hb = scene.bodies.insert(b);
-    let mut sim = Simulation::new(scene, SimConfig::for_mode(args.mode))?;
+    let mut config = SimConfig::for_mode(args.mode);
+    if let Some(d) = args.damping {
+        config.damping = d;
+    }
+    let mut sim = Simulation::new(scene, config)?;
 
     let end = 2.0 * HERTZ_TC + gap / v;
     let mut writer = if args.frames {
@@ -140,7 +177,9 @@ fn main() -> Result<(), Box<dyn Error>> {
     } else {
         None
     };
-    let mut clock = FrameSchedule::every_time(end / 40.0).with_max_frames(41).clock()?;
+    let mut clock = FrameSchedule::every_time(end / 40.0)
+        .with_max_frames(41)
+        .clock()?;
     let mut progress = Progress::new(end, ProgressOptions::default())?;
 
     let com = |sim: &Simulation| {
@@ -190,17 +229,27 @@ fn main() -> Result<(), Box<dyn Error>> {
         (Some(a), Some(b)) => b - a,
         _ => f64::NAN,
     };
-    println!("two_spheres: R = 5 cm, E = 10 MPa, rho = 1100 kg/m3, v = 1 m/s, {:?} mode", args.mode);
+    println!(
+        "two_spheres: R = 5 cm, E = 10 MPa, rho = 1100 kg/m3, v = 1 m/s, {:?} mode",
+        args.mode
+    );
     println!(
         "  {} cells across ({} per radius, centre on a {}), {} particles, {} steps, {:.2} s wall",
         cells,
         args.cells_per_radius,
-        if args.corner { "cell corner" } else { "lattice site" },
+        if args.corner {
+            "cell corner"
+        } else {
+            "lattice site"
+        },
         particles,
         sim.steps(),
         wall
     );
-    println!("  {:<22} {:>12} {:>12} {:>9}", "quantity", "measured", "Hertz", "error");
+    println!(
+        "  {:<22} {:>12} {:>12} {:>9}",
+        "quantity", "measured", "Hertz", "error"
+    );
     let row = |name: &str, m: f64, h: f64, unit: &str, scale: f64| {
         println!(
             "  {:<22} {:>9.3} {unit:<2} {:>9.3} {unit:<2} {:>+8.1}%",
@@ -213,7 +262,10 @@ fn main() -> Result<(), Box<dyn Error>> {
     row("contact duration", tc, HERTZ_TC, "ms", 1e3);
     row("peak force", f_max, HERTZ_FMAX, "N", 1.0);
     row("largest approach", delta, HERTZ_DELTA, "mm", 1e3);
-    println!("  {:<22} {:>12.4} {:>12} (set {})", "restitution e", e, "-", args.restitution);
+    println!(
+        "  {:<22} {:>12.4} {:>12} (set {})",
+        "restitution e", e, "-", args.restitution
+    );
     if let Some(w) = writer {
         let png = args.out.join("collision.png");
         let frame = sim.frame(0);

@@ -19,12 +19,33 @@
 //! # Damping of a body pair
 //! Penalty layers are much stiffer than the bulk, so a dashpot or hysteresis per patch would
 //! see almost no motion and remove almost no energy. The modern models act on the pair as a
-//! whole, on its approach δ (the centres of mass approaching along the first contact normal):
-//! Walton–Braun generalised to any loading curve (the unloading curve is the loading curve
-//! compressed toward δ_p = δ_max·(1 − e²), which returns exactly e² of the work for any
-//! shape, and is Walton–Braun for a linear spring), or a dashpot `c·δ̇` with Tsuji's
-//! `c = 2·√(5/6)·ζ·√(S·m*)`, S = 1.5·F/δ (Hertz's tangent stiffness). The patch forces are
-//! scaled by the factor this gives, so the dissipative force acts where the contact does.
+//! whole, on its approach δ (the centres of mass approaching along the first contact normal)
+//! and its rate δ̇, by scaling the elastic patch forces (total `F_el`) by a factor λ ≥ 0, so the
+//! dissipative force acts where the contact does. The rebound speed of the centres of mass
+//! follows from the work of the total force along δ alone, so these models set e directly.
+//! - **Walton–Braun**, generalised to any loading curve: the unloading curve is the recorded
+//!   loading curve compressed toward δ_p = δ_max·(1 − e²), which returns exactly e² of the
+//!   work for any shape, and is Walton–Braun for a linear spring.
+//! - **Dashpot**, viscous unloading in Hunt–Crossley form: loading follows the elastic patch
+//!   forces (and is recorded, as for Walton–Braun); unloading follows the recorded loading
+//!   curve times `1 − ĉ·|δ̇|/v_in`, v_in the largest approach rate of the contact (the impact
+//!   speed). The force is proportional to the elastic one, so it vanishes where that does and
+//!   never pulls. The centres of mass then obey `m*·v·dv = −F_load(δ)·(1 − ĉ·v/v_in)·dδ`,
+//!   whose integral fixes e for any loading curve: with x = ĉ·e,
+//!   `(−x − ln(1 − x))/x² = 1/(2e²)`, solved by [`dashpot_factor`].
+//!
+//!   Why only on unloading, and on the recorded curve rather than as a factor on the current
+//!   patch forces: the stiff penalty layer sits in series with the much softer bulk, so a
+//!   factor on the layer's force is absorbed by the layer's overlap (the layer compresses a
+//!   little more or less and the bulk carries its own elastic force), and no contact-level
+//!   force can exceed the bulk's elastic force at δ. Measured at 8 cells per radius, targets
+//!   0.9 / 0.7 / 0.5: Tsuji's dashpot `c = 2·√(5/6)·ζ·√(S·m*)`, `S = 1.5·F_el/δ`, gave
+//!   e = 0.959 / 0.840 / 0.765 and injected energy (S sees the penalty layer at first touch,
+//!   so the damping force jumps); a Hunt–Crossley factor `1 + χ·δ̇` on the patch forces gave
+//!   0.963 / 0.864 / 0.651 (docs/contact.md). Prescribing the force, as Walton–Braun does,
+//!   removes the dependence on the layer.
+//!
+//! With e = 1 both models are elastic (λ = 1).
 
 use std::collections::{BTreeMap, BTreeSet, HashMap, HashSet};
 
@@ -50,6 +71,10 @@ pub(crate) struct PairHistory {
     pub delta_max: Real,
     /// The loading curve (δ, F), δ increasing.
     pub load: Vec<(Real, Real)>,
+    /// Largest approach rate so far (the impact speed).
+    pub speed_in: Real,
+    /// The dashpot's factor ĉ for the restitution it was computed for: (e, ĉ).
+    pub dashpot: Option<(Real, Real)>,
 }
 
 impl PairHistory {
@@ -59,21 +84,23 @@ impl PairHistory {
             touch,
             delta_max: 0.0,
             load: vec![(0.0, 0.0)],
+            speed_in: 0.0,
+            dashpot: None,
         }
     }
 
     /// The factor on the elastic patch forces (total `f_el`) at approach `delta` and approach
-    /// rate `rate`.
+    /// rate `rate`. `_m_star` (the pair's reduced mass) is kept for models that need it.
     pub fn scale(
         &mut self,
         damping: ContactDamping,
         e: Real,
-        m_star: Real,
+        _m_star: Real,
         delta: Real,
         rate: Real,
         f_el: Real,
     ) -> Real {
-        if f_el <= 0.0 {
+        if f_el <= 0.0 || e >= 1.0 {
             return 1.0;
         }
         match damping {
@@ -92,16 +119,55 @@ impl PairHistory {
                 (interpolate(&self.load, equiv) / f_el).clamp(0.0, 1.0)
             }
             ContactDamping::Dashpot => {
-                if delta <= 0.0 {
+                self.speed_in = self.speed_in.max(rate);
+                if delta >= self.delta_max {
+                    self.delta_max = delta;
+                    self.load.push((delta, f_el));
                     return 1.0;
                 }
-                let zeta = dashpot_ratio(e);
-                let s = 1.5 * f_el / delta;
-                let c = 2.0 * (5.0_f64 / 6.0).sqrt() * zeta * (s * m_star).sqrt();
-                (1.0 + c * rate / f_el).max(0.0)
+                if self.speed_in <= 0.0 {
+                    return 1.0;
+                }
+                let c_hat = match self.dashpot {
+                    Some((e0, c)) if e0 == e => c,
+                    _ => {
+                        let c = dashpot_factor(e);
+                        self.dashpot = Some((e, c));
+                        c
+                    }
+                };
+                // Approaching again below δ_max: the recorded (elastic) curve, undamped.
+                let viscous = (1.0 + c_hat * rate.min(0.0) / self.speed_in).max(0.0);
+                (interpolate(&self.load, delta) * viscous / f_el).clamp(0.0, 1.0)
             }
         }
     }
+}
+
+/// The factor ĉ of the viscous unloading `F = F_load(δ)·(1 − ĉ·|δ̇|/v_in)` that gives
+/// restitution `e` ∈ (0, 1]: x = ĉ·e solves `(−x − ln(1 − x))/x² = 1/(2e²)` (left side
+/// rising from ½ at x = 0 to ∞ at x = 1), by bisection on x. For small e the root is
+/// 1 − O(exp(−1/(2e²))): below e ≈ 0.2 it is x = 1 to f64 precision, ĉ = 1/e, and the unloading
+/// force vanishes as the rebound speed reaches e·v_in (Walton–Braun suits such low e better).
+pub(crate) fn dashpot_factor(e: Real) -> Real {
+    if e >= 1.0 {
+        return 0.0;
+    }
+    let target = 0.5 / (e * e);
+    let h = |x: Real| (-x - (-x).ln_1p()) / (x * x);
+    let (mut lo, mut hi): (Real, Real) = (0.0, 1.0);
+    for _ in 0..200 {
+        let mid = 0.5 * (lo + hi);
+        if mid <= lo || mid >= hi {
+            break;
+        }
+        if h(mid) < target {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    0.5 * (lo + hi) / e
 }
 
 /// Linear interpolation in a table sorted by its first column.
@@ -563,5 +629,91 @@ fn collect_pushes(
             own: own_w,
             other: other_w,
         });
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// An independent integration (RK4) of a pair on the loading curve `f(δ)`, elastic while
+    /// approaching, unloading on `f(δ)·(1 − ĉ·|δ̇|/v_in)`: the rebound speed over the impact
+    /// speed.
+    fn rk4_restitution(f: impl Fn(Real) -> Real, c: Real, v_in: Real, h: Real) -> Real {
+        let accel = |x: Real, v: Real| -> Real {
+            if x <= 0.0 {
+                0.0
+            } else {
+                -f(x) * (1.0 + c * v.min(0.0) / v_in).max(0.0)
+            }
+        };
+        let (mut x, mut v) = (0.0_f64, v_in);
+        loop {
+            let (k1x, k1v) = (v, accel(x, v));
+            let (k2x, k2v) = (
+                v + 0.5 * h * k1v,
+                accel(x + 0.5 * h * k1x, v + 0.5 * h * k1v),
+            );
+            let (k3x, k3v) = (
+                v + 0.5 * h * k2v,
+                accel(x + 0.5 * h * k2x, v + 0.5 * h * k2v),
+            );
+            let (k4x, k4v) = (v + h * k3v, accel(x + h * k3x, v + h * k3v));
+            x += h / 6.0 * (k1x + 2.0 * k2x + 2.0 * k3x + k4x);
+            v += h / 6.0 * (k1v + 2.0 * k2v + 2.0 * k3v + k4v);
+            if x <= 0.0 {
+                return -v / v_in;
+            }
+        }
+    }
+
+    #[test]
+    fn dashpot_factor_gives_the_restitution_for_any_loading_curve() {
+        // Below e ≈ 0.2, 1 − ĉ·e falls under e^(−1/(2e²)) and ĉ is 1/e to f64 precision (the
+        // force vanishes at rebound speed e·v_in): the model degenerates, see the docs.
+        for e in [0.95, 0.9, 0.7, 0.5, 0.3] {
+            let c = dashpot_factor(e);
+            assert!(c > 0.0 && c * e < 1.0, "e = {e}: ĉ = {c}");
+            // Hertz (δ^{3/2}) at 1 m/s, a linear spring at 3 m/s, a stiffening cubic.
+            let hertz = rk4_restitution(|x| x * x.sqrt(), c, 1.0, 1e-4);
+            let linear = rk4_restitution(|x| 40.0 * x, c, 3.0, 1e-4);
+            let cubic = rk4_restitution(|x| 5.0 * x * x * x, c, 0.5, 1e-3);
+            for got in [hertz, linear, cubic] {
+                assert!((got - e).abs() < 1e-4, "e = {e}: ĉ = {c}, got {got}");
+            }
+        }
+        assert_eq!(dashpot_factor(1.0), 0.0);
+        // Small loss: h(x) ≈ ½ + x/3 and 1/(2e²) ≈ ½ + (1 − e), so ĉ ≈ 3(1 − e) to first
+        // order (twice Hunt and Crossley's 3(1 − e)/2, which damps loading too), within 2 % at
+        // e = 0.99.
+        let c = dashpot_factor(0.99);
+        assert!((c / 0.03 - 1.0).abs() < 0.02, "{c}");
+    }
+
+    #[test]
+    fn elastic_pair_is_not_scaled() {
+        let mut h = PairHistory::new(Vector::X, 1.0);
+        for damping in [ContactDamping::WaltonBraun, ContactDamping::Dashpot] {
+            assert_eq!(h.scale(damping, 1.0, 1.0, 0.1, 1.0, 5.0), 1.0);
+            assert_eq!(h.scale(damping, 1.0, 1.0, 0.05, -1.0, 2.0), 1.0);
+        }
+    }
+
+    #[test]
+    fn dashpot_loads_elastically_and_never_pulls() {
+        let mut h = PairHistory::new(Vector::X, 1.0);
+        let d = ContactDamping::Dashpot;
+        // Loading at 2 m/s records the curve F = 10⁴ N/m · δ and is not scaled.
+        for i in 1..=10 {
+            let delta = 1e-3 * i as Real;
+            assert_eq!(h.scale(d, 0.5, 1.0, delta, 2.0, 1e4 * delta), 1.0);
+        }
+        let c = dashpot_factor(0.5);
+        // Unloading at 0.5 m/s through δ = 5e-3: the curve's 50 N times 1 − ĉ/4, over the
+        // layer's 80 N.
+        let l = h.scale(d, 0.5, 1.0, 5e-3, -0.5, 80.0);
+        assert!((l - 50.0 * (1.0 - 0.25 * c) / 80.0).abs() < 1e-12, "{l}");
+        // Separating faster than v_in/ĉ: zero, never attractive.
+        assert_eq!(h.scale(d, 0.5, 1.0, 4e-3, -20.0, 40.0), 0.0);
     }
 }

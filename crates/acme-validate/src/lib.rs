@@ -26,6 +26,7 @@ use acme_core::Mode;
 pub mod damping;
 pub mod dynamics;
 pub mod fracture;
+pub mod hertz;
 pub mod lattice;
 
 /// How large a case runs.
