@@ -59,6 +59,7 @@ fn groups() -> Vec<Group> {
         group("lattice", acme_validate::lattice::cases),
         group("dynamics", acme_validate::dynamics::cases),
         group("damping", acme_validate::damping::cases),
+        group("hertz", acme_validate::hertz::group),
         group("fracture", acme_validate::fracture::cases),
     ]
 }
