@@ -144,7 +144,13 @@ impl CaseResult {
     /// reported as EXPECTED-FAIL. If it passes, that is reported as PASS (the defect did not
     /// show, which the docs must then explain).
     #[must_use]
-    pub fn expected_fail(case: &str, mode: Mode, measured: f64, reference: f64, check: Check) -> Self {
+    pub fn expected_fail(
+        case: &str,
+        mode: Mode,
+        measured: f64,
+        reference: f64,
+        check: Check,
+    ) -> Self {
         let mut r = Self::new(case, mode, measured, reference, check);
         if r.status == Status::Fail {
             r.status = Status::ExpectedFail;
