@@ -11,7 +11,7 @@ use crate::config::{ContactModel, SimConfig, TimestepRule};
 use crate::contact::PairHistory;
 use crate::dissipation::{ContactDamping, WaltonBraun};
 use crate::events::{Event, Partner};
-use crate::forces::{SpringExtremes, SpringLaw, spring_energy, spring_forces};
+use crate::forces::{SpringExtremes, SpringLaw, SpringScratch, spring_energy, spring_forces};
 use crate::integrate::{Integrator, drift, kick_classic, kick_verlet};
 use crate::timestep::{DisplacementBound, add_outer, max_relative_speed, omega_sq};
 
@@ -40,6 +40,8 @@ pub(crate) struct BodyState {
     pub(crate) patch_ids: Vec<u32>,
     /// Spring extremes of the last force pass.
     pub(crate) extremes: Option<SpringExtremes>,
+    /// Scratch of the spring-force pass (kept so that a step allocates nothing).
+    pub(crate) spring_scratch: SpringScratch,
 }
 
 /// Totals of one energy account (J).
@@ -288,6 +290,8 @@ impl Simulation {
                 st.affected = vec![!uniform; n];
             }
             st.peripheral = body.peripheral_indices();
+            // The scene may have been edited: derive the neighbour table afresh.
+            st.spring_scratch.invalidate();
             let e = body.material.restitution();
             st.lattice_omega_sq = lattice_omega_sq(body, classic.then_some(e));
         }
@@ -470,7 +474,14 @@ impl Simulation {
                 &body.particles.velocity
             };
             let affected = skip.then_some(st.affected.as_slice());
-            st.extremes = Some(spring_forces(body, velocity, law, affected, &mut st.force));
+            st.extremes = Some(spring_forces(
+                body,
+                velocity,
+                law,
+                affected,
+                &mut st.spring_scratch,
+                &mut st.force,
+            ));
             st.contact_k.iter_mut().for_each(|k| *k = 0.0);
         }
         self.contact_force = 0.0;

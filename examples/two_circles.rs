@@ -1,0 +1,494 @@
+//! The thesis's Figure 7: two circles (2D) collide head-on; the deformation is largest near the
+//! point of impact and fades away from it.
+//!
+//! Two equal discs (R = 5 cm, E = 1 MPa, ρ = 1100 kg/m³, e = 1, relative speed 1 m/s; a 2D body
+//! is a plate one cell thick) are run twice: with the thesis's 4-stencil (axis springs only,
+//! k = Y·l) and with acme's shear-stable 2D stencil (4 axis + 4 diagonal springs,
+//! k_axis = 2·k_diag = 3Yl/4). Everything else is the same (embedded-surface contact, velocity
+//! Verlet, the stable timestep rule), so the runs differ by the stencil alone.
+//!
+//! What they show: with 4 + 4 the strain is largest at the contact and falls off steadily, by
+//! more than an order of magnitude across the disc (the thesis's Figure 7). The 4-stencil has no
+//! shear stiffness: each row of particles is a chain of its own, the compression runs down the
+//! rows and out at the far side, and the discs neither keep their shape nor rebound (e < 0) —
+//! the defect MODEL.md §3 names. (Above about 2 m/s its run also becomes unstable.)
+//!
+//! For each run it writes, under `out/two_circles/<run>/`, the frames (plain text and VTK with a
+//! ParaView `.pvd` index), the frame of the moment of deepest compression (`deepest/`) and a PNG
+//! of that moment (`out/two_circles/<run>_deepest.png`): every particle is coloured by the
+//! largest strain of its springs, |len/rest − 1| (grey < 0.1 %, blue < 0.3 %, cyan < 1 %,
+//! green < 2 %, yellow < 4 %, orange < 8 %, red beyond), with the undeformed circle, moved
+//! with the centre of mass, drawn as a thin grey outline.
+//!
+//! It prints, per run, the deformation binned by distance from the contact point (in the
+//! reference configuration): the mean spring strain, and the mean particle displacement relative
+//! to the rigid motion of the body's centre of mass.
+//!
+//! ```text
+//! cargo run --release --example two_circles -- [--cells N] [--speed V] [--out DIR] [--no-frames]
+//! ```
+
+use std::error::Error;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use acme::core::{Body, BodyHandle, LatticeOptions, Material, Scene, Stencil};
+use acme::shape::{Circle, Dim, RasterOptions, Real, Solid, Vector};
+use acme::sim::frames::{
+    Camera, Frame, FrameBody, FrameFormats, FrameOptions, FrameSchedule, PngOptions, View,
+    render_png,
+};
+use acme::sim::{FrameWriter, SimConfig, Simulation};
+use glam::DVec2;
+
+const RADIUS: Real = 0.05;
+const YOUNG: Real = 1e6;
+const DENSITY: Real = 1100.0;
+
+struct Args {
+    cells: usize,
+    speed: Real,
+    out: PathBuf,
+    frames: bool,
+}
+
+fn parse_args() -> Result<Args, Box<dyn Error>> {
+    let mut a = Args {
+        cells: 61,
+        speed: 1.0,
+        out: PathBuf::from("out/two_circles"),
+        frames: true,
+    };
+    let mut it = std::env::args().skip(1);
+    while let Some(arg) = it.next() {
+        match arg.as_str() {
+            "--cells" => a.cells = it.next().ok_or("missing N")?.parse()?,
+            "--speed" => a.speed = it.next().ok_or("missing V")?.parse()?,
+            "--out" => a.out = PathBuf::from(it.next().ok_or("missing DIR")?),
+            "--no-frames" => a.frames = false,
+            "-h" | "--help" => {
+                println!(
+                    "two_circles [--cells N (across each circle)] [--speed V (m/s, relative)] \
+                     [--out DIR] [--no-frames]"
+                );
+                std::process::exit(0);
+            }
+            other => return Err(format!("unknown argument {other}").into()),
+        }
+    }
+    if a.cells < 5 {
+        return Err(format!("--cells must be at least 5, got {}", a.cells).into());
+    }
+    if !(a.speed.is_finite() && a.speed > 0.0) {
+        return Err(format!("--speed must be positive, got {}", a.speed).into());
+    }
+    Ok(a)
+}
+
+/// One run's set-up.
+struct Run {
+    name: &'static str,
+    stencil: Stencil,
+}
+
+fn disc(
+    name: &str,
+    color: [u8; 3],
+    centre: DVec2,
+    cells: usize,
+    run: &Run,
+) -> Result<Body, Box<dyn Error>> {
+    let solid = Solid::from_shell(Circle::new(centre, RADIUS)?);
+    let grid = solid.rasterize(&RasterOptions {
+        cells,
+        ..Default::default()
+    })?;
+    let material = Material::builder(name)
+        .color(color)
+        .density(DENSITY)
+        .young_modulus(YOUNG)
+        .restitution(1.0)
+        .build()?;
+    let options = LatticeOptions {
+        stencil: run.stencil,
+        ..LatticeOptions::modern()
+    };
+    let mut body = Body::from_grid(&grid, &material, &options)?;
+    // A 2D lattice is a plate one cell thick (its masses are ρ·l³, its springs Y·l), but a
+    // curve's patches carry their length as area: give them the plate's thickness, so the
+    // contact traction acts on the same plate as the lattice.
+    let mut patches = solid.surface_patches(grid.cell_size / 2.0)?;
+    for p in &mut patches {
+        p.area *= grid.cell_size;
+    }
+    body.embed_surface(&patches)?;
+    Ok(body)
+}
+
+/// Distance bins, in units of R, from the contact point.
+const BINS: [Real; 9] = [0.0, 0.25, 0.5, 0.75, 1.0, 1.25, 1.5, 1.75, 2.01];
+
+/// Per bin: (springs, Σ|strain|, particles, Σ|u|).
+type Profile = [(usize, Real, usize, Real); 8];
+
+fn bin_of(distance_over_r: Real) -> Option<usize> {
+    (0..8).find(|&b| distance_over_r >= BINS[b] && distance_over_r < BINS[b + 1])
+}
+
+/// The deformation of `body` (positions `x`) binned by reference distance from `contact`:
+/// spring strain, and displacement relative to the rigid translation of the centre of mass.
+fn profile(body: &Body, x: &[Vector], contact: Vector, into: &mut Profile) {
+    let n = body.particle_count();
+    let reference: Vec<Vector> = (0..n).map(|i| body.reference_position(i)).collect();
+    let com_ref = reference.iter().copied().sum::<Vector>() / n as Real;
+    let com = x.iter().copied().sum::<Vector>() / n as Real;
+    for (sp, &[a, b]) in body.springs.ends.iter().enumerate() {
+        let (a, b) = (a as usize, b as usize);
+        let mid = 0.5 * (reference[a] + reference[b]);
+        if let Some(k) = bin_of((mid - contact).length() / RADIUS) {
+            let strain = (x[b] - x[a]).length() / body.springs.rest_length[sp] - 1.0;
+            into[k].0 += 1;
+            into[k].1 += strain.abs();
+        }
+    }
+    for i in 0..n {
+        if let Some(k) = bin_of((reference[i] - contact).length() / RADIUS) {
+            let u = (x[i] - com) - (reference[i] - com_ref);
+            into[k].2 += 1;
+            into[k].3 += u.length();
+        }
+    }
+}
+
+/// Largest |strain| of each particle's springs.
+fn particle_strain(body: &Body, x: &[Vector]) -> Vec<Real> {
+    let mut out = vec![0.0; body.particle_count()];
+    for (sp, &[a, b]) in body.springs.ends.iter().enumerate() {
+        let s =
+            ((x[b as usize] - x[a as usize]).length() / body.springs.rest_length[sp] - 1.0).abs();
+        for p in [a, b] {
+            out[p as usize] = Real::max(out[p as usize], s);
+        }
+    }
+    out
+}
+
+/// Strain classes of the PNG: upper bounds and colours (the last class is unbounded).
+const CLASSES: [(Real, [u8; 3]); 7] = [
+    (0.001, [200, 200, 200]),
+    (0.003, [70, 90, 200]),
+    (0.01, [40, 180, 220]),
+    (0.02, [60, 190, 80]),
+    (0.04, [240, 210, 40]),
+    (0.08, [245, 130, 30]),
+    (Real::INFINITY, [210, 30, 30]),
+];
+
+/// The picture of the deepest compression: particles by strain class, the undeformed outline on
+/// top.
+fn strain_png(
+    sim: &Simulation,
+    handles: [BodyHandle; 2],
+    snapshot: &[Vec<Vector>; 2],
+    path: &Path,
+) -> Result<(), Box<dyn Error>> {
+    let mut classes: Vec<Vec<Vector>> = vec![Vec::new(); CLASSES.len()];
+    let mut ghost = Vec::new();
+    let mut lo = Vector::splat(Real::INFINITY);
+    let mut hi = Vector::splat(Real::NEG_INFINITY);
+    let mut l: Real = 0.0;
+    for (h, x) in handles.iter().zip(snapshot) {
+        let body = sim.scene().bodies.get(*h).ok_or("body")?;
+        l = l.max(body.cell_size);
+        let n = body.particle_count();
+        for (p, s) in x.iter().zip(particle_strain(body, x)) {
+            let c = CLASSES.iter().position(|(top, _)| s < *top).unwrap_or(6);
+            classes[c].push(*p);
+            lo = lo.min(*p);
+            hi = hi.max(*p);
+        }
+        // The undeformed circle, carried by the centre of mass: a fine ring of points.
+        let com = x.iter().copied().sum::<Vector>() / n as Real;
+        for k in 0..2000 {
+            let phi = k as Real / 2000.0 * std::f64::consts::TAU;
+            ghost.push(com + Vector::new(phi.cos(), phi.sin(), 0.0) * RADIUS);
+        }
+    }
+    let margin = Vector::new(0.1 * RADIUS, 0.1 * RADIUS, 0.0);
+    let mut bodies: Vec<FrameBody> = classes
+        .into_iter()
+        .zip(CLASSES)
+        .enumerate()
+        .map(|(c, (points, (_, color)))| FrameBody::new(format!("strain class {c}"), color, points))
+        .collect();
+    bodies.push(FrameBody::new("undeformed outline", [90, 90, 90], ghost));
+    let frame = Frame {
+        index: 0,
+        step: sim.steps(),
+        time: sim.time(),
+        dim: Dim::Two,
+        extents: (lo - margin, hi + margin),
+        bodies,
+    };
+    let mut options = PngOptions {
+        width: 1200,
+        height: 640,
+        view: View::Xy,
+        outline: false,
+        ..Default::default()
+    };
+    let camera = Camera::fit(&frame, &options)?;
+    // Particles touch (half a cell each), the outline is a hairline.
+    let particle_px = (0.5 * l * camera.scale) as f32;
+    let image = {
+        options.point_radius_px = Some(particle_px);
+        let mut particles = frame.clone();
+        particles.bodies.pop();
+        let mut image = render_png(&particles, &options)?;
+        options.point_radius_px = Some(1.0);
+        let outline = Frame {
+            bodies: vec![frame.bodies.last().cloned().ok_or("outline")?],
+            ..frame
+        };
+        let ring = render_png(&outline, &options)?;
+        // Overlay the ring's dark pixels on the particles.
+        for (dst, src) in image.pixels_mut().zip(ring.pixels()) {
+            if src.0 != [255, 255, 255] {
+                *dst = *src;
+            }
+        }
+        image
+    };
+    image.save(path)?;
+    Ok(())
+}
+
+/// What one run measured.
+struct Outcome {
+    particles: usize,
+    springs: usize,
+    steps: u64,
+    wall: Real,
+    contact_time: Real,
+    approach: Real,
+    restitution: Real,
+    profile: Profile,
+}
+
+fn run(args: &Args, run: &Run) -> Result<Outcome, Box<dyn Error>> {
+    let v = args.speed;
+    let l = 2.0 * RADIUS / args.cells as Real;
+    let gap = 0.5 * l;
+    let ca = DVec2::new(-(RADIUS + 0.5 * gap), 0.0);
+    let cb = DVec2::new(RADIUS + 0.5 * gap, 0.0);
+    let mut a = disc("left", [220, 60, 50], ca, args.cells, run)?;
+    let mut b = disc("right", [50, 110, 220], cb, args.cells, run)?;
+    a.set_velocity(Vector::new(0.5 * v, 0.0, 0.0), Vector::ZERO)?;
+    b.set_velocity(Vector::new(-0.5 * v, 0.0, 0.0), Vector::ZERO)?;
+    let particles = a.particle_count() + b.particle_count();
+    let springs = a.spring_count() + b.spring_count();
+    let extent = Vector::new(3.0 * RADIUS, 1.5 * RADIUS, 0.0);
+    let mut scene = Scene::new(Dim::Two, (-extent, extent))?;
+    let ha = scene.insert(a)?;
+    let hb = scene.insert(b)?;
+    let mut sim = Simulation::new(scene, SimConfig::modern())?;
+
+    let dir = args.out.join(run.name);
+    let frame_options = || FrameOptions {
+        formats: FrameFormats {
+            plain: true,
+            vtk: true,
+            png: None,
+            gif: None,
+        },
+        overwrite: true,
+        ..Default::default()
+    };
+    let mut writer = if args.frames {
+        Some(FrameWriter::create(&dir, frame_options())?)
+    } else {
+        None
+    };
+    // Hertz-like estimate of the contact time, only to size the run: 2D discs ring for about
+    // a few transits of the sound speed across a diameter.
+    let c0 = (YOUNG / DENSITY).sqrt();
+    let end = 12.0 * RADIUS / c0 + gap / v;
+    let mut clock = FrameSchedule::every_time(end / 40.0)
+        .with_max_frames(41)
+        .clock()?;
+
+    let com = |sim: &Simulation| {
+        let s = sim.scene();
+        let (a, b) = (s.bodies.get(ha).unwrap(), s.bodies.get(hb).unwrap());
+        (
+            a.centre_of_mass(),
+            b.centre_of_mass(),
+            a.momentum() / a.total_mass(),
+            b.momentum() / b.total_mass(),
+        )
+    };
+    let positions = |sim: &Simulation, h: BodyHandle| {
+        sim.scene()
+            .bodies
+            .get(h)
+            .map(|b| b.particles.position.clone())
+            .unwrap_or_default()
+    };
+    let (a0, b0, va0, vb0) = com(&sim);
+    let d0 = (b0 - a0).x;
+    let v_before = (vb0 - va0).x;
+    let started = Instant::now();
+    let (mut t_on, mut t_off) = (None, None);
+    let mut deepest = (0.0, [Vec::new(), Vec::new()], None::<Frame>);
+    if let (Some(w), Some(k)) = (writer.as_mut(), clock.poll(0, 0.0)) {
+        w.write(&sim.frame(k))?;
+    }
+    while sim.time() < end {
+        let rep = sim.step()?;
+        if rep.contact_force > 0.0 {
+            t_on.get_or_insert(rep.time);
+            t_off = None;
+        } else if t_on.is_some() && t_off.is_none() {
+            t_off = Some(rep.time);
+        }
+        let (pa, pb, _, _) = com(&sim);
+        let approach = d0 - (pb - pa).x;
+        if approach > deepest.0 {
+            deepest = (
+                approach,
+                [positions(&sim, ha), positions(&sim, hb)],
+                Some(sim.frame(0)),
+            );
+        }
+        if let (Some(w), Some(k)) = (writer.as_mut(), clock.poll(rep.step, rep.time)) {
+            w.write(&sim.frame(k))?;
+        }
+        // Well after separation there is nothing more to see.
+        if t_off.is_some_and(|t| rep.time > t + 0.2 * end) {
+            break;
+        }
+    }
+    let wall = started.elapsed().as_secs_f64();
+    let (_, _, va1, vb1) = com(&sim);
+    let restitution = -(vb1 - va1).x / v_before;
+
+    // The measure at the deepest compression: both bodies, each from its own contact point
+    // (the point of its circle facing the other, in its reference configuration).
+    let mut prof: Profile = [(0, 0.0, 0, 0.0); 8];
+    for (k, h) in [ha, hb].into_iter().enumerate() {
+        let body = sim.scene().bodies.get(h).ok_or("body")?;
+        let n = body.particle_count();
+        let com_ref = (0..n).map(|i| body.reference_position(i)).sum::<Vector>() / n as Real;
+        let toward = if k == 0 { 1.0 } else { -1.0 };
+        let contact = com_ref + Vector::new(toward * RADIUS, 0.0, 0.0);
+        profile(body, &deepest.1[k], contact, &mut prof);
+    }
+    if let Some(w) = writer {
+        w.finish()?;
+        if let Some(frame) = deepest.2.as_ref() {
+            let mut w = FrameWriter::create(dir.join("deepest"), frame_options())?;
+            w.write(frame)?;
+            w.finish()?;
+        }
+        let png = args.out.join(format!("{}_deepest.png", run.name));
+        strain_png(&sim, [ha, hb], &deepest.1, &png)?;
+        println!(
+            "  {}: frames in {}, deepest compression in {}/deepest and {}",
+            run.name,
+            dir.display(),
+            dir.display(),
+            png.display()
+        );
+    }
+    Ok(Outcome {
+        particles,
+        springs,
+        steps: sim.steps(),
+        wall,
+        contact_time: match (t_on, t_off) {
+            (Some(a), Some(b)) => b - a,
+            _ => Real::NAN,
+        },
+        approach: deepest.0 - gap,
+        restitution,
+        profile: prof,
+    })
+}
+
+fn main() -> Result<(), Box<dyn Error>> {
+    let args = parse_args()?;
+    let runs = [
+        Run {
+            name: "axis_4",
+            stencil: Stencil::Axis,
+        },
+        Run {
+            name: "diagonal_4+4",
+            stencil: Stencil::FaceDiagonal,
+        },
+    ];
+    println!(
+        "two_circles: R = {} cm, E = {} MPa, rho = {DENSITY} kg/m3, e = 1, relative speed {} m/s, \
+         {} cells across",
+        RADIUS * 100.0,
+        YOUNG / 1e6,
+        args.speed,
+        args.cells
+    );
+    let mut outcomes = Vec::new();
+    for r in &runs {
+        outcomes.push(run(&args, r)?);
+    }
+    println!();
+    for (r, o) in runs.iter().zip(&outcomes) {
+        println!(
+            "  {:<13} {} particles, {} springs, {} steps, {:.2} s wall; contact {:.3} ms, \
+             largest approach {:.2} mm, e = {:.3}",
+            r.name,
+            o.particles,
+            o.springs,
+            o.steps,
+            o.wall,
+            o.contact_time * 1e3,
+            o.approach * 1e3,
+            o.restitution
+        );
+    }
+    println!();
+    println!("  deformation at the deepest compression, by distance from the contact point:");
+    println!(
+        "  {:<13} {:>12} {:>14} {:>16}",
+        "run", "distance/R", "mean |strain|", "mean |u|/l (rigid)"
+    );
+    let l = 2.0 * RADIUS / args.cells as Real;
+    for (r, o) in runs.iter().zip(&outcomes) {
+        for (k, bin) in o.profile.iter().enumerate() {
+            let strain = if bin.0 > 0 {
+                bin.1 / bin.0 as Real
+            } else {
+                Real::NAN
+            };
+            let u = if bin.2 > 0 {
+                bin.3 / bin.2 as Real
+            } else {
+                Real::NAN
+            };
+            println!(
+                "  {:<13} {:>5.2}-{:<5.2} {:>13.3}% {:>16.3}",
+                r.name,
+                BINS[k],
+                BINS[k + 1].min(2.0),
+                100.0 * strain,
+                u / l
+            );
+        }
+        let near = o.profile[0].1 / o.profile[0].0.max(1) as Real;
+        let far = o.profile[7].1 / o.profile[7].0.max(1) as Real;
+        println!(
+            "  {:<13} strain near the contact / at the far side = {:.1}",
+            r.name,
+            near / far
+        );
+    }
+    Ok(())
+}
