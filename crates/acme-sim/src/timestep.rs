@@ -67,15 +67,73 @@ impl DisplacementBound {
 /// of their bounding box (exact for two velocities, never an underestimate).
 #[must_use]
 pub fn max_relative_speed<'a>(velocities: impl IntoIterator<Item = &'a Vector>) -> Real {
-    let mut lo = Vector::splat(Real::INFINITY);
-    let mut hi = Vector::splat(Real::NEG_INFINITY);
-    let mut any = false;
+    let mut b = VelocityBox::EMPTY;
     for v in velocities {
-        lo = lo.min(*v);
-        hi = hi.max(*v);
-        any = true;
+        b.add(*v);
     }
-    if any { (hi - lo).length() } else { 0.0 }
+    b.max_relative_speed()
+}
+
+/// The bounding box of velocities, gathered slice by slice (one per body) without collecting
+/// them: the input of [`max_relative_speed`] at no allocation. Large slices are scanned in
+/// parallel; min / max are exact, so the box is the same for any thread count.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct VelocityBox {
+    lo: Vector,
+    hi: Vector,
+}
+
+impl VelocityBox {
+    /// No velocity yet (relative speed 0).
+    pub const EMPTY: Self = Self {
+        lo: Vector::splat(Real::INFINITY),
+        hi: Vector::splat(Real::NEG_INFINITY),
+    };
+
+    /// Adds one velocity.
+    #[inline]
+    pub fn add(&mut self, v: Vector) {
+        self.lo = self.lo.min(v);
+        self.hi = self.hi.max(v);
+    }
+
+    /// Adds every velocity of a slice.
+    pub fn extend(&mut self, velocities: &[Vector]) {
+        let scan = |c: &[Vector]| {
+            let mut b = Self::EMPTY;
+            c.iter().for_each(|v| b.add(*v));
+            b
+        };
+        #[cfg(feature = "parallel")]
+        let b = {
+            use rayon::prelude::*;
+            velocities
+                .par_chunks(1 << 14)
+                .map(scan)
+                .reduce(|| Self::EMPTY, Self::merge)
+        };
+        #[cfg(not(feature = "parallel"))]
+        let b = scan(velocities);
+        *self = self.merge(b);
+    }
+
+    fn merge(self, o: Self) -> Self {
+        Self {
+            lo: self.lo.min(o.lo),
+            hi: self.hi.max(o.hi),
+        }
+    }
+
+    /// The diagonal of the box: an upper bound of every pairwise relative speed, exact for two
+    /// velocities; 0 for an empty box.
+    #[must_use]
+    pub fn max_relative_speed(&self) -> Real {
+        if self.lo.x <= self.hi.x {
+            (self.hi - self.lo).length()
+        } else {
+            0.0
+        }
+    }
 }
 
 /// The square of one particle's highest natural frequency estimate,
@@ -211,5 +269,24 @@ mod tests {
     fn relative_speed_of_two_opposite_velocities() {
         let v = [Vector::X, -Vector::X];
         assert_eq!(max_relative_speed(&v), 2.0);
+        assert_eq!(max_relative_speed(&[]), 0.0);
+    }
+
+    #[test]
+    fn velocity_box_gathered_by_slices_equals_the_whole() {
+        // Two bodies moving apart at 1 m/s along x and 2 m/s along y: diagonal √5 (exact for
+        // the two extreme velocities), whatever the slicing; a large slice goes through the
+        // parallel scan.
+        let a: Vec<Vector> = (0..40_000)
+            .map(|i| Vector::new(0.5, 1.0, 0.0) * (i as Real / 39_999.0))
+            .collect();
+        let b = [Vector::new(-0.5, -1.0, 0.0)];
+        let mut boxed = VelocityBox::EMPTY;
+        boxed.extend(&a);
+        boxed.extend(&b);
+        let whole = max_relative_speed(a.iter().chain(&b));
+        assert_eq!(boxed.max_relative_speed(), whole);
+        assert!((whole - 5.0_f64.sqrt()).abs() < 1e-15);
+        assert_eq!(VelocityBox::EMPTY.max_relative_speed(), 0.0);
     }
 }

@@ -13,7 +13,7 @@ use crate::dissipation::{ContactDamping, WaltonBraun};
 use crate::events::{Event, Partner};
 use crate::forces::{SpringExtremes, SpringLaw, SpringScratch, spring_energy, spring_forces};
 use crate::integrate::{Integrator, drift, kick_classic, kick_verlet};
-use crate::timestep::{DisplacementBound, add_outer, max_relative_speed, omega_sq};
+use crate::timestep::{DisplacementBound, VelocityBox, add_outer, omega_sq};
 
 /// Per-body state the simulation keeps beside the body.
 #[derive(Clone, Debug, Default)]
@@ -352,9 +352,9 @@ impl Simulation {
         let mut d_min = Real::INFINITY;
         let mut d_max: Real = 0.0;
         let mut m_min = Real::INFINITY;
-        let mut velocities: Vec<&Vector> = Vec::new();
+        let mut velocities = VelocityBox::EMPTY;
         for (h, body) in self.scene.bodies.iter() {
-            velocities.extend(body.particles.velocity.iter());
+            velocities.extend(&body.particles.velocity);
             m_min = body.particles.mass.iter().fold(m_min, |a, &b| a.min(b));
             let ext = self
                 .states
@@ -376,12 +376,11 @@ impl Simulation {
             }
         }
         // Obstacles do not move: a lone body's speed relative to them counts too.
-        let zero = Vector::ZERO;
         if !self.obstacles.is_empty() {
-            velocities.push(&zero);
+            velocities.add(Vector::ZERO);
         }
         DisplacementBound {
-            s_max: max_relative_speed(velocities),
+            s_max: velocities.max_relative_speed(),
             k_max,
             d_max,
             d_min,
