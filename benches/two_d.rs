@@ -3,7 +3,8 @@
 //! - `planar_step`: the same planar lattice (300 × 300 particles, disturbed with a fixed seed)
 //!   stepped through `Simulation::step` as a 2D body and as a one-cell-thick 3D slab. With the
 //!   axis stencil and with the face-diagonal one the two have exactly the same springs (a slab
-//!   has no depth neighbours either); the 2D body takes the planar kernels.
+//!   has no depth neighbours either); the 2D body takes the planar kernels. Timed in CPU time
+//!   at 1 thread (`…/cpu`) and in wall time at 1 and 2 threads.
 //! - `planar_broadphase`: the rims of two touching discs (radius 150 cells, all points at
 //!   z = 0) through the modern grid broadphase and the classic voxels, built for 2D (9-cell
 //!   neighbourhoods) and for 3D (27-cell).
@@ -12,6 +13,7 @@
 //! The tables in docs/performance.md come from this file.
 
 use std::hint::black_box;
+use std::time::{Duration, Instant};
 
 use acme::collide::{Broadphase, GridBroadphase, PointCloud, SceneExtents, VoxelBroadphase};
 use acme::core::statics::block_grid;
@@ -75,6 +77,27 @@ fn planar_step(c: &mut Criterion) {
             springs_2d, springs_3d,
             "the slab must have the same springs"
         );
+        // Single-threaded CPU time first (see benches/step.rs: on a shared machine it is the
+        // steadier measure), then wall time at 1 and 2 threads.
+        let one = rayon::ThreadPoolBuilder::new()
+            .num_threads(1)
+            .build()
+            .expect("thread pool");
+        for (label, sim) in [("2d", &mut flat), ("slab", &mut slab)] {
+            let id = BenchmarkId::new(format!("{name}/{label}"), "cpu");
+            group.bench_function(id, |b| {
+                b.iter_custom(|iters| {
+                    let (cpu0, wall0) = (cpu_time_ns(), Instant::now());
+                    for _ in 0..iters {
+                        black_box(one.install(|| sim.step().expect("step")));
+                    }
+                    match (cpu0, cpu_time_ns()) {
+                        (Some(a), Some(b)) => Duration::from_nanos(b - a),
+                        _ => wall0.elapsed(),
+                    }
+                });
+            });
+        }
         for threads in [1usize, 2] {
             let pool = rayon::ThreadPoolBuilder::new()
                 .num_threads(threads)
@@ -151,6 +174,16 @@ fn planar_broadphase(c: &mut Criterion) {
     assert!(pairs[0] > 0, "the discs must touch");
     assert!(pairs.iter().all(|&p| p == pairs[0]), "{pairs:?}");
     group.finish();
+}
+
+/// CPU time of every thread of this process so far (ns), where Linux's schedstat exists.
+fn cpu_time_ns() -> Option<u64> {
+    let mut total = 0;
+    for task in std::fs::read_dir("/proc/self/task").ok()? {
+        let stat = std::fs::read_to_string(task.ok()?.path().join("schedstat")).ok()?;
+        total += stat.split_whitespace().next()?.parse::<u64>().ok()?;
+    }
+    Some(total)
 }
 
 criterion_group!(benches, planar_step, planar_broadphase);

@@ -5,7 +5,10 @@
 //! 1. **Per spring**, in spring order: the length (the one square root of the spring), then the
 //!    scalar `s = f/len` (the force magnitude per unit of current length, classic
 //!    extension rule and dashpot included) into a scratch array kept between steps. Each spring's
-//!    square root and division happen once, not once per end.
+//!    square root and division happen once, not once per end. Without dashpots and without
+//!    an affected mask (the common case), a block of 32 spring vectors is gathered first and the
+//!    lengths and scales are then computed lane by lane with selects, which the compiler turns
+//!    into packed square roots and divisions.
 //! 2. **Per particle**, through the CSR spring table: `f_i = Σ s·(x_j − x_i)`, with the other end
 //!    j of each table entry read from a neighbour table derived once from the spring table. The
 //!    two ends of a spring get exactly opposite forces (IEEE subtraction is sign-symmetric), and
@@ -13,9 +16,10 @@
 //!    thread count.
 //!
 //! # Planar bodies
-//! A 2D body lies in z = 0 and has no depth neighbours (its stencil has none). Its kernels read
-//! and write x and y only; since every z difference is exactly 0 there, this gives bit for bit
-//! what the 3D kernels would give, without the third component's work.
+//! A 2D body lies in one plane z = const and has no depth neighbours (its stencil has none). Its
+//! kernels read and write x and y only; since every z difference is exactly 0 there, this gives
+//! bit for bit what the 3D kernels would give (a test compares them on a one-cell-thick slab),
+//! without the third component's work.
 
 use acme_core::Body;
 use acme_shape::{Dim, Real, Vector};
@@ -331,15 +335,26 @@ fn gather<const PLANAR: bool>(
             continue;
         }
         let entries = table.offsets[i] as usize..table.offsets[i + 1] as usize;
-        let xi = pos[i];
-        let mut sum = Vector::ZERO;
-        for (&sp, &j) in table.springs[entries.clone()]
+        let pairs = table.springs[entries.clone()]
             .iter()
-            .zip(&neighbours[entries])
-        {
-            sum += diff::<PLANAR>(xi, pos[j as usize]) * scale[sp as usize];
-        }
-        *f = sum;
+            .zip(&neighbours[entries]);
+        let xi = pos[i];
+        *f = if PLANAR {
+            // The same x and y sums as below, without a z lane of zeros.
+            let (mut fx, mut fy) = (0.0, 0.0);
+            for (&sp, &j) in pairs {
+                let (xj, s) = (pos[j as usize], scale[sp as usize]);
+                fx += (xj.x - xi.x) * s;
+                fy += (xj.y - xi.y) * s;
+            }
+            Vector::new(fx, fy, 0.0)
+        } else {
+            let mut sum = Vector::ZERO;
+            for (&sp, &j) in pairs {
+                sum += (pos[j as usize] - xi) * scale[sp as usize];
+            }
+            sum
+        };
     }
 }
 
@@ -412,33 +427,40 @@ pub(crate) fn spring_forces(
     }
 }
 
-/// Elastic energy of springs `first..first + len` (in spring order).
-fn energy_of<const PLANAR: bool>(
+/// Elastic energy of springs `first..first + len`: blocks of springs gathered as in pass 1,
+/// summed in per-lane partial sums (so that the square roots vectorise), the lanes added in a
+/// fixed order.
+fn energy_of<const PLANAR: bool, const CLASSIC: bool>(
     body: &Body,
-    classic_extension: Option<Real>,
+    e2: Real,
     first: usize,
     len: usize,
 ) -> f64 {
     let p = &body.particles.position;
     let s = &body.springs;
     let range = first..first + len;
-    let mut e = 0.0;
-    for ((&[a, b], &rest), &k) in s.ends[range.clone()]
-        .iter()
-        .zip(&s.rest_length[range.clone()])
-        .zip(&s.stiffness[range])
+    let mut acc = [0.0; BLOCK];
+    for ((ends, rest), k) in s.ends[range.clone()]
+        .chunks(BLOCK)
+        .zip(s.rest_length[range.clone()].chunks(BLOCK))
+        .zip(s.stiffness[range].chunks(BLOCK))
     {
-        let d = diff::<PLANAR>(p[a as usize], p[b as usize]);
-        let len = dot::<PLANAR>(d, d).sqrt();
-        let mut k = k;
-        if let Some(r) = classic_extension
-            && len > rest
-        {
-            k /= r * r;
+        let mut len2 = [0.0; BLOCK];
+        for (l2, &[a, b]) in len2.iter_mut().zip(ends) {
+            let d = diff::<PLANAR>(p[a as usize], p[b as usize]);
+            *l2 = dot::<PLANAR>(d, d);
         }
-        e += 0.5 * k * (len - rest) * (len - rest);
+        for t in 0..ends.len() {
+            let len = len2[t].sqrt();
+            let k = if CLASSIC && len > rest[t] {
+                k[t] / e2
+            } else {
+                k[t]
+            };
+            acc[t] += 0.5 * k * (len - rest[t]) * (len - rest[t]);
+        }
     }
-    e
+    acc.iter().sum()
 }
 
 /// Elastic energy of a body's springs (the classic rule's energy uses `k/e²` in extension:
@@ -449,9 +471,12 @@ pub(crate) fn spring_energy(body: &Body, classic_extension: Option<Real>) -> f64
     let chunk = |c: usize| {
         let first = c * CHUNK;
         let len = CHUNK.min(n - first);
-        match body.dim {
-            Dim::Two => energy_of::<true>(body, classic_extension, first, len),
-            Dim::Three => energy_of::<false>(body, classic_extension, first, len),
+        let e2 = classic_extension.map_or(1.0, |e| e * e);
+        match (body.dim, classic_extension.is_some()) {
+            (Dim::Two, false) => energy_of::<true, false>(body, e2, first, len),
+            (Dim::Two, true) => energy_of::<true, true>(body, e2, first, len),
+            (Dim::Three, false) => energy_of::<false, false>(body, e2, first, len),
+            (Dim::Three, true) => energy_of::<false, true>(body, e2, first, len),
         }
     };
     let chunks = n.div_ceil(CHUNK);
