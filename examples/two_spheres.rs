@@ -11,8 +11,9 @@
 //!
 //! The default, 20 cells per radius with the centre on a lattice site (41 cells across, 72 274
 //! particles), is the resolution of the validation cases (docs/contact.md): t_c, F_max and δ_max
-//! within 2.1 %, 0.4 % and 5.8 % of Hertz. `--restitution 0.5` rebounds with e = 0.500 under
-//! either pair damping model (Walton–Braun by default).
+//! within 2.1 %, 0.4 % and 5.8 % of Hertz, in about 20 s (release, 2 cores, frames included).
+//! `--restitution 0.5` rebounds with e = 0.5000 (Walton–Braun, the default) or 0.5004
+//! (`--damping dashpot`).
 
 use std::error::Error;
 use std::path::PathBuf;

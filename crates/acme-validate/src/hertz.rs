@@ -631,8 +631,15 @@ pub fn classic_cases(size: Size) -> Vec<CaseResult> {
                     check,
                 )
                 .with_note(format!(
-                    "{where_}: bumper springs on the staircase (Verlet, stable step), t_c/t_Hertz = {:.3}",
-                    run.contact_time / hertz.contact_time
+                    "{where_}: bumper springs on the staircase (Verlet, stable step), \
+                     t_c/t_Hertz = {:.3}, e = {:.3}{}",
+                    run.contact_time / hertz.contact_time,
+                    run.restitution,
+                    if run.restitution < 0.0 {
+                        " (e < 0: the spheres pushed into each other)"
+                    } else {
+                        ""
+                    }
                 )),
                 Err(err) => CaseResult::expected_fail(
                     "hertz-tc",
@@ -973,7 +980,8 @@ pub fn scaling_table(size: Size) -> String {
         Size::Fast => &SCALING_SPEEDS,
     };
     let mut s = format!(
-        "{cpr} cells per radius, modern contact, elastic. Errors against Hertz at each speed;          exponents fitted over v = {} … {} m/s (Hertz: −0.2, 1.2, 0.8).\n\n\
+        "{cpr} cells per radius, modern contact, elastic. Errors against Hertz at each speed; \
+         exponents fitted over v = {} … {} m/s (Hertz: −0.2, 1.2, 0.8).\n\n\
          | centre on | v (m/s) | t_c | F_max | δ_max | e |\n|---|---|---|---|---|---|\n",
         speeds[0],
         speeds[speeds.len() - 1]
