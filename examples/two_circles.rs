@@ -11,7 +11,7 @@
 //! more than an order of magnitude across the disc (the thesis's Figure 7). The 4-stencil has no
 //! shear stiffness: each row of particles is a chain of its own, the compression runs down the
 //! rows and out at the far side, and the discs neither keep their shape nor rebound (e < 0) —
-//! the defect MODEL.md §3 names. (Above about 2 m/s its run also becomes unstable.)
+//! the defect MODEL.md §3 names. (At 2 m/s its run trips the energy watchdog.)
 //!
 //! For each run it writes, under `out/two_circles/<run>/`, the frames (plain text and VTK with a
 //! ParaView `.pvd` index), the frame of the moment of deepest compression (`deepest/`) and a PNG
@@ -22,7 +22,9 @@
 //!
 //! It prints, per run, the deformation binned by distance from the contact point (in the
 //! reference configuration): the mean spring strain, and the mean particle displacement relative
-//! to the rigid motion of the body's centre of mass.
+//! to the rigid motion of the body's centre of mass. The strain is the clean measure; the
+//! displacement is also largest at the contact but rises a little again toward the far side,
+//! which lags behind the centre of mass while the disc is compressed.
 //!
 //! ```text
 //! cargo run --release --example two_circles -- [--cells N] [--speed V] [--out DIR] [--no-frames]
