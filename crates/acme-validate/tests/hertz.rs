@@ -197,6 +197,15 @@ fn probe() {
 // The studies behind docs/contact.md and docs/precision.md (full size, release build: minutes
 // each). `cargo test --release -p acme-validate --test hertz -- --ignored --nocapture study_`
 
+/// The group's lines at full size, as the runner prints them (without the convergence table).
+#[test]
+#[ignore = "study: ~5 min in release"]
+fn study_cases() {
+    for r in acme_validate::hertz::cases(Size::Full) {
+        println!("{} | {}", r.line(), r.note);
+    }
+}
+
 /// The convergence table over 10, 20, 40 cells per radius (also written by the runner).
 #[test]
 #[ignore = "study: ~30 min in release on 2 cores"]
