@@ -302,44 +302,111 @@ impl Bar {
     }
 }
 
+/// A quasi-static stress–strain curve of a bar pulled by its ends.
+#[derive(Clone, Debug, PartialEq)]
+pub struct BarCurve {
+    /// Bar cells (x along the bar).
+    pub cells: [usize; 3],
+    /// (grip strain δ/L, stress F/A in Pa) after every load step with its dents done; at a
+    /// step where springs dented, the point just before them comes first.
+    pub points: Vec<(Real, Real)>,
+    /// Grip strain of the first load step with a dent.
+    pub onset: Option<Real>,
+    /// Load steps with dents.
+    pub events: usize,
+    /// Largest ratio of the stress after a step's dents to the stress before them.
+    pub worst_drop: Real,
+    /// The dent strain of the axis springs (σ_y/Y or the given strain).
+    pub dent_strain: Real,
+    /// Y (Pa).
+    pub young: Real,
+}
+
+/// The bar of `dent-classic` ([`Mode::Classic`]: a 6-spring bar, dent strain 1 %, the reset
+/// rule, pulled to 3.5 %) or of `yield-plateau` ([`Mode::Modern`]: a 6 + 12 bar with
+/// σ_y/Y = 1 % and the return map, pulled to 3 ε_y); the curve of docs/fracture.md.
+///
+/// # Errors
+/// A message when the bar cannot be built or a solve fails.
+pub fn bar_curve(mode: Mode, size: Size) -> Result<BarCurve, String> {
+    let (l, y) = (0.01, 1e6);
+    let (cells, options, dent, end, steps) = match (mode, size) {
+        (Mode::Classic, Size::Fast) => (
+            [12, 2, 2],
+            LatticeOptions::classic(),
+            DentThreshold::Strain(0.01),
+            0.035,
+            40,
+        ),
+        (Mode::Classic, Size::Full) => (
+            [24, 4, 4],
+            LatticeOptions::classic(),
+            DentThreshold::Strain(0.01),
+            0.035,
+            40,
+        ),
+        (Mode::Modern, Size::Fast) => (
+            [12, 4, 4],
+            LatticeOptions::modern(),
+            DentThreshold::YieldStress(1e4),
+            0.03,
+            30,
+        ),
+        (Mode::Modern, Size::Full) => (
+            [24, 8, 8],
+            LatticeOptions::modern(),
+            DentThreshold::YieldStress(1e4),
+            0.03,
+            30,
+        ),
+    };
+    let m = material("bar", y, dent, FractureThreshold::None);
+    let mut bar = Bar::new(cells, l, &m, options)?;
+    let mut curve = BarCurve {
+        cells,
+        points: Vec::with_capacity(2 * steps),
+        onset: None,
+        events: 0,
+        worst_drop: 0.0,
+        dent_strain: m.dent_strain().unwrap_or(Real::NAN),
+        young: y,
+    };
+    for k in 1..=steps {
+        let strain = end * k as Real / steps as Real;
+        let (before, after, changed) = bar.load(strain * bar.length)?;
+        if changed > 0 {
+            curve.onset.get_or_insert(strain);
+            curve.events += 1;
+            curve.worst_drop = curve.worst_drop.max(after / before);
+            curve.points.push((strain, before / bar.area));
+        }
+        curve.points.push((strain, after / bar.area));
+    }
+    Ok(curve)
+}
+
 /// `dent-classic`: the thesis's bar with the thesis's dent rule.
 #[must_use]
 pub fn dent_classic(size: Size) -> CaseResult {
     const CASE: &str = "dent-classic";
     let check = Check::Absolute(0.01);
-    let cells = match size {
-        Size::Fast => [12, 2, 2],
-        Size::Full => [24, 4, 4],
-    };
-    let (l, y, s) = (0.01, 1e6, 0.01);
-    let m = material("bar", y, DentThreshold::Strain(s), FractureThreshold::None);
     let run = || -> Result<CaseResult, String> {
-        let mut bar = Bar::new(cells, l, &m, LatticeOptions::classic())?;
-        let (mut events, mut worst, mut peak) = (0, 0.0 as Real, 0.0 as Real);
-        let steps = 40;
-        let end = 3.5 * s * bar.length;
-        for k in 1..=steps {
-            let delta = end * k as Real / steps as Real;
-            let (before, after, changed) = bar.load(delta)?;
-            peak = peak.max(before);
-            if changed > 0 {
-                events += 1;
-                worst = worst.max(after / before);
-            }
+        let c = bar_curve(Mode::Classic, size)?;
+        if c.events < 2 {
+            return Err(format!("{} dent events", c.events));
         }
-        if events < 2 {
-            return Err(format!("{events} dent events"));
-        }
-        // Each of the n_y·n_z chains carries k·s·l at a dent (k = Y·l).
-        let chain = y * l * s * l * (cells[1] * cells[2]) as Real;
+        // At a dent every chain carries k·s·l (k = Y·l) on a cell l²: stress Y·s.
+        let peak = c.points.iter().map(|p| p.1).fold(0.0, Real::max);
         Ok(
-            CaseResult::new(CASE, Mode::Classic, worst, 0.0, check).with_note(format!(
-                "6-spring bar {}×{}×{} cells, dent 1 %, quasi-static: {events} dent events; \
-             largest force after a dent / before = {worst:.2e}; peak {:.4} × n·k·s·l",
-                cells[0],
-                cells[1],
-                cells[2],
-                peak / chain
+            CaseResult::new(CASE, Mode::Classic, c.worst_drop, 0.0, check).with_note(format!(
+                "6-spring bar {}×{}×{} cells, dent 1 %, quasi-static: {} dent events; \
+             largest force after a dent / before = {:.2e}; peak stress {:.4} Y·s",
+                c.cells[0],
+                c.cells[1],
+                c.cells[2],
+                c.events,
+                c.worst_drop,
+                peak / (c.young * c.dent_strain)
             )),
         )
     };
@@ -351,46 +418,35 @@ pub fn dent_classic(size: Size) -> CaseResult {
 pub fn yield_plateau(size: Size) -> CaseResult {
     const CASE: &str = "yield-plateau";
     let check = Check::Relative(0.02);
-    let cells = match size {
-        Size::Fast => [12, 4, 4],
-        Size::Full => [24, 8, 8],
-    };
-    let (l, y, sy) = (0.01, 1e6, 1e4);
-    let eps = sy / y;
-    let m = material(
-        "bar",
-        y,
-        DentThreshold::YieldStress(sy),
-        FractureThreshold::None,
-    );
+    let sy = 1e4;
     let run = || -> Result<CaseResult, String> {
-        let mut bar = Bar::new(cells, l, &m, LatticeOptions::modern())?;
-        let steps = 30;
-        let end = 3.0 * eps * bar.length;
-        let mut curve = Vec::with_capacity(steps);
-        let mut onset = None;
-        for k in 1..=steps {
-            let delta = end * k as Real / steps as Real;
-            let (_, after, changed) = bar.load(delta)?;
-            if changed > 0 && onset.is_none() {
-                onset = Some(delta / bar.length);
+        let c = bar_curve(Mode::Modern, size)?;
+        let eps = c.dent_strain;
+        let after: Vec<Real> = {
+            // The settled point of every step (the last point at each strain).
+            let mut v: Vec<(Real, Real)> = Vec::new();
+            for &p in &c.points {
+                match v.last_mut() {
+                    Some(last) if last.0 == p.0 => *last = p,
+                    _ => v.push(p),
+                }
             }
-            curve.push(after / bar.area);
-        }
-        let tail = &curve[2 * steps / 3..];
+            v.into_iter().map(|p| p.1).collect()
+        };
+        let tail = &after[2 * after.len() / 3..];
         let plateau = tail.iter().sum::<Real>() / tail.len() as Real;
         let spread = tail
             .iter()
             .fold(0.0 as Real, |a, &s| a.max((s / plateau - 1.0).abs()));
-        let onset = onset.ok_or("nothing dented")?;
+        let onset = c.onset.ok_or("nothing dented")?;
         Ok(
             CaseResult::new(CASE, Mode::Modern, plateau, sy, check).with_note(format!(
                 "6 + 12 bar {}×{}×{} cells, σ_y/Y = 1 %, pulled to 3 ε_y quasi-statically: \
              first dent at strain {:.3} ε_y, mean stress over the last third {:.4} σ_y \
              (flat to {:.1e})",
-                cells[0],
-                cells[1],
-                cells[2],
+                c.cells[0],
+                c.cells[1],
+                c.cells[2],
                 onset / eps,
                 plateau / sy,
                 spread

@@ -76,3 +76,21 @@ fn full_cases() {
         show(&r);
     }
 }
+
+/// The stress–strain curves of the two bars (docs/fracture.md), in units of the dent strain
+/// and of Y times it: `cargo test --release -p acme-validate --test fracture -- --ignored
+/// --nocapture bar_curves`.
+#[test]
+#[ignore = "prints the curves of docs/fracture.md"]
+fn bar_curves() {
+    for mode in [acme_core::Mode::Classic, acme_core::Mode::Modern] {
+        let c = fracture::bar_curve(mode, Size::Full).unwrap();
+        for (e, s) in &c.points {
+            println!(
+                "CURVE {mode:?} {:.3} {:.4}",
+                e / c.dent_strain,
+                s / (c.young * c.dent_strain)
+            );
+        }
+    }
+}

@@ -8,6 +8,7 @@ use acme_shape::Real;
 use rayon::prelude::*;
 
 use super::plasticity::{DentRule, yield_strain_factor};
+use super::split::retie_cut_patches;
 use crate::SimError;
 
 /// Bodies with fewer springs than this are checked serially.
@@ -115,12 +116,16 @@ pub struct DamageReport {
     pub broken_ends: Vec<[u32; 2]>,
     /// Interior particles the broken springs exposed (now peripheral), ascending.
     pub exposed: Vec<u32>,
+    /// Embedded-surface patches whose dual cell the broken springs cut, tied again to an
+    /// intact cell (those with none left around them keep their tie).
+    pub retied_patches: usize,
 }
 
 /// Checks every spring of `body` against `thresholds` at the current positions: a spring past
 /// the breaking strain is removed (fracture comes first, so a spring past both thresholds in
 /// one step breaks), any other spring past the dent strain dents. Then the interior particles
-/// that lost an axis spring become peripheral.
+/// that lost an axis spring become peripheral, and the surface patches whose dual cell a broken
+/// spring cut are tied to an intact cell again where one is left.
 ///
 /// With `affected` (the classic affected front), springs with both ends unaffected are
 /// skipped: such particles have moved rigidly, so their springs cannot have changed.
@@ -185,6 +190,7 @@ pub fn damage_body(
     if !report.broken.is_empty() {
         body.remove_springs(&report.broken)?;
         report.exposed = body.reclassify_exposed();
+        report.retied_patches = retie_cut_patches(body, &report.broken_ends);
     }
     Ok(report)
 }

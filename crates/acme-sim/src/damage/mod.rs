@@ -7,8 +7,9 @@
 //! 1. each spring is judged at its current length: past the breaking strain it breaks;
 //!    otherwise, past the dent strain, it dents ([`DentRule`]). Fracture is judged first, so a
 //!    spring that passes both thresholds in one step breaks;
-//! 2. the broken springs are removed together, and interior particles that lost an axis
-//!    spring become peripheral (they join contact detection at the next step);
+//! 2. the broken springs are removed together, interior particles that lost an axis spring
+//!    become peripheral (they join contact detection at the next step), and embedded-surface
+//!    patches whose dual cell a broken spring cut are tied to an intact cell again;
 //! 3. only a body that lost a spring is tested for separation ([`components`]); if it has
 //!    fallen apart, each component becomes a body of its own ([`split_body`]) with a new
 //!    handle and its own state (accelerations carried over particle by particle).

@@ -3,7 +3,9 @@
 
 use std::collections::HashMap;
 
-use acme_core::{Body, EmbeddedSurface, MaterialBuilder, SpringTable, Springs, SurfacePatch};
+use acme_core::{
+    Body, EmbeddedSurface, MaterialBuilder, PatchBinding, SpringTable, Springs, SurfacePatch,
+};
 use acme_core::{Particles, Vector};
 use acme_shape::{Dim, Real};
 
@@ -84,10 +86,12 @@ pub struct Piece {
 /// The embedded surface, if any, is shared out: a patch whose particles (its corners of
 /// non-zero weight or gradient) all lie in one piece goes to that piece unchanged; a patch
 /// whose corners lie in several goes to the piece that holds the largest share of its weight
-/// and is tied again to that piece's lattice by the usual rules ([`Body::embed_surface`]).
-/// Every axis-neighbour pair that the split separates gives each side a new patch on the
-/// crack face (centroid at the cell face, area l², or l in 2D, normal toward the other
-/// piece), so pieces meet each other through their crack faces as well.
+/// and is tied again there ([`tie_to_intact_cell`] around its heaviest corner in that piece),
+/// or dropped if no intact cell is left around it. Every axis-neighbour pair that the split
+/// separates gives each side a new patch on the crack face (centroid at the cell face, area
+/// l², or l in 2D, normal toward the other piece), tied the same way, so pieces meet each
+/// other through their crack faces as well. A piece too small to hold a complete dual cell
+/// gets no surface: it meets other bodies through its bumper.
 ///
 /// # Errors
 /// [`SimError::InvalidParameter`] when `components` is not one of this body's;
@@ -142,13 +146,13 @@ pub fn split_body(body: &Body, components: &Components) -> Result<Vec<Piece>, Si
         sp.rest_length.push(s.rest_length[i]);
         sp.stiffness.push(s.stiffness[i]);
     }
-    let (whole, rebind) = share_surface(body, label, &local, k);
+    let (whole, rebind, cracks) = share_surface(body, label, &local, k);
     let src = &body.particles;
     let mut pieces = Vec::with_capacity(k);
-    for (c, ((ids, springs), (surface, rebind))) in members
+    for (c, ((ids, springs), ((surface, rebind), cracks))) in members
         .into_iter()
         .zip(springs)
-        .zip(whole.into_iter().zip(rebind))
+        .zip(whole.into_iter().zip(rebind).zip(cracks))
         .enumerate()
     {
         let take = |v: &[Vector]| ids.iter().map(|&p| v[p as usize]).collect::<Vec<_>>();
@@ -176,17 +180,31 @@ pub fn split_body(body: &Body, components: &Components) -> Result<Vec<Piece>, Si
             surface: EmbeddedSurface::empty(body.dim, body.lattice_origin, body.cell_size),
         };
         let mut surface = surface;
-        if !rebind.is_empty() {
-            piece.embed_surface(&rebind)?;
-            let tied = std::mem::replace(
-                &mut piece.surface,
-                EmbeddedSurface::empty(body.dim, body.lattice_origin, body.cell_size),
-            );
-            surface.reference.extend(tied.reference);
-            surface.corners.extend(tied.corners);
-            surface.weights.extend(tied.weights);
-            surface.gradients.extend(tied.gradients);
-            surface.binding.extend(tied.binding);
+        let sites: HashMap<[i32; 3], u32> = if rebind.is_empty() && cracks.is_empty() {
+            HashMap::new()
+        } else {
+            piece
+                .particles
+                .site
+                .iter()
+                .enumerate()
+                .map(|(p, &s)| (s, p as u32))
+                .collect()
+        };
+        for (patch, anchor) in rebind {
+            if let Some(t) = tie_to_intact_cell(&piece, &sites, patch, anchor) {
+                t.push_to(&mut surface);
+            }
+        }
+        for face in cracks {
+            if let Some(t) = crack_patch(&piece, &sites, face) {
+                t.push_to(&mut surface);
+            }
+        }
+        if !has_complete_cell(&piece) {
+            // A fragment smaller than a lattice cell cannot carry a surface that turns with
+            // it: it meets other bodies through its bumper (docs/fracture.md).
+            surface = EmbeddedSurface::empty(body.dim, body.lattice_origin, body.cell_size);
         }
         piece.surface = surface;
         pieces.push(Piece {
@@ -199,18 +217,20 @@ pub fn split_body(body: &Body, components: &Components) -> Result<Vec<Piece>, Si
 
 /// Per piece: the patches it takes unchanged (corners renumbered), and the reference patches
 /// it must tie again (split patches and new crack faces).
-fn share_surface(
-    body: &Body,
-    label: &[u32],
-    local: &[u32],
-    k: usize,
-) -> (Vec<EmbeddedSurface>, Vec<Vec<SurfacePatch>>) {
+type Shares = (
+    Vec<EmbeddedSurface>,
+    Vec<Vec<(SurfacePatch, u32)>>,
+    Vec<Vec<CrackFace>>,
+);
+
+fn share_surface(body: &Body, label: &[u32], local: &[u32], k: usize) -> Shares {
     let src = &body.surface;
     let empty = || EmbeddedSurface::empty(body.dim, body.lattice_origin, body.cell_size);
     let mut whole: Vec<EmbeddedSurface> = (0..k).map(|_| empty()).collect();
-    let mut rebind: Vec<Vec<SurfacePatch>> = vec![Vec::new(); k];
+    let mut rebind: Vec<Vec<(SurfacePatch, u32)>> = vec![Vec::new(); k];
+    let mut cracks: Vec<Vec<CrackFace>> = vec![Vec::new(); k];
     if src.is_empty() {
-        return (whole, rebind);
+        return (whole, rebind, cracks);
     }
     for i in 0..src.len() {
         let used: Vec<usize> = (0..8)
@@ -245,7 +265,15 @@ fn share_surface(
                 }
             }
             share.sort_by(|a, b| b.1.total_cmp(&a.1).then(a.0.cmp(&b.0)));
-            rebind[share[0].0 as usize].push(src.reference[i]);
+            let c = share[0].0;
+            // Anchored at its heaviest corner in that piece.
+            let anchor = used
+                .iter()
+                .filter(|&&j| label[src.corners[i][j] as usize] == c)
+                .max_by(|&&a, &&b| src.weights[i][a].abs().total_cmp(&src.weights[i][b].abs()))
+                .map(|&j| local[src.corners[i][j] as usize])
+                .unwrap_or(0);
+            rebind[c as usize].push((src.reference[i], anchor));
         }
     }
     // Crack faces between axis neighbours that now lie in different pieces.
@@ -256,11 +284,6 @@ fn share_surface(
         .enumerate()
         .map(|(p, &s)| (s, p as u32))
         .collect();
-    let l = body.cell_size;
-    let area = match body.dim {
-        Dim::Two => l,
-        Dim::Three => l * l,
-    };
     for (p, &sp) in body.particles.site.iter().enumerate() {
         for axis in 0..body.dim.count() {
             for sign in [-1i32, 1] {
@@ -270,17 +293,244 @@ fn share_surface(
                 if label[q as usize] == label[p] {
                     continue;
                 }
-                let mut normal = Vector::ZERO;
-                normal[axis] = sign as Real;
-                rebind[label[p] as usize].push(SurfacePatch {
-                    centroid: body.reference_position(p) + 0.5 * l * normal,
-                    normal,
-                    area,
+                cracks[label[p] as usize].push(CrackFace {
+                    particle: local[p],
+                    axis,
+                    sign,
                 });
             }
         }
     }
-    (whole, rebind)
+    (whole, rebind, cracks)
+}
+
+/// A new face of a particle whose axis neighbour went to another piece.
+#[derive(Clone, Copy, Debug)]
+struct CrackFace {
+    /// The particle, in its piece.
+    particle: u32,
+    axis: usize,
+    sign: i32,
+}
+
+/// Corner offsets of a dual cell (the first 4 in 2D).
+const CORNERS: [[i32; 3]; 8] = [
+    [0, 0, 0],
+    [1, 0, 0],
+    [0, 1, 0],
+    [1, 1, 0],
+    [0, 0, 1],
+    [1, 0, 1],
+    [0, 1, 1],
+    [1, 1, 1],
+];
+
+/// Trilinear (bilinear in 2D) weights and their gradients at local coordinate `xi` of a dual
+/// cell of edge `l`, as `acme_core::EmbeddedSurface` uses them.
+fn trilinear(xi: [Real; 3], dim: Dim, l: Real) -> ([Real; 8], [Vector; 8]) {
+    let d = dim.count();
+    let mut w = [0.0; 8];
+    let mut g = [Vector::ZERO; 8];
+    for (n, q) in CORNERS.iter().enumerate().take(1 << d) {
+        let f: [Real; 3] = [0, 1, 2].map(|a| match (a < d, q[a]) {
+            (false, _) => 1.0,
+            (true, 1) => xi[a],
+            (true, _) => 1.0 - xi[a],
+        });
+        let df: [Real; 3] = [0, 1, 2].map(|a| match (a < d, q[a]) {
+            (false, _) => 0.0,
+            (true, 1) => 1.0 / l,
+            (true, _) => -1.0 / l,
+        });
+        w[n] = f[0] * f[1] * f[2];
+        g[n] = Vector::new(
+            df[0] * f[1] * f[2],
+            f[0] * df[1] * f[2],
+            f[0] * f[1] * df[2],
+        );
+    }
+    (w, g)
+}
+
+/// The patch of a crack face: centroid at the cell face, area l² (l in 2D), normal toward the
+/// other piece, tied to the piece by [`tie_to_intact_cell`] around its particle.
+fn crack_patch(piece: &Body, sites: &HashMap<[i32; 3], u32>, face: CrackFace) -> Option<TiedPatch> {
+    let l = piece.cell_size;
+    let mut normal = Vector::ZERO;
+    normal[face.axis] = face.sign as Real;
+    let patch = SurfacePatch {
+        centroid: piece.reference_position(face.particle as usize) + 0.5 * l * normal,
+        normal,
+        area: match piece.dim {
+            Dim::Two => l,
+            Dim::Three => l * l,
+        },
+    };
+    tie_to_intact_cell(piece, sites, patch, face.particle)
+}
+
+/// Ties a reference patch to the lattice of `body` through the intact dual cell nearest to it
+/// among those that have particle `anchor` as a corner: a cell whose corners are all present
+/// and still joined by their axis springs, so that its deformation gradient is the material's
+/// and not a crack's opening. The trilinear weights are extrapolated to the patch when it lies
+/// outside the cell (exact for affine motion). `None` when no such cell exists.
+pub(super) fn tie_to_intact_cell(
+    body: &Body,
+    sites: &HashMap<[i32; 3], u32>,
+    patch: SurfacePatch,
+    anchor: u32,
+) -> Option<TiedPatch> {
+    let (dim, l) = (body.dim, body.cell_size);
+    let d = dim.count();
+    let n = 1usize << d;
+    let sa = body.particles.site[anchor as usize];
+    let mut best: Option<(Real, [i32; 3], [u32; 8])> = None;
+    for choice in 0..n {
+        let mut c = sa;
+        for (a, ca) in c.iter_mut().enumerate().take(d) {
+            *ca -= ((choice >> a) & 1) as i32;
+        }
+        let mut corners = [anchor; 8];
+        let complete = CORNERS.iter().take(n).enumerate().all(|(k, q)| {
+            let site = [c[0] + q[0], c[1] + q[1], c[2] + q[2]];
+            sites.get(&site).map(|&i| corners[k] = i).is_some()
+        });
+        if !complete || !cell_intact(body, &corners, n) {
+            continue;
+        }
+        let xi = local_coordinates(body, patch.centroid, c);
+        let outside: Real = (0..d)
+            .map(|a| {
+                let e = (-xi[a]).max(xi[a] - 1.0).max(0.0);
+                e * e
+            })
+            .sum();
+        if best.is_none_or(|b| outside < b.0) {
+            best = Some((outside, c, corners));
+        }
+    }
+    let (_, c, corners) = best?;
+    let (weights, gradients) = trilinear(local_coordinates(body, patch.centroid, c), dim, l);
+    Some(TiedPatch {
+        patch,
+        corners,
+        weights,
+        gradients,
+        binding: PatchBinding::Extrapolated,
+    })
+}
+
+/// Re-ties the embedded-surface patches of `body` whose dual cell was cut by the springs that
+/// just broke (`broken`, their end particles): such a cell's deformation gradient measures the
+/// crack's opening, which would turn and stretch the patch without bound. Each is tied again
+/// by [`tie_to_intact_cell`] around its heaviest corner; one with no intact cell left there
+/// keeps its tie (dropping it would open a hole in the surface, through which the other
+/// body's patches find distant partners). Returns the number re-tied.
+pub(super) fn retie_cut_patches(body: &mut Body, broken: &[[u32; 2]]) -> usize {
+    if body.surface.is_empty() || broken.is_empty() {
+        return 0;
+    }
+    let pairs: std::collections::HashSet<(u32, u32)> =
+        broken.iter().map(|&[a, b]| (a.min(b), a.max(b))).collect();
+    let src = &body.surface;
+    let cut: Vec<(usize, u32)> = (0..src.len())
+        .filter_map(|i| {
+            let used: Vec<usize> = (0..8)
+                .filter(|&j| src.weights[i][j] != 0.0 || src.gradients[i][j] != Vector::ZERO)
+                .collect();
+            let c = &src.corners[i];
+            let is_cut = used.iter().any(|&a| {
+                used.iter()
+                    .any(|&b| pairs.contains(&(c[a].min(c[b]), c[a].max(c[b]))))
+            });
+            let heaviest = used
+                .iter()
+                .max_by(|&&a, &&b| src.weights[i][a].abs().total_cmp(&src.weights[i][b].abs()))
+                .map(|&j| c[j]);
+            is_cut.then_some((i, heaviest.unwrap_or(c[0])))
+        })
+        .collect();
+    if cut.is_empty() {
+        return 0;
+    }
+    let sites: HashMap<[i32; 3], u32> = body
+        .particles
+        .site
+        .iter()
+        .enumerate()
+        .map(|(p, &s)| (s, p as u32))
+        .collect();
+    let ties: Vec<(usize, TiedPatch)> = cut
+        .iter()
+        .filter_map(|&(i, anchor)| {
+            tie_to_intact_cell(body, &sites, body.surface.reference[i], anchor).map(|t| (i, t))
+        })
+        .collect();
+    let s = &mut body.surface;
+    for (i, t) in &ties {
+        s.corners[*i] = t.corners;
+        s.weights[*i] = t.weights;
+        s.gradients[*i] = t.gradients;
+        s.binding[*i] = t.binding;
+    }
+    ties.len()
+}
+
+/// Coordinates of reference point `x` in the dual cell with lower corner site `c`, in cells.
+fn local_coordinates(body: &Body, x: Vector, c: [i32; 3]) -> [Real; 3] {
+    let origin = body.lattice_origin
+        + body.cell_size * Vector::new(c[0] as Real, c[1] as Real, c[2] as Real);
+    let r = (x - origin) / body.cell_size;
+    [r.x, r.y, if body.dim == Dim::Two { 0.0 } else { r.z }]
+}
+
+/// Whether every pair of `corners` (the first `n`) that are axis neighbours is joined by a
+/// spring.
+fn cell_intact(body: &Body, corners: &[u32; 8], n: usize) -> bool {
+    (0..n).all(|a| {
+        (0..n)
+            .filter(|&b| b > a && (a ^ b).count_ones() == 1)
+            .all(|b| joined(body, corners[a], corners[b]))
+    })
+}
+
+/// Whether particles `a` and `b` share a spring.
+fn joined(body: &Body, a: u32, b: u32) -> bool {
+    body.spring_table
+        .of(a)
+        .iter()
+        .any(|&s| body.springs.ends[s as usize].contains(&b))
+}
+
+/// Whether some particle of `body` is the lower corner of a complete dual cell.
+fn has_complete_cell(body: &Body) -> bool {
+    let n = 1usize << body.dim.count();
+    let sites: std::collections::HashSet<[i32; 3]> = body.particles.site.iter().copied().collect();
+    body.particles.site.iter().any(|s| {
+        CORNERS
+            .iter()
+            .take(n)
+            .all(|q| sites.contains(&[s[0] + q[0], s[1] + q[1], s[2] + q[2]]))
+    })
+}
+
+/// A patch with its tie to the lattice.
+pub(super) struct TiedPatch {
+    patch: SurfacePatch,
+    corners: [u32; 8],
+    weights: [Real; 8],
+    gradients: [Vector; 8],
+    binding: PatchBinding,
+}
+
+impl TiedPatch {
+    fn push_to(self, s: &mut EmbeddedSurface) {
+        s.reference.push(self.patch);
+        s.corners.push(self.corners);
+        s.weights.push(self.weights);
+        s.gradients.push(self.gradients);
+        s.binding.push(self.binding);
+    }
 }
 
 /// The colour of piece `index` (from 0) of a body of colour `parent`: the first keeps it,
