@@ -151,6 +151,21 @@ fn crossing(t: &[Real], y: &[Real], level: Real, rising: bool) -> Option<Real> {
     })
 }
 
+/// Every time a sampled signal crosses zero going up (`rising`) or down, interpolated.
+fn crossings(t: &[Real], y: &[Real], rising: bool) -> Vec<Real> {
+    (1..t.len())
+        .filter_map(|i| {
+            let (a, b) = (y[i - 1], y[i]);
+            let hit = if rising {
+                a < 0.0 && b >= 0.0
+            } else {
+                a > 0.0 && b <= 0.0
+            };
+            hit.then(|| t[i - 1] + (t[i] - t[i - 1]) * a / (a - b))
+        })
+        .collect()
+}
+
 /// Every case of this group and, at Full size, the bars' convergence table (markdown).
 #[must_use]
 pub fn cases(size: Size) -> (Vec<CaseResult>, Vec<String>) {
@@ -181,8 +196,10 @@ pub fn cases(size: Size) -> (Vec<CaseResult>, Vec<String>) {
 /// - modern: a 200×1 strip of the 2D modern lattice (its surface correction makes the one-row
 ///   strip exactly k = E·l), velocity Verlet, the modern timestep rule;
 /// - `chain-wave-speed-bar`, modern: a square bar of the default 3D lattice (6 + 12,
-///   surface-corrected; 6×6×200, Fast 4×4×120). The bar speed is `√(E_eff/ρ)` with the bar's
-///   static modulus E_eff, which the note gives beside the 1 % check against `c0`.
+///   surface-corrected; 6×6×200, Fast 4×4×120) against `c0`, 1 % (it fails: the bar's static
+///   modulus E_eff is below E);
+/// - `chain-wave-speed-bar-static`: the same speed against `√(E_eff/ρ)` with the bar's
+///   measured static modulus, 1 % (the dynamics consistent with the statics).
 #[must_use]
 pub fn chain_wave_speed(size: Size) -> Vec<CaseResult> {
     let mut out = guard("chain-wave-speed", Mode::Classic, || {
@@ -233,7 +250,7 @@ pub fn chain_wave_speed(size: Size) -> Vec<CaseResult> {
     out
 }
 
-/// `chain-wave-speed-bar` alone (see [`chain_wave_speed`]); also returns nothing else.
+/// `chain-wave-speed-bar` and `chain-wave-speed-bar-static` (see [`chain_wave_speed`]).
 #[must_use]
 pub fn chain_wave_speed_bar(size: Size) -> Vec<CaseResult> {
     let (bar_n, bar_section) = match size {
@@ -260,11 +277,26 @@ pub fn chain_wave_speed_bar(size: Size) -> Vec<CaseResult> {
                 Check::Relative(0.01),
             )
             .with_note(format!(
-                "{bar_section}×{bar_section}×{bar_n} bar, 6 + 12 surface-corrected, {}; static \
-                 E_eff/E = {:.4}, speed/√(E_eff/ρ) = {:.4}",
+                "{bar_section}×{bar_section}×{bar_n} bar, 6 + 12 surface-corrected, {}, against \
+                 √(E/ρ): the bar is soft, static E_eff/E = {:.4} (the surface correction leaves \
+                 thin bars soft: 4×4 0.966, 10×10 0.988, 16×16 0.993), so √(E_eff/ρ) = {:.2} m/s",
                 run.note,
                 e_eff / YOUNG,
-                run.speed / c_eff
+                c_eff
+            )),
+            CaseResult::new(
+                "chain-wave-speed-bar-static",
+                Mode::Modern,
+                run.speed,
+                c_eff,
+                Check::Relative(0.01),
+            )
+            .with_note(format!(
+                "the same pulse against √(E_eff/ρ) with E_eff = {:.4}·E this bar's static \
+                 modulus (uniaxial stress, acme_core::statics): a long wave in a thin bar runs \
+                 at its static bar speed (Pochhammer's long-wave limit); a consistency check \
+                 of the dynamics with the statics, not the √(E/ρ) case",
+                e_eff / YOUNG
             )),
         ])
     })
@@ -380,17 +412,88 @@ fn pulse_speed(
 // ---------------------------------------------------------------------------------------------
 // bars-contact-time
 
+/// How two bars end-on meet.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum BarsJoint {
+    /// Classic bumper springs between the end particles (`k_new = k/2` for two equal
+    /// chains, `d_t = l`).
+    Bumper,
+    /// The embedded-surface contact: each bar carries its box's faces as patches (one per
+    /// cell face, half a cell beyond the outer particles); traction `κ·overlap`,
+    /// `κ = β·E/l` per bar in series, so a 1×1 chain meets through `κ·l² = β·E·l/2`: β = 2
+    /// makes the joint one lattice spring.
+    Surface {
+        /// β of [`ContactModel::Surface`].
+        beta: Real,
+    },
+}
+
+/// Two equal bars (L = 0.1 m each, 1 m/s relative, e = 1) end-on: the lattice, the joint and
+/// the resolution.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BarsSetup {
+    /// Cells along each bar, L/l.
+    pub cells: usize,
+    /// Cells across (1: a single row of particles).
+    pub section: usize,
+    /// The bars' lattice.
+    pub lattice: LatticeOptions,
+    /// How they meet.
+    pub joint: BarsJoint,
+    /// A fixed step of this fraction of a grid transit `l/c0` (ω·dt for the chain), or the
+    /// modern step rule (`None`).
+    pub step: Option<Real>,
+}
+
+impl BarsSetup {
+    /// Two 1×1×`cells` chains of the thesis's lattice (axis springs, k = E·l, whose
+    /// long-wavelength speed is exactly `√(E/ρ)`), meeting through `joint`.
+    #[must_use]
+    pub fn chain(cells: usize, joint: BarsJoint) -> Self {
+        Self {
+            cells,
+            section: 1,
+            lattice: LatticeOptions::classic(),
+            joint,
+            step: None,
+        }
+    }
+}
+
+/// The joint of the runner's case: the embedded surface at β = 2, as stiff as the chain.
+pub const BARS_JOINT: BarsJoint = BarsJoint::Surface { beta: 2.0 };
+
+/// The fixed step (fraction of l/c0) of the lattice-exact bars lines: small enough that
+/// velocity Verlet's O(dt²) error (measured: a quarter per halving) is a few hundredths of a
+/// transit.
+pub const BARS_EXACT_STEP: Real = 0.05;
+
 /// `bars-contact-time` (VALIDATION.md §3 test 2, §7B): two equal bars of the thesis's lattice
-/// (1×1×N axis-spring chains, L = 0.1 m, N = L/l = 50) meet end-on at 1 m/s through a bumper
-/// spring (k_new = k/2, d_t = l), with velocity Verlet and the modern timestep rule. Contact
-/// lasts while the two end particles are closer than d_t (crossings interpolated between steps).
-/// Saint-Venant: `t_c = 2L/c0 = 2.098 ms`, tolerance exactly one grid transit `l/c0` (41.9 µs);
-/// the velocities exchange: `e = 1 ± 0.01` (centres of mass after separation).
+/// (1×1×N axis-spring chains, L = 0.1 m, N = L/l = 50) meet end-on at 1 m/s through the
+/// embedded-surface contact at β = 2 ([`BARS_JOINT`]), velocity Verlet and the modern timestep
+/// rule. β = 2 is not fitted: the material between the two end particles is half a cell of
+/// each bar, stiffness `2E·A/l` each, `E·A/l = E·l` in series, which is what β = 2 gives
+/// (`κ·A = β·E·l/2`); the joined bars are then one uniform chain. Contact lasts from the end
+/// faces' first touch to their last separation (crossings interpolated between steps).
+/// Lines:
+/// - `bars-contact-time`: Saint-Venant `t_c = 2L/c0 = 2.098 ms`, `c0 = √(E/ρ)`, which is the
+///   chain's own long-wavelength speed (k = E·l, m = ρ·l³); tolerance exactly one grid transit
+///   `l/c0` (20.98 µs at L/l = 50);
+/// - `bars-restitution`: the velocities exchange, `e = 1 ± 0.01` (centres of mass after
+///   separation);
+/// - `bars-contact-time-lattice`, `bars-restitution-lattice`: the same chains at a fixed step
+///   of [`BARS_EXACT_STEP`]·l/c0 against the exact solution of the uniform chain
+///   ([`chain_impact_exact`]), ±0.05 transits and ±1e-3: the simulation against the lattice's
+///   own answer, which separates the contact and the integrator from the lattice's
+///   dispersion.
 #[must_use]
 pub fn bars_contact_time(size: Size) -> Vec<CaseResult> {
     let _ = size;
-    guard("bars-contact-time", Mode::Modern, || {
-        let run = bars_run(50)?;
+    let n = 50;
+    let mut out = guard("bars-contact-time", Mode::Modern, || {
+        let run = bars_run_with(BarsSetup::chain(n, BARS_JOINT))?;
+        let bumper = bars_run_with(BarsSetup::chain(n, BarsJoint::Bumper))?;
+        let (exact_tc, exact_e) = chain_impact_exact(n);
         Ok(vec![
             CaseResult::new(
                 "bars-contact-time",
@@ -400,8 +503,15 @@ pub fn bars_contact_time(size: Size) -> Vec<CaseResult> {
                 Check::Absolute(run.transit),
             )
             .with_note(format!(
-                "2L/c0, L/l = 50, axis-stencil bars, bumper contact, Verlet; tol = l/c0; {} steps",
-                run.steps
+                "2L/c0, L/l = {n}, axis-stencil chains, {}, Verlet, modern step rule; tol = l/c0; \
+                 excess {:+.3} transits ({} steps). The uniform chain's exact excess is {:+.3} \
+                 (lattice dispersion, growing as N^(1/3): over one transit from L/l ≈ 100, \
+                 docs table); bumper joint (k/2): {:+.3}",
+                joint_name(BARS_JOINT),
+                (run.contact_time - run.reference) / run.transit,
+                run.steps,
+                exact_tc - 2.0 * n as Real,
+                (bumper.contact_time - bumper.reference) / bumper.transit,
             )),
             CaseResult::new(
                 "bars-restitution",
@@ -410,31 +520,122 @@ pub fn bars_contact_time(size: Size) -> Vec<CaseResult> {
                 1.0,
                 Check::Absolute(0.01),
             )
-            .with_note("velocities exchange: e from the centres of mass after separation"),
+            .with_note(format!(
+                "velocities exchange: e from the centres of mass after separation. The uniform \
+                 chain's exact e at L/l = {n} is {exact_e:.5} (energy left in the dispersed \
+                 wave), so no joint as stiff as the lattice meets ±0.01 here (from L/l ≈ 200); \
+                 bumper joint (k/2): {:.5}",
+                bumper.restitution
+            )),
         ])
-    })
+    });
+    out.extend(guard("bars-contact-time-lattice", Mode::Modern, || {
+        let mut setup = BarsSetup::chain(n, BARS_JOINT);
+        setup.step = Some(BARS_EXACT_STEP);
+        let run = bars_run_with(setup)?;
+        let (exact_tc, exact_e) = chain_impact_exact(n);
+        Ok(vec![
+            CaseResult::new(
+                "bars-contact-time-lattice",
+                Mode::Modern,
+                run.contact_time / run.transit,
+                exact_tc,
+                Check::Absolute(0.05),
+            )
+            .with_note(format!(
+                "t_c in transits l/c0, L/l = {n}, {}, fixed step {BARS_EXACT_STEP}·l/c0, \
+                 against the exact uniform chain (Schrödinger's Bessel solution with images)",
+                joint_name(BARS_JOINT)
+            )),
+            CaseResult::new(
+                "bars-restitution-lattice",
+                Mode::Modern,
+                run.restitution,
+                exact_e,
+                Check::Absolute(1e-3),
+            )
+            .with_note("e of the same run against the exact uniform chain's"),
+        ])
+    }));
+    out
 }
 
-/// The bars' contact time and restitution over L/l (markdown), with a fit of the excess.
+fn joint_name(joint: BarsJoint) -> String {
+    match joint {
+        BarsJoint::Bumper => "bumper contact (k/2, d_t = l)".into(),
+        BarsJoint::Surface { beta } => format!("embedded-surface contact β = {beta}"),
+    }
+}
+
+/// The bars' contact time and restitution over L/l (markdown): both joints against
+/// Saint-Venant and the exact uniform chain, then square 3D bars of the default lattice.
 #[must_use]
 pub fn bars_table(cells: &[usize]) -> String {
     let mut t = String::from(
         "### Two bars end-on: convergence (VALIDATION.md §3 test 2)\n\n\
-         L = 0.1 m each, E = 10 MPa, ρ = 1100 kg/m³, 1 m/s, 1×1×N axis-spring bars, bumper \
-         contact (k/2, d_t = l), velocity Verlet, modern step rule. Saint-Venant: t_c = 2L/c0 = \
-         2.098 ms, e = 1.\n\n\
-         | L/l | t_c (ms) | t_c/(2L/c0) | excess in transits l/c0 | e |\n|---|---|---|---|---|\n",
+         L = 0.1 m each, E = 10 MPa, ρ = 1100 kg/m³, 1 m/s, 1×1×N axis-spring chains, velocity \
+         Verlet, modern step rule. Saint-Venant: t_c = 2L/c0 = 2.098 ms, e = 1. Excess = \
+         (t_c − 2L/c0)/(l/c0), in grid transits (the case's tolerance is 1). Exact chain: the \
+         uniform chain of 2N masses whose middle spring acts in compression only (the β = 2 \
+         joint), solved with Schrödinger's Bessel functions (`chain_impact_exact`, no time \
+         step).\n\n\
+         | L/l | bumper (k/2) excess | bumper e | surface β = 2 excess | β = 2 e | exact chain \
+         excess | exact e |\n|---|---|---|---|---|---|---|\n",
     );
+    let cell = |r: &Fallible<BarsRun>| match r {
+        Ok(r) => format!(
+            "{:+.3} | {:.5}",
+            (r.contact_time - r.reference) / r.transit,
+            r.restitution
+        ),
+        Err(e) => format!("failed: {e} | "),
+    };
     for &n in cells {
-        match bars_run(n) {
-            Ok(r) => t.push_str(&format!(
-                "| {n} | {:.4} | {:.5} | {:.3} | {:.5} |\n",
-                r.contact_time * 1e3,
-                r.contact_time / r.reference,
-                (r.contact_time - r.reference) / r.transit,
-                r.restitution
+        let bumper = bars_run_with(BarsSetup::chain(n, BarsJoint::Bumper));
+        let surface = bars_run_with(BarsSetup::chain(n, BARS_JOINT));
+        let (tc, e) = chain_impact_exact(n);
+        t.push_str(&format!(
+            "| {n} | {} | {} | {:+.3} | {e:.5} |\n",
+            cell(&bumper),
+            cell(&surface),
+            tc - 2.0 * n as Real
+        ));
+    }
+    t.push_str(
+        "\nSquare bars of the default 3D lattice (6 + 12, surface-corrected), the same \
+         surface contact (patches on the box faces), modern step rule. E_bar: the bar's \
+         static modulus (uniaxial stress); 2L/c_bar uses c_bar = √(E_bar/ρ). Lateral modes \
+         (Poisson's ratio 1/4, the section a few cells across) lengthen the contact by several \
+         transits: the 1D chain above is the case's lattice.\n\n\
+         | section | L/l | E_bar/E | t_c (ms) | excess vs 2L/c0 | excess vs 2L/c_bar | e |\n\
+         |---|---|---|---|---|---|---|\n",
+    );
+    for (section, n) in [(4, 50), (6, 50), (6, 100)] {
+        let run = bars_run_with(BarsSetup {
+            cells: n,
+            section,
+            lattice: LatticeOptions::modern(),
+            joint: BARS_JOINT,
+            step: None,
+        });
+        let e_bar = bar_modulus([n, section, section]);
+        match (run, e_bar) {
+            (Ok(r), Ok(eb)) => {
+                let ratio = eb / YOUNG;
+                let t_bar = r.reference / ratio.sqrt();
+                t.push_str(&format!(
+                    "| {section}×{section} | {n} | {ratio:.4} | {:.4} | {:+.3} | {:+.3} | {:.5} |\n",
+                    r.contact_time * 1e3,
+                    (r.contact_time - r.reference) / r.transit,
+                    (r.contact_time - t_bar) / r.transit,
+                    r.restitution
+                ));
+            }
+            (r, eb) => t.push_str(&format!(
+                "| {section}×{section} | {n} | failed: {:?} {:?} | | | | |\n",
+                r.err().map(|e| e.to_string()),
+                eb.err().map(|e| e.to_string())
             )),
-            Err(e) => t.push_str(&format!("| {n} | failed: {e} | | | |\n")),
         }
     }
     t
@@ -443,93 +644,275 @@ pub fn bars_table(cells: &[usize]) -> String {
 /// What one run of two bars end-on gives.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct BarsRun {
-    /// Measured contact duration (s).
+    /// Measured contact duration (s): from the end faces' first touch to their last
+    /// separation (their signed gap crossing zero, interpolated between steps).
     pub contact_time: Real,
-    /// Saint-Venant's 2L/c0 (s).
+    /// Sum of the lengths of the steps that ended with a nonzero contact force (s): the
+    /// step-resolved time in contact, a check on `contact_time` (shorter when the ends chatter).
+    pub force_time: Real,
+    /// Saint-Venant's 2L/c0 (s), `c0 = √(E/ρ)`.
     pub reference: Real,
     /// One grid transit l/c0 (s).
     pub transit: Real,
     /// Relative speed after over before.
     pub restitution: Real,
+    /// Largest total contact force (N).
+    pub peak_force: Real,
+    /// Separate touches within the impact (1 without chatter).
+    pub episodes: usize,
     /// Steps run.
     pub steps: u64,
 }
 
-/// Two bars of `n` cells each (L = 0.1 m) end-on at 1 m/s; see [`bars_contact_time`].
+/// Two 1×1×`n` chains with bumper contact; see [`bars_run_with`].
+///
+/// # Errors
+/// As [`bars_run_with`].
+pub fn bars_run(n: usize) -> Fallible<BarsRun> {
+    bars_run_with(BarsSetup::chain(n, BarsJoint::Bumper))
+}
+
+/// The faces of a box of cells (one patch per cell face), outward normals: the exact surface
+/// of a block built by [`block`].
+fn box_patches(cells: [usize; 3], l: Real, corner: Vector) -> Vec<acme_shape::SurfacePatch> {
+    let mut out = Vec::new();
+    for axis in 0..3 {
+        let (u, v) = ((axis + 1) % 3, (axis + 2) % 3);
+        for side in [0.0, 1.0] {
+            let mut normal = Vector::ZERO;
+            normal[axis] = 2.0 * side - 1.0;
+            for i in 0..cells[u] {
+                for j in 0..cells[v] {
+                    let mut c = corner;
+                    c[axis] += side * cells[axis] as Real * l;
+                    c[u] += (i as Real + 0.5) * l;
+                    c[v] += (j as Real + 0.5) * l;
+                    out.push(acme_shape::SurfacePatch {
+                        centroid: c,
+                        normal,
+                        area: l * l,
+                    });
+                }
+            }
+        }
+    }
+    out
+}
+
+/// Two equal bars end-on at 1 m/s, velocity Verlet and the modern step rule. The contact time
+/// is the time the end faces overlap: the signed gap (bumper: the end particles' least x
+/// distance less d_t = l; surface: the right bar's least end-patch x less the left bar's
+/// largest) crossing zero going down and then up, each crossing interpolated between steps.
 ///
 /// # Errors
 /// Errors of the simulation, or when the bars never touch or never separate.
-pub fn bars_run(n: usize) -> Result<BarsRun, Box<dyn Error>> {
+pub fn bars_run_with(setup: BarsSetup) -> Fallible<BarsRun> {
+    let n = setup.cells;
+    let s = setup.section;
     let length = 0.1;
     let l = length / n as Real;
     let v = 1.0;
     let gap = 0.25 * l;
     let material = rubber(1.0)?;
-    let mut left = block(
-        "left",
-        [n, 1, 1],
-        l,
+    let cells = [n, s, s];
+    let corners = [
         Vector::new(-length - 0.5 * gap, 0.0, 0.0),
-        LatticeOptions::classic(),
-        &material,
-    )?;
-    let mut right = block(
-        "right",
-        [n, 1, 1],
-        l,
         Vector::new(0.5 * gap, 0.0, 0.0),
-        LatticeOptions::classic(),
-        &material,
-    )?;
-    left.set_velocity(Vector::new(0.5 * v, 0.0, 0.0), Vector::ZERO)?;
-    right.set_velocity(Vector::new(-0.5 * v, 0.0, 0.0), Vector::ZERO)?;
-    let ext = Vector::new(3.0 * length, 0.05, 0.05);
+    ];
+    let mut bars = Vec::new();
+    for (name, corner, vx) in [
+        ("left", corners[0], 0.5 * v),
+        ("right", corners[1], -0.5 * v),
+    ] {
+        let mut bar = block(name, cells, l, corner, setup.lattice, &material)?;
+        if let BarsJoint::Surface { .. } = setup.joint {
+            bar.embed_surface(&box_patches(cells, l, corner))?;
+        }
+        bar.set_velocity(Vector::new(vx, 0.0, 0.0), Vector::ZERO)?;
+        bars.push(bar);
+    }
+    // The touching ends: particles at the end site, or the end faces' patches.
+    let ends: Vec<Vec<usize>> = bars
+        .iter()
+        .zip([n as i32 - 1, 0])
+        .zip([1.0, -1.0])
+        .map(|((b, site), sign)| match setup.joint {
+            BarsJoint::Bumper => (0..b.particle_count())
+                .filter(|&p| b.particles.site[p][0] == site)
+                .collect(),
+            BarsJoint::Surface { .. } => (0..b.surface.len())
+                .filter(|&q| b.surface.reference[q].normal.x * sign > 0.5)
+                .collect(),
+        })
+        .collect();
+    let ext = Vector::new(3.0 * length, 0.05 + s as Real * l, 0.05 + s as Real * l);
     let mut config = SimConfig::modern();
-    config.contact = ContactModel::Bumper { tolerance: None };
-    let mut sim = Simulation::new(scene(-ext, ext, vec![left, right])?, config)?;
+    config.contact = match setup.joint {
+        BarsJoint::Bumper => ContactModel::Bumper { tolerance: None },
+        BarsJoint::Surface { beta } => ContactModel::Surface { beta },
+    };
+    if let Some(f) = setup.step {
+        config.timestep = TimestepRule::Fixed(f * l / bar_speed());
+    }
+    let mut sim = Simulation::new(scene(-ext, ext, bars)?, config)?;
     let hs = sim.scene().bodies.handles();
     let (ha, hb) = (hs[0], hs[1]);
     let c0 = bar_speed();
     let t_ref = 2.0 * length / c0;
-    let (mut t, mut d) = (Vec::new(), Vec::new());
-    let gap_now = |sim: &Simulation| -> Real {
-        let a = sim.scene().bodies.get(ha).expect("left");
-        let b = sim.scene().bodies.get(hb).expect("right");
-        b.particles.position[0].x - a.particles.position[n - 1].x
+    let signed_gap = |sim: &Simulation| -> Fallible<Real> {
+        let a = sim.scene().bodies.get(ha).ok_or("left")?;
+        let b = sim.scene().bodies.get(hb).ok_or("right")?;
+        let xs = |body: &Body, idx: &[usize]| -> Vec<Real> {
+            match setup.joint {
+                BarsJoint::Bumper => idx.iter().map(|&p| body.particles.position[p].x).collect(),
+                BarsJoint::Surface { .. } => idx
+                    .iter()
+                    .map(|&q| body.surface.current_position(q, &body.particles).x)
+                    .collect(),
+            }
+        };
+        let left = xs(a, &ends[0])
+            .into_iter()
+            .fold(Real::NEG_INFINITY, Real::max);
+        let right = xs(b, &ends[1]).into_iter().fold(Real::INFINITY, Real::min);
+        Ok(match setup.joint {
+            BarsJoint::Bumper => right - left - l,
+            BarsJoint::Surface { .. } => right - left,
+        })
     };
-    t.push(0.0);
-    d.push(gap_now(&sim));
-    let mut ended_at = None;
+    let (mut t, mut d) = (vec![0.0], vec![signed_gap(&sim)?]);
+    let (mut loaded_time, mut peak) = (0.0, 0.0);
+    // A stiff joint lets the end particles chatter (touch, part, touch again) within one
+    // impact: the run goes on until the ends are half a cell apart after the last touch.
     while sim.time() < 3.0 * t_ref {
-        sim.step()?;
+        let rep = sim.step()?;
         t.push(sim.time());
-        d.push(gap_now(&sim));
-        if ended_at.is_none()
-            && sim
-                .drain_events()
-                .iter()
-                .any(|e| matches!(e, Event::ContactEnded { .. }))
-        {
-            ended_at = Some(sim.steps());
+        let g = signed_gap(&sim)?;
+        d.push(g);
+        if rep.contact_force > 0.0 {
+            loaded_time += rep.dt;
+            peak = rep.contact_force.max(peak);
         }
-        if ended_at.is_some_and(|s| sim.steps() > s + 20) {
+        if peak > 0.0 && g > 0.5 * l {
             break;
         }
     }
-    let begin = crossing(&t, &d, l, false).ok_or("the bars never touched")?;
-    let i0 = t.iter().position(|&x| x >= begin).unwrap_or(0);
-    let end = crossing(&t[i0..], &d[i0..], l, true).ok_or("the bars never separated")?;
+    let _ = sim.drain_events();
+    let downs: Vec<Real> = crossings(&t, &d, false);
+    let ups: Vec<Real> = crossings(&t, &d, true);
+    let begin = *downs.first().ok_or("the bars never touched")?;
+    let end = *ups
+        .last()
+        .filter(|&&u| u > begin)
+        .ok_or("the bars never separated")?;
     let a = sim.scene().bodies.get(ha).ok_or("left")?;
     let b = sim.scene().bodies.get(hb).ok_or("right")?;
     let va = a.momentum().x / a.total_mass();
     let vb = b.momentum().x / b.total_mass();
     Ok(BarsRun {
         contact_time: end - begin,
+        force_time: loaded_time,
         reference: t_ref,
         transit: l / c0,
         restitution: (vb - va) / v,
+        peak_force: peak,
+        episodes: downs.len(),
         steps: sim.steps(),
     })
+}
+
+/// The exact answer for two uniform chains end-on, a lattice reference independent of the
+/// simulation: two 1×1×`n` chains (masses m, springs k, ω = √(k/m) = c0/l) whose joint is one
+/// more spring k acting in compression only (the embedded surface at β = 2), free far ends,
+/// meeting at relative speed v. While the joint is compressed the two chains are one uniform
+/// chain of 2n masses, and the spring strains obey `ε̈_j = ω²(ε_{j+1} − 2ε_j + ε_{j−1})`, whose
+/// response to a unit rate at spring 0 is Schrödinger's `ε̇_j = J_{2j}(2ωt)`. The free ends
+/// (zero strain beyond them) are odd images of the joint's source 2n springs away, repeating
+/// every 4n, so the joint's compression is
+/// `v/(2ω)·B(x)`, `B(x) = S_0(x) + 2Σ_{i≥1} (−1)^i S_{4ni}(x)`, x = 2ωt,
+/// with `S_ν(x) = ∫_0^x J_ν = 2Σ_{k≥0} J_{ν+2k+1}(x)`. Contact ends at the first root x* of B:
+/// `t_c = x*/(2ω)`; the impulse `k·∫c dt` gives `e = ∫_0^{x*} B dx / (2n) − 1`. In the continuum
+/// limit B is 1 up to x = 4n and −1 after: `t_c = 2n·l/c0 = 2L/c0`, e = 1.
+///
+/// Returns (t_c in transits l/c0, e); Bessel functions by Miller's backward recurrence.
+#[must_use]
+pub fn chain_impact_exact(n: usize) -> (Real, Real) {
+    let period = 4 * n;
+    let b = |x: Real| -> Real {
+        let j = bessel_j_all(x, 0);
+        let s = |nu: usize| -> Real { 2.0 * j.iter().skip(nu + 1).step_by(2).sum::<Real>() };
+        let mut total = s(0);
+        let mut sign = -2.0;
+        let mut nu = period;
+        while nu < j.len() {
+            total += sign * s(nu);
+            sign = -sign;
+            nu += period;
+        }
+        total
+    };
+    // B > 0 from the start (S_0 > 0 for x > 0) until the reflected tension arrives near
+    // x = 4n: scan on a grid finer than J's oscillation, then bisect the first sign change.
+    let h = 0.25;
+    let (mut x, mut bx) = (h, b(h));
+    while bx > 0.0 {
+        x += h;
+        bx = b(x);
+    }
+    let (mut lo, mut hi) = (x - h, x);
+    for _ in 0..60 {
+        let mid = 0.5 * (lo + hi);
+        if b(mid) > 0.0 {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    let root = 0.5 * (lo + hi);
+    // ∫_0^{x*} B by Simpson's rule, intervals of at most 0.1 (J oscillates on 2π).
+    let m = 2 * ((root / 0.2).ceil() as usize).max(1);
+    let step = root / m as Real;
+    let integral = step / 3.0
+        * (0..=m)
+            .map(|i| {
+                let w = if i == 0 || i == m {
+                    1.0
+                } else if i % 2 == 1 {
+                    4.0
+                } else {
+                    2.0
+                };
+                w * b(i as Real * step)
+            })
+            .sum::<Real>();
+    (0.5 * root, integral / (2.0 * n as Real) - 1.0)
+}
+
+/// `J_0(x) … J_M(x)` for x ≥ 0, M past where they vanish (at least `m`), by Miller's
+/// backward recurrence `J_{ν−1} = (2ν/x)·J_ν − J_{ν+1}`, normalised by
+/// `J_0 + 2Σ_k J_{2k} = 1`.
+fn bessel_j_all(x: Real, m: usize) -> Vec<Real> {
+    if x == 0.0 {
+        let mut j = vec![0.0; m + 1];
+        j[0] = 1.0;
+        return j;
+    }
+    let top = (x.max(m as Real) + 20.0 + 12.0 * x.sqrt()) as usize | 1;
+    let mut j = vec![0.0; top + 2];
+    j[top] = 1e-300;
+    for nu in (1..=top).rev() {
+        j[nu - 1] = 2.0 * nu as Real / x * j[nu] - j[nu + 1];
+        if j[nu - 1].abs() > 1e250 {
+            for v in &mut j[nu - 1..] {
+                *v *= 1e-250;
+            }
+        }
+    }
+    let norm = j[0] + 2.0 * j.iter().skip(2).step_by(2).sum::<Real>();
+    for v in &mut j {
+        *v /= norm;
+    }
+    j
 }
 
 // ---------------------------------------------------------------------------------------------
