@@ -505,8 +505,8 @@ pub fn bars_contact_time(size: Size) -> Vec<CaseResult> {
             .with_note(format!(
                 "2L/c0, L/l = {n}, axis-stencil chains, {}, Verlet, modern step rule; tol = l/c0; \
                  excess {:+.3} transits ({} steps). The uniform chain's exact excess is {:+.3} \
-                 (lattice dispersion, growing as N^(1/3): over one transit from L/l ≈ 100, \
-                 docs table); bumper joint (k/2): {:+.3}",
+                 (lattice dispersion: the tension front's Airy \
+                 tail, → 0.258·N^(1/3), over one transit from L/l ≈ 60–100, docs table); bumper joint (k/2): {:+.3}",
                 joint_name(BARS_JOINT),
                 (run.contact_time - run.reference) / run.transit,
                 run.steps,
@@ -523,8 +523,9 @@ pub fn bars_contact_time(size: Size) -> Vec<CaseResult> {
             .with_note(format!(
                 "velocities exchange: e from the centres of mass after separation. The uniform \
                  chain's exact e at L/l = {n} is {exact_e:.5} (energy left in the dispersed \
-                 wave), so no joint as stiff as the lattice meets ±0.01 here (from L/l ≈ 200); \
-                 bumper joint (k/2): {:.5}",
+                 wave, 1 − e ≈ 0.28·N^(−2/3)), so the lattice itself misses ±0.01 below L/l ≈ \
+                 150; bumper joint (k/2, which filters the high modes but adds 0.93 transits): \
+                 {:.5}",
                 bumper.restitution
             )),
         ])
@@ -578,9 +579,19 @@ pub fn bars_table(cells: &[usize]) -> String {
          (t_c − 2L/c0)/(l/c0), in grid transits (the case's tolerance is 1). Exact chain: the \
          uniform chain of 2N masses whose middle spring acts in compression only (the β = 2 \
          joint), solved with Schrödinger's Bessel functions (`chain_impact_exact`, no time \
-         step).\n\n\
-         | L/l | bumper (k/2) excess | bumper e | surface β = 2 excess | β = 2 e | exact chain \
-         excess | exact e |\n|---|---|---|---|---|---|---|\n",
+         step). Its excess is the chain's dispersion: the reflected tension front is an Airy \
+         front of width ∝ N^(1/3), and the joint lets go where ∫_w^∞ Ai = ½ (w = −0.4096), \
+         so the excess tends to 0.258·N^(1/3) (exact: 0.244–0.270 × N^(1/3) from N = 50 to \
+         3200, the spread from J_0's tail) and 1 − e ≈ 0.28·N^(−2/3). The bumper (k/2) adds \
+         0.93 transits to it. A much stiffer joint (β = 10) makes the end particles chatter \
+         (touches: separate contacts within the impact; the time actually in contact is 4–5 \
+         transits short) while its first-touch-to-last-separation span stays near 2L/c0, and \
+         keeps less of the energy (lower e). The simulation converges to the exact chain as \
+         O(dt²) (0.994 vs 0.979 transits at ω·dt = 0.05, L/l = 50); the modern step rule \
+         (ω·dt ≤ 0.5) gives 0.0–0.3 transit less.\n\n\
+         | L/l | bumper (k/2) excess | bumper e | surface β = 2 excess | β = 2 e | β = 10 \
+         excess | β = 10 e | β = 10 touches | exact chain excess | exact e |\n\
+         |---|---|---|---|---|---|---|---|---|---|\n",
     );
     let cell = |r: &Fallible<BarsRun>| match r {
         Ok(r) => format!(
@@ -593,11 +604,14 @@ pub fn bars_table(cells: &[usize]) -> String {
     for &n in cells {
         let bumper = bars_run_with(BarsSetup::chain(n, BarsJoint::Bumper));
         let surface = bars_run_with(BarsSetup::chain(n, BARS_JOINT));
+        let stiff = bars_run_with(BarsSetup::chain(n, BarsJoint::Surface { beta: 10.0 }));
+        let touches = stiff.as_ref().map_or(0, |r| r.episodes);
         let (tc, e) = chain_impact_exact(n);
         t.push_str(&format!(
-            "| {n} | {} | {} | {:+.3} | {e:.5} |\n",
+            "| {n} | {} | {} | {} | {touches} | {:+.3} | {e:.5} |\n",
             cell(&bumper),
             cell(&surface),
+            cell(&stiff),
             tc - 2.0 * n as Real
         ));
     }

@@ -97,3 +97,33 @@ fn chain_step_convergence() {
         }
     }
 }
+
+#[test]
+#[ignore = "study"]
+fn exact_chain_asymptotics() {
+    for n in [50, 100, 200, 400, 800, 1600, 3200] {
+        let (tc, _) = acme_validate::dynamics::chain_impact_exact(n);
+        let excess = tc - 2.0 * n as f64;
+        println!(
+            "N = {n}: excess {excess:+.4}, excess/N^(1/3) = {:.4}",
+            excess / (n as f64).cbrt()
+        );
+    }
+}
+
+#[test]
+#[ignore = "runner group, release: about a minute"]
+fn full_group() {
+    let t0 = std::time::Instant::now();
+    let (lines, tables) = acme_validate::dynamics::cases(acme_validate::Size::Full);
+    for r in &lines {
+        println!("{} | {}", r.line(), r.note);
+    }
+    for t in &tables {
+        println!("{t}");
+    }
+    println!(
+        "dynamics group at Full: {:.1} s",
+        t0.elapsed().as_secs_f64()
+    );
+}
