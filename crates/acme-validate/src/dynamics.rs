@@ -713,7 +713,8 @@ fn box_patches(cells: [usize; 3], l: Real, corner: Vector) -> Vec<acme_shape::Su
     out
 }
 
-/// Two equal bars end-on at 1 m/s, velocity Verlet and the modern step rule. The contact time
+/// Two equal bars end-on at 1 m/s, velocity Verlet, the modern step rule or the setup's fixed
+/// step. The contact time
 /// is the time the end faces overlap: the signed gap (bumper: the end particles' least x
 /// distance less d_t = l; surface: the right bar's least end-patch x less the left bar's
 /// largest) crossing zero going down and then up, each crossing interpolated between steps.

@@ -115,10 +115,17 @@ fn bars_meet_for_two_transits_of_the_lattice() {
         find(&r, "bars-restitution-lattice", Mode::Modern).status,
         Status::Pass
     );
-    // e = 1 ± 0.01 fails at L/l = 50: the exact chain itself keeps 2 % in vibration. What
-    // holds is e within 0.01 of the exact chain's (the runner's table has the trend).
+    // e = 1 ± 0.01 fails at L/l = 50: the exact chain itself keeps 2 % of the energy in
+    // vibration (e = 0.979). What holds at the modern step rule is e within 0.005 of the
+    // exact chain's; the runner's table has the trend in L/l.
     let e = find(&r, "bars-restitution", Mode::Modern);
-    assert!(e.measured > 0.97 && e.measured <= 1.0, "{}", e.measured);
+    let (_, exact_e) = dynamics::chain_impact_exact(50);
+    assert!(
+        (e.measured - exact_e).abs() < 0.005,
+        "{} vs {exact_e}",
+        e.measured
+    );
+    assert_eq!(e.status, Status::Fail);
     let (coarse, fine) = (
         dynamics::bars_run_with(BarsSetup::chain(25, dynamics::BARS_JOINT)).unwrap(),
         dynamics::bars_run_with(BarsSetup::chain(100, dynamics::BARS_JOINT)).unwrap(),
