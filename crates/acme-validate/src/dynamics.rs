@@ -506,7 +506,8 @@ pub fn bars_contact_time(size: Size) -> Vec<CaseResult> {
                 "2L/c0, L/l = {n}, axis-stencil chains, {}, Verlet, modern step rule; tol = l/c0; \
                  excess {:+.3} transits ({} steps). The uniform chain's exact excess is {:+.3} \
                  (lattice dispersion: the tension front's Airy \
-                 tail, → 0.258·N^(1/3), over one transit from L/l ≈ 60–100, docs table); bumper joint (k/2): {:+.3}",
+                 tail, → 0.258·N^(1/3); 0.9–1.25 transits for L/l = 50–100, so this passes \
+                 at the edge: L/l = 55 gives 1.04, docs table); bumper joint (k/2): {:+.3}",
                 joint_name(BARS_JOINT),
                 (run.contact_time - run.reference) / run.transit,
                 run.steps,
@@ -588,7 +589,10 @@ pub fn bars_table(cells: &[usize]) -> String {
          transits short) while its first-touch-to-last-separation span stays near 2L/c0, and \
          keeps less of the energy (lower e). The simulation converges to the exact chain as \
          O(dt²) (0.994 vs 0.979 transits at ω·dt = 0.05, L/l = 50); the modern step rule \
-         (ω·dt ≤ 0.5) gives 0.0–0.3 transit less.\n\n\
+         (ω·dt ≤ 0.5) gives −0.15 to +0.3 transit less. Between L/l = 50 and 100 the β = 2 \
+         excess rings between 0.9 and 1.25 transits (simulated: 55 → 1.04, 60 → 0.94, 70 → \
+         1.09, 80 → 0.96, 90 → 1.19; exact chain 1.13, 1.09, 0.94, 1.25, 1.14): the case's \
+         pass at L/l = 50 is at the edge of what the lattice gives.\n\n\
          | L/l | bumper (k/2) excess | bumper e | surface β = 2 excess | β = 2 e | β = 10 \
          excess | β = 10 e | β = 10 touches | exact chain excess | exact e |\n\
          |---|---|---|---|---|---|---|---|---|---|\n",

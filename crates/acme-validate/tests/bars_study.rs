@@ -127,3 +127,17 @@ fn full_group() {
         t0.elapsed().as_secs_f64()
     );
 }
+
+#[test]
+#[ignore = "study"]
+fn one_transit_crossover() {
+    for n in [55, 60, 70, 80, 90] {
+        let (tc, _) = acme_validate::dynamics::chain_impact_exact(n);
+        let r = bars_run_with(BarsSetup::chain(n, BarsJoint::Surface { beta: 2.0 })).unwrap();
+        println!(
+            "N = {n}: exact excess {:+.3}, simulated (step rule) {:+.3}",
+            tc - 2.0 * n as f64,
+            (r.contact_time - r.reference) / r.transit
+        );
+    }
+}
