@@ -589,7 +589,7 @@ pub fn bars_table(cells: &[usize]) -> String {
          transits short) while its first-touch-to-last-separation span stays near 2L/c0, and \
          keeps less of the energy (lower e). The simulation converges to the exact chain as \
          O(dt²) (0.994 vs 0.979 transits at ω·dt = 0.05, L/l = 50); the modern step rule \
-         (ω·dt ≤ 0.5) gives −0.15 to +0.3 transit less. Between L/l = 50 and 100 the β = 2 \
+         (ω·dt ≤ 0.5) moves it by −0.3 to +0.15 transit. Between L/l = 50 and 100 the β = 2 \
          excess rings between 0.9 and 1.25 transits (simulated: 55 → 1.04, 60 → 0.94, 70 → \
          1.09, 80 → 0.96, 90 → 1.19; exact chain 1.13, 1.09, 0.94, 1.25, 1.14): the case's \
          pass at L/l = 50 is at the edge of what the lattice gives.\n\n\
