@@ -7,10 +7,11 @@
 //! - `fracture-energy`: a block with an edge pre-crack pulled apart in mode I in the
 //!   simulation; the elastic energy of the springs that broke, per new crack area, against
 //!   G_c (±10 %), at two resolutions.
-//! - `griffith`, `griffith-refinement`: a 2D plate with a central crack 2a under rising
-//!   remote tension fails at σ_c = √(E·G_c/(π·a)) (plane stress; with Feddersen's
-//!   finite-width factor) within 15 % at a/l = 20, and σ_c moves by less than 10 % when l is
-//!   halved.
+//! - `griffith`, `griffith-refinement`: a 2D plate 4a × 8a with a central crack 2a under
+//!   rising remote tension fails at σ_c = √(E'·G_c/(π·a)) (plane stress, E' the lattice's;
+//!   with Feddersen's finite-width factor) within 15 % at a/l = 20 and 40, and σ_c moves by
+//!   less than 10 % when l is halved. The lattice fails at ≈ 1.58 × the reference (lattice
+//!   trapping; FAIL, docs/fracture.md).
 //! - `fracture-classic-mesh-dependence` (EXPECTED-FAIL): the same with a fixed breaking
 //!   strain; σ_c falls with l as the toughness ∝ l predicts (√½ per halving).
 //! - `split-conservation`: a spinning block whose ligament breaks: particle count, mass,
@@ -25,7 +26,7 @@
 use std::collections::HashMap;
 
 use acme_core::statics::{self, CgOptions, LoadCase, Prescribed, block_grid};
-use acme_core::{Body, DentThreshold, FractureThreshold, LatticeOptions, Material, Mode};
+use acme_core::{Body, DentThreshold, FractureThreshold, LatticeOptions, Material, Mode, Stencil};
 use acme_shape::{Dim, Real, Vector};
 use acme_sim::damage::{DamageReport, Thresholds, damage_body};
 use acme_sim::{Event, SimConfig, Simulation};
@@ -159,16 +160,16 @@ impl QuasiStatic {
     }
 
     /// Breaks the springs whose linear stretch at amplitude `scale` reaches the breaking
-    /// strain to within 10⁻⁹ (a linear solve is judged on its linear stretches: at a finite
+    /// strain to within the relative `tie` (a linear solve is judged on its linear stretches: at a finite
     /// amplitude the squares of rotations, which a linear solve gets wrong near loose
     /// particles, would count too). Returns the broken springs (indices before removal).
-    fn break_linear(&mut self, u: &[Vector], scale: Real) -> Result<Vec<u32>, String> {
+    fn break_linear(&mut self, u: &[Vector], scale: Real, tie: Real) -> Result<Vec<u32>, String> {
         let th = self.breaking_strains()?;
         let broken: Vec<u32> = self
             .linear_stretches(u)
             .iter()
             .enumerate()
-            .filter(|(s, e)| scale * **e >= th[*s] * (1.0 - 1e-9))
+            .filter(|(s, e)| scale * **e >= th[*s] * (1.0 - tie))
             .map(|(s, _)| s as u32)
             .collect();
         self.body
@@ -176,6 +177,23 @@ impl QuasiStatic {
             .map_err(|e| e.to_string())?;
         self.body.reclassify_exposed();
         Ok(broken)
+    }
+
+    /// Linear spring force through the plane between sites `cut − 1` and `cut` of `axis` under
+    /// the small-strain solution `u`, along the axis: `Σ k·(n·Δu)·n_axis` (N).
+    fn linear_section_force(&self, u: &[Vector], axis: usize, cut: i32) -> Real {
+        let (site, sp) = (&self.body.particles.site, &self.body.springs);
+        let mut f = 0.0;
+        for (s, &[a, b]) in sp.ends.iter().enumerate() {
+            let (sa, sb) = (site[a as usize][axis], site[b as usize][axis]);
+            if sa.min(sb) < cut && sa.max(sb) >= cut {
+                let (n, _) = self.built(s);
+                let t = sp.stiffness[s] * n.dot(u[b as usize] - u[a as usize]);
+                let sign = if sb > sa { 1.0 } else { -1.0 };
+                f += sign * t * n[axis];
+            }
+        }
+        f
     }
 
     /// Spring force through the plane between sites `cut − 1` and `cut` of `axis`, at the
@@ -553,7 +571,7 @@ fn pull_apart(cells: [usize; 3], l: Real, gc: Real) -> Result<PullApart, String>
         delta = next;
         let before = qs.body.springs.clone();
         // One break at a time: the most stretched spring, with its symmetric twins.
-        let broken_now = qs.break_linear(&u, critical)?;
+        let broken_now = qs.break_linear(&u, critical, 1e-9)?;
         for &s in &broken_now {
             let s = s as usize;
             let [a, b] = before.ends[s];
@@ -616,31 +634,74 @@ pub fn fracture_energy(size: Size) -> Vec<CaseResult> {
         .collect()
 }
 
+/// How a Griffith plate is loaded.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Control {
+    /// Uniform tension on the top and bottom rows (dead loads): the setting of Griffith's
+    /// formula and of Feddersen's factor.
+    Load,
+    /// The top row moved away from the bottom row in y (both free in x but for the centre
+    /// column); the remote stress is the rows' reaction over the width.
+    Displacement,
+}
+
 /// Result of one Griffith plate.
 struct PlateRun {
-    /// Largest remote stress reached before the crack ran (Pa).
+    /// Largest remote stress reached before the crack had run 3 cells at each tip (Pa).
     sigma_c: Real,
-    /// √(E·G/(π·a)) with Feddersen's finite-width factor (Pa).
+    /// Remote stress at the first break (Pa).
+    first: Real,
+    /// Whether the first springs to break were the two tip axis springs.
+    first_at_tip: bool,
+    /// √(E'·G/(π·a)) / √sec(π·a/W), E' the lattice's own plane-stress modulus (Pa).
     reference: Real,
+    /// The remote stress at which the plate's own energy release rate, from its compliance
+    /// (cracks a − l and a + l), equals G (Pa); `None` when not asked for.
+    griffith_lattice: Option<Real>,
+    /// Breaking strain of the library (from G_c) and of the hand derivation
+    /// `s0 = √(8·G_c/(9·E·l))`.
+    s0: (Real, Real),
+    /// (crack advance in cells at the shorter tip, remote stress the most stretched spring
+    /// needs) of every state the crack passed through: its resistance curve.
+    resistance: Vec<(Real, Real)>,
+    /// Springs broken off the mid-line.
+    off_line: usize,
     particles: usize,
     solves: usize,
 }
 
-/// A 2D plate (4 + 4 lattice, plane stress) 6a wide and tall with a central crack 2a along x
-/// on the plate's mid-line, `a_cells` = a/l, under remote tension σ along y applied as loads on
-/// the top and bottom rows, raised just enough for the next spring to break (load control,
-/// linear elasticity: the stretches scale with σ); every spring past its breaking strain at
-/// that load breaks, and the plate is solved again. The crack has run when each tip has
-/// advanced 3 cells; σ_c is the largest σ needed until then.
-fn griffith_plate(
+/// In-plane Young's modulus and Poisson's ratio of the 4 + 4 lattice from its spring
+/// constants: `E' = (C11² − C12²)/C11`, `ν = C12/C11` (a sheet one cell thick: plane stress).
+fn plate_moduli(y: Real) -> Result<(Real, Real), String> {
+    let (c11, c12, _) = Stencil::FaceDiagonal
+        .effective_constants(Dim::Two, y, 1.0)
+        .map_err(|e| e.to_string())?;
+    Ok(((c11 * c11 - c12 * c12) / c11, c12 / c11))
+}
+
+/// Half-width `w` (columns `2w + 1`, centre column `w`) and height `h` (rows) of the plate for
+/// a/l = `a_cells`: `span[0]`·a wide and `span[1]`·a tall (both even).
+fn plate_shape(a_cells: usize, span: [usize; 2]) -> (usize, usize) {
+    (span[0] / 2 * a_cells, span[1] * a_cells)
+}
+
+/// Width and height of the case's plates in units of a: a plate twice as tall as wide, for
+/// which Feddersen's factor (an infinitely tall strip) holds to 0.3 % (measured by the plate's
+/// compliance; 6a × 6a is 7 % off).
+const GRIFFITH_SPAN: [usize; 2] = [4, 8];
+
+/// A 4 + 4 plate `2w + 1` × `h` particles on cells of `l` with a central crack: every spring
+/// across the mid-line (between rows h/2 − 1 and h/2) whose midpoint lies within
+/// `crack_cells`·l of the centre column is removed.
+fn plate_body(
     a_cells: usize,
-    a: Real,
+    span: [usize; 2],
+    crack_cells: usize,
+    l: Real,
+    y: Real,
     fracture: FractureThreshold,
-    g_ref: Real,
-) -> Result<PlateRun, String> {
-    let l = a / a_cells as Real;
-    let y = 1e9;
-    let (w, h) = (6 * a_cells + 1, 6 * a_cells);
+) -> Result<Body, String> {
+    let (half, h) = plate_shape(a_cells, span);
     let m = Material::builder("plate")
         .density(1000.0)
         .young_modulus(y)
@@ -648,83 +709,172 @@ fn griffith_plate(
         .build()
         .map_err(|e| e.to_string())?;
     let mut body = Body::from_grid(
-        &block_grid(Dim::Two, [w, h, 1], l),
+        &block_grid(Dim::Two, [2 * half + 1, h, 1], l),
         &m,
         &LatticeOptions::modern(),
     )
     .map_err(|e| e.to_string())?;
-    let (ic, jc) = (((w - 1) / 2) as i32, (h / 2) as i32);
-    // The crack: springs across the mid-line whose midpoint lies within a of the centre.
-    let cut_mid = |body: &Body, s: usize| -> Option<Real> {
-        let [p, q] = body.springs.ends[s];
-        let (sp, sq) = (
-            body.particles.site[p as usize],
-            body.particles.site[q as usize],
-        );
-        (sp[1].min(sq[1]) < jc && sp[1].max(sq[1]) >= jc)
-            .then(|| 0.5 * (sp[0] + sq[0]) as Real - ic as Real)
-    };
     let crack: Vec<u32> = (0..body.spring_count())
-        .filter(|&s| cut_mid(&body, s).is_some_and(|x| x.abs() < a_cells as Real))
+        .filter(|&s| {
+            mid_line_offset(&body, half, h, body.springs.ends[s])
+                .is_some_and(|x| x.abs() < crack_cells as Real)
+        })
         .map(|s| s as u32)
         .collect();
     body.remove_springs(&crack).map_err(|e| e.to_string())?;
-    let mut qs = QuasiStatic::new(body)?;
-    // Unit remote stress: each edge particle carries its cell's width l of a plate l thick.
-    let b = &qs.body;
-    let mut loads = Vec::new();
-    let mut prescribed = Vec::new();
-    for p in 0..b.particle_count() as u32 {
-        let s = b.particles.site[p as usize];
-        if s[1] == h as i32 - 1 {
-            loads.push((p, Vector::new(0.0, l * l, 0.0)));
-        } else if s[1] == 0 {
-            loads.push((p, Vector::new(0.0, -l * l, 0.0)));
+    Ok(body)
+}
+
+/// For a spring across the plate's mid-line, its midpoint's x offset from the centre column
+/// in cells.
+fn mid_line_offset(body: &Body, half: usize, h: usize, [p, q]: [u32; 2]) -> Option<Real> {
+    let jc = (h / 2) as i32;
+    let (sp, sq) = (
+        body.particles.site[p as usize],
+        body.particles.site[q as usize],
+    );
+    (sp[1].min(sq[1]) < jc && sp[1].max(sq[1]) >= jc)
+        .then(|| 0.5 * (sp[0] + sq[0]) as Real - half as Real)
+}
+
+/// Constraints and loads of a plate for unit remote stress (load control) or a unit opening
+/// of the rows (displacement control). The centre column is held in x at the top and bottom
+/// rows and the bottom centre in y: no rigid motion, and the symmetric field is not
+/// constrained.
+fn plate_case(body: &Body, control: Control) -> (Vec<Prescribed>, Vec<(u32, Vector)>) {
+    let (lo, hi) = (0..body.particle_count()).fold((i32::MAX, i32::MIN), |(lo, hi), p| {
+        let j = body.particles.site[p][1];
+        (lo.min(j), hi.max(j))
+    });
+    let ic = (0..body.particle_count())
+        .map(|p| body.particles.site[p][0])
+        .max()
+        .unwrap_or(0)
+        / 2;
+    let l = body.cell_size;
+    let (mut prescribed, mut loads) = (Vec::new(), Vec::new());
+    for p in 0..body.particle_count() as u32 {
+        let s = body.particles.site[p as usize];
+        let edge = s[1] == lo || s[1] == hi;
+        if !edge {
+            continue;
         }
-        if s[0] == ic && (s[1] == 0 || s[1] == h as i32 - 1) {
+        match control {
+            // Each edge particle carries its cell's width l of a plate l thick.
+            Control::Load => {
+                let f = if s[1] == hi { l * l } else { -l * l };
+                loads.push((p, Vector::new(0.0, f, 0.0)));
+                if s[1] == lo && s[0] == ic {
+                    prescribed.push(Prescribed {
+                        particle: p,
+                        axis: 1,
+                        displacement: 0.0,
+                    });
+                }
+            }
+            Control::Displacement => prescribed.push(Prescribed {
+                particle: p,
+                axis: 1,
+                displacement: if s[1] == hi { 1.0 } else { 0.0 },
+            }),
+        }
+        if s[0] == ic {
             prescribed.push(Prescribed {
                 particle: p,
                 axis: 0,
                 displacement: 0.0,
             });
-            if s[1] == 0 {
-                prescribed.push(Prescribed {
-                    particle: p,
-                    axis: 1,
-                    displacement: 0.0,
-                });
-            }
         }
     }
-    let mut sigma: Real = 0.0;
+    (prescribed, loads)
+}
+
+/// Remote stress of the solution `u` of [`plate_case`]: 1 under load control, the linear
+/// force through the plane below the top row over the plate's section under displacement
+/// control.
+fn remote_stress(qs: &QuasiStatic, u: &[Vector], control: Control, top: i32, width: Real) -> Real {
+    match control {
+        Control::Load => 1.0,
+        Control::Displacement => qs.linear_section_force(u, 1, top) / (width * qs.body.cell_size),
+    }
+}
+
+/// A 2D plate (4 + 4 lattice, plane stress) `span`·a in size with a central crack 2a along x
+/// on the plate's mid-line, `a_cells` = a/l, under remote tension along y, raised just enough
+/// for the next spring to break (linear elasticity: the stretches scale with the load, which
+/// is never lowered); the most stretched spring breaks, with its mirror twins, and the plate
+/// is solved again. The
+/// crack has run when each tip has advanced 3 cells; σ_c is the largest remote stress needed
+/// until then. With `compliance`, the plates with cracks a ± l are solved too, giving the
+/// lattice's own energy release rate at a by central difference of the strain energy.
+fn griffith_plate(
+    a_cells: usize,
+    span: [usize; 2],
+    a: Real,
+    fracture: FractureThreshold,
+    g_ref: Real,
+    control: Control,
+    compliance: bool,
+) -> Result<PlateRun, String> {
+    let l = a / a_cells as Real;
+    let y = 1e9;
+    let (half, h) = plate_shape(a_cells, span);
+    let width = (2 * half + 1) as Real * l;
+    let top = h as i32 - 1;
+    let mut qs = QuasiStatic::new(plate_body(a_cells, span, a_cells, l, y, fracture)?)?;
+    let s0_library = qs.thresholds.fracture.ok_or("no breaking strain")?;
+    // Σ ½·k·(s0·r0)² over the springs of one site crossing a row plane (1 axis spring,
+    // k = 3Yl/4, r0 = l; 2 diagonals, k = 3Yl/8, r0 = √2·l) per area l²: G = 9/8·Y·l·s0².
+    let s0_hand = match fracture {
+        FractureThreshold::Energy(g) => (8.0 * g / (9.0 * y * l)).sqrt(),
+        _ => s0_library,
+    };
+    let (prescribed, loads) = plate_case(&qs.body, control);
+    // The mirror twins of a break (about the mid-line and the centre column) reach the
+    // breaking strain together; the solver's round-off must not order them.
+    qs.cg.relative_tolerance = 1e-10;
+    let tie = 1e-6;
+    let (mut scale, mut sigma_c, mut first, mut first_at_tip) =
+        (0.0 as Real, 0.0 as Real, None, false);
+    let (mut sigma_at_a, mut resistance, mut off_line) = (None, Vec::new(), 0);
     let mut solves = 0;
     let mut reach = [a_cells as Real - 0.5; 2];
     loop {
         let u = qs.solve(&prescribed, &loads)?;
         solves += 1;
+        let s1 = remote_stress(&qs, &u, control, top, width);
+        sigma_at_a.get_or_insert(s1);
         let critical = qs.critical_scale(&u)?;
         if !critical.is_finite() {
             return Err("no spring in tension".into());
         }
-        sigma = sigma.max(critical);
-        let before = qs.body.spring_count();
+        let advanced =
+            reach.iter().fold(Real::INFINITY, |m, &r| m.min(r)) - (a_cells as Real - 0.5);
+        resistance.push((advanced, critical * s1));
+        // The load rises to what the most stretched spring needs, or stays where it is.
+        scale = scale.max(critical);
+        sigma_c = sigma_c.max(scale * s1);
         let ends: Vec<[u32; 2]> = qs.body.springs.ends.clone();
-        // Every spring past its breaking strain at the load reached breaks (load control).
-        let broken = qs.break_linear(&u, sigma)?;
+        // One break (with its twins) per solve: at a held load the others are judged again.
+        let broken = qs.break_linear(&u, critical, tie)?;
         if broken.is_empty() {
-            return Err(format!("nothing broke at σ = {sigma:e} (springs {before})"));
+            return Err(format!("nothing broke at scale {critical:e}"));
         }
-        for &s in &broken {
-            let [p, q] = ends[s as usize];
-            let (sp, sq) = (
-                qs.body.particles.site[p as usize],
-                qs.body.particles.site[q as usize],
-            );
-            if sp[1].min(sq[1]) < jc && sp[1].max(sq[1]) >= jc {
-                let x = 0.5 * (sp[0] + sq[0]) as Real - ic as Real;
-                let side = usize::from(x > 0.0);
-                reach[side] = reach[side].max(x.abs());
-            }
+        let offsets: Vec<Option<Real>> = broken
+            .iter()
+            .map(|&s| mid_line_offset(&qs.body, half, h, ends[s as usize]))
+            .collect();
+        if first.is_none() {
+            first = Some(critical * s1);
+            first_at_tip = offsets.len() == 2
+                && offsets
+                    .iter()
+                    .all(|x| x.is_some_and(|x| x.abs() == a_cells as Real));
+        }
+        off_line += offsets.iter().filter(|x| x.is_none()).count();
+        for x in offsets.into_iter().flatten() {
+            let side = usize::from(x > 0.0);
+            reach[side] = reach[side].max(x.abs());
         }
         let advanced =
             reach.iter().fold(Real::INFINITY, |m, &r| m.min(r)) - (a_cells as Real - 0.5);
@@ -735,12 +885,43 @@ fn griffith_plate(
             return Err(format!("crack still stable after {solves} solves"));
         }
     }
-    let width = w as Real * l;
+    let griffith_lattice = if compliance {
+        // G = ±∂U/∂A (+ at fixed load, − at fixed grips), A = 2·a·l: the cracks a ± l differ
+        // by 4·l² of crack area.
+        let mut energy = [0.0; 2];
+        for (e, cells) in energy.iter_mut().zip([a_cells - 1, a_cells + 1]) {
+            let body = plate_body(a_cells, span, cells, l, y, fracture)?;
+            let (p, f) = plate_case(&body, control);
+            let u = statics::solve(
+                &body,
+                &LoadCase {
+                    prescribed: p,
+                    loads: f,
+                },
+                &qs.cg,
+            )
+            .map_err(|e| e.to_string())?
+            .displacement;
+            *e = statics::strain_energy(&body, &u).map_err(|e| e.to_string())?;
+            solves += 1;
+        }
+        let g_unit = (energy[1] - energy[0]).abs() / (4.0 * l * l);
+        Some(sigma_at_a.unwrap_or(1.0) * (g_ref / g_unit).sqrt())
+    } else {
+        None
+    };
+    let (e_plate, _) = plate_moduli(y)?;
     let feddersen = (1.0 / (std::f64::consts::PI * a / width).cos()).sqrt();
-    let reference = (y * g_ref / (std::f64::consts::PI * a)).sqrt() / feddersen;
+    let reference = (e_plate * g_ref / (std::f64::consts::PI * a)).sqrt() / feddersen;
     Ok(PlateRun {
-        sigma_c: sigma,
+        sigma_c,
+        first: first.unwrap_or(Real::NAN),
+        first_at_tip,
         reference,
+        griffith_lattice,
+        s0: (s0_library, s0_hand),
+        resistance,
+        off_line,
         particles: qs.body.particle_count(),
         solves,
     })
@@ -750,6 +931,7 @@ fn griffith_plate(
 const GRIFFITH_A: Real = 0.1;
 const GRIFFITH_G: Real = 100.0;
 
+/// a/l of the coarse and the fine plate.
 fn griffith_sizes(size: Size) -> [usize; 2] {
     match size {
         Size::Fast => [5, 10],
@@ -757,21 +939,159 @@ fn griffith_sizes(size: Size) -> [usize; 2] {
     }
 }
 
+/// The breaking strain of the Griffith plate at a/l = `a_cells` from the library
+/// ([`Thresholds::for_body`], G_c through the stencil's crossing stiffness) and from the
+/// hand derivation `s0 = √(8·G_c/(9·Y·l))` of docs/fracture.md.
+///
+/// # Errors
+/// A message when the plate cannot be built.
+pub fn griffith_breaking_strain(a_cells: usize) -> Result<(Real, Real), String> {
+    let l = GRIFFITH_A / a_cells as Real;
+    let y = 1e9;
+    let body = plate_body(
+        a_cells,
+        GRIFFITH_SPAN,
+        0,
+        l,
+        y,
+        FractureThreshold::Energy(GRIFFITH_G),
+    )?;
+    let library = Thresholds::for_body(&body)
+        .map_err(|e| e.to_string())?
+        .and_then(|t| t.fracture)
+        .ok_or("no breaking strain")?;
+    Ok((library, (8.0 * GRIFFITH_G / (9.0 * y * l)).sqrt()))
+}
+
+/// One Griffith plate of [`griffith_probe`] (stresses in Pa).
+#[derive(Clone, Debug, PartialEq)]
+pub struct GriffithProbe {
+    /// Largest remote stress reached before the crack had run 3 cells at each tip.
+    pub sigma_c: Real,
+    /// √(E'·G_c/(π·a)) / √sec(π·a/W).
+    pub reference: Real,
+    /// The remote stress at which the plate's energy release rate (from its compliance,
+    /// cracks a ± l) equals G_c.
+    pub own: Real,
+    /// Remote stress at the first break.
+    pub first: Real,
+    /// (crack advance in cells at the shorter tip, remote stress the most stretched spring
+    /// needs) of every state the crack passed through.
+    pub resistance: Vec<(Real, Real)>,
+    /// Springs broken off the mid-line.
+    pub off_line: usize,
+    /// Particles of the plate.
+    pub particles: usize,
+    /// Static solves.
+    pub solves: usize,
+}
+
+/// One Griffith plate outside the case, for the studies of docs/fracture.md: a/l =
+/// `a_cells`, `span` = [width, height] in units of a, load or displacement control.
+///
+/// # Errors
+/// A message when a plate cannot be built or solved.
+pub fn griffith_probe(
+    a_cells: usize,
+    span: [usize; 2],
+    displacement: bool,
+) -> Result<GriffithProbe, String> {
+    let control = if displacement {
+        Control::Displacement
+    } else {
+        Control::Load
+    };
+    let r = griffith_plate(
+        a_cells,
+        span,
+        GRIFFITH_A,
+        FractureThreshold::Energy(GRIFFITH_G),
+        GRIFFITH_G,
+        control,
+        true,
+    )?;
+    Ok(GriffithProbe {
+        sigma_c: r.sigma_c,
+        reference: r.reference,
+        own: r.griffith_lattice.unwrap_or(Real::NAN),
+        first: r.first,
+        resistance: r.resistance,
+        off_line: r.off_line,
+        particles: r.particles,
+        solves: r.solves,
+    })
+}
+
 /// `griffith` and `griffith-refinement` (modern, G_c-derived breaking strain).
+///
+/// Besides σ_c against the Griffith stress, each note gives the plate's own Griffith stress
+/// (where the energy release rate from its compliance reaches G_c, which checks E', the
+/// finite-width factor and the crack length of the reference) and σ_c over it: the lattice
+/// trapping factor of the 4 + 4 lattice, which does not fall with a/l. The coarse plate is
+/// also run under displacement control.
 #[must_use]
 pub fn griffith(size: Size) -> Vec<CaseResult> {
     let [coarse, fine] = griffith_sizes(size);
     let fracture = FractureThreshold::Energy(GRIFFITH_G);
     let check = Check::Relative(0.15);
-    let runs = [coarse, fine].map(|n| griffith_plate(n, GRIFFITH_A, fracture, GRIFFITH_G));
+    let runs = [coarse, fine].map(|n| {
+        griffith_plate(
+            n,
+            GRIFFITH_SPAN,
+            GRIFFITH_A,
+            fracture,
+            GRIFFITH_G,
+            Control::Load,
+            true,
+        )
+    });
+    let grips = griffith_plate(
+        coarse,
+        GRIFFITH_SPAN,
+        GRIFFITH_A,
+        fracture,
+        GRIFFITH_G,
+        Control::Displacement,
+        true,
+    );
+    let (e_plate, nu) = plate_moduli(1.0).unwrap_or((Real::NAN, Real::NAN));
     let mut out = Vec::new();
-    for (n, r) in [coarse, fine].iter().zip(&runs) {
+    for (i, (n, r)) in [coarse, fine].iter().zip(&runs).enumerate() {
         out.push(match r {
-            Ok(r) => CaseResult::new("griffith", Mode::Modern, r.sigma_c, r.reference, check).with_note(format!(
-                "4 + 4 plate, plane stress, a/l = {n}, 6a × 6a ({} particles), load control, {} solves; \
-                 reference √(E·G_c/(π·a)) / √sec(π·a/W)",
-                r.particles, r.solves
-            )),
+            Ok(r) => {
+                let gl = r.griffith_lattice.unwrap_or(Real::NAN);
+                let grips = match (&grips, i) {
+                    (Ok(d), 0) => format!(
+                        "; under displacement control σ_c = {:.4} × its own Griffith stress \
+                         (a/l 5 to 40, plates 6a × 6a to 24a × 24a, load or displacement control: \
+                         1.54 to 1.58, docs/fracture.md)",
+                        d.sigma_c / d.griffith_lattice.unwrap_or(Real::NAN)
+                    ),
+                    (Err(e), 0) => format!("; displacement control failed: {e}"),
+                    _ => String::new(),
+                };
+                let note = format!(
+                    "4 + 4 plate (lattice E' = {e_plate:.4} Y, ν = {nu:.4}, plane stress), a/l = {n}, {}a × {}a \
+                     ({} particles), load control, {} solves; s0 = {:.5e} (hand 9/8 derivation {:.5e}); \
+                     reference √(E'·G_c/(π·a))/√sec(π·a/W); first break ({}) at {:.4} × reference; \
+                     the plate's own Griffith stress (its compliance gives G = G_c) {:.4} × reference; \
+                     σ_c = {:.4} × it: lattice trapping of the snapping 4 + 4 lattice, the tip's diagonal pair \
+                     needing ≈ 1.16 × the axis spring's load in every cell ({} breaks off the mid-line){grips}",
+                    GRIFFITH_SPAN[0],
+                    GRIFFITH_SPAN[1],
+                    r.particles,
+                    r.solves,
+                    r.s0.0,
+                    r.s0.1,
+                    if r.first_at_tip { "the tip axis springs" } else { "not the tip axis springs" },
+                    r.first / r.reference,
+                    gl / r.reference,
+                    r.sigma_c / gl,
+                    r.off_line,
+                );
+                CaseResult::new("griffith", Mode::Modern, r.sigma_c, r.reference, check)
+                    .with_note(note)
+            }
             Err(e) => failed("griffith", Mode::Modern, Real::NAN, check, e),
         });
     }
@@ -809,7 +1129,17 @@ pub fn fracture_classic_mesh_dependence(size: Size) -> CaseResult {
     // 4 + 4: G = 9/8·Y·l·s², so s = √(8G/(9Yl)) matches G_c at the coarse size.
     let s = (8.0 * GRIFFITH_G / (9.0 * 1e9 * l)).sqrt();
     let fracture = FractureThreshold::Strain(s);
-    let runs = [coarse, fine].map(|n| griffith_plate(n, GRIFFITH_A, fracture, GRIFFITH_G));
+    let runs = [coarse, fine].map(|n| {
+        griffith_plate(
+            n,
+            GRIFFITH_SPAN,
+            GRIFFITH_A,
+            fracture,
+            GRIFFITH_G,
+            Control::Load,
+            false,
+        )
+    });
     match &runs {
         [Ok(c), Ok(f)] => CaseResult::expected_fail(CASE, Mode::Classic, f.sigma_c / c.sigma_c, 1.0, check)
             .with_note(format!(

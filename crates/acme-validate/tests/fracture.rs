@@ -39,9 +39,10 @@ fn fracture_energy_small_block() {
 }
 
 /// Griffith: σ_c does not depend on l at fixed a (10 %), and a fixed breaking strain makes it
-/// fall as √l (EXPECTED-FAIL). σ_c itself is above √(E·G_c/(π·a)) by the lattice-trapping
-/// factor of the nearest-neighbour lattice (1.43–1.53 measured from a/l = 5 to 20): it is
-/// checked to stay in [1.2, 1.7] so that a change in the threshold or the crack set shows.
+/// fall as √l (EXPECTED-FAIL). σ_c itself is above √(E'·G_c/(π·a)) by the lattice-trapping
+/// factor of the snapping 4 + 4 lattice (1.54–1.58 measured from a/l = 5 to 40,
+/// docs/fracture.md): it is checked to stay in [1.4, 1.75] so that a change in the threshold
+/// or the crack set shows.
 #[test]
 fn griffith_is_mesh_objective_and_the_fixed_strain_is_not() {
     let rs = fracture::griffith(Size::Fast);
@@ -52,11 +53,44 @@ fn griffith_is_mesh_objective_and_the_fixed_strain_is_not() {
     assert_eq!(refinement.status, Status::Pass);
     for r in rs.iter().filter(|r| r.case == "griffith") {
         let ratio = r.measured / r.reference;
-        assert!((1.2..=1.7).contains(&ratio), "σ_c / Griffith = {ratio}");
+        assert!((1.4..=1.75).contains(&ratio), "σ_c / Griffith = {ratio}");
     }
     let classic = fracture::fracture_classic_mesh_dependence(Size::Fast);
     show(&classic);
     assert_eq!(classic.status, Status::ExpectedFail);
+}
+
+/// The reference is the plate's: where the energy release rate of the 4a × 8a plate, from its
+/// own compliance (cracks a ± l), reaches G_c, the remote stress is √(E'·G_c/(π·a)) with
+/// Feddersen's factor within 2 % (LEFM; E' = Y for the 4 + 4 lattice). The gap of `griffith`
+/// is therefore the breaking rule's, not the elasticity's: the resistance alternates between
+/// the tip axis spring and the diagonal pair behind it, the pair needing more in every cell.
+#[test]
+fn griffith_reference_is_the_plates_own_and_the_gap_is_trapping() {
+    let r = fracture::griffith_probe(10, [4, 8], false).unwrap();
+    let own = r.own / r.reference;
+    assert!(
+        (own - 1.0).abs() < 0.02,
+        "own Griffith stress / reference = {own}"
+    );
+    assert_eq!(r.off_line, 0, "the crack left the mid-line");
+    let trapping = r.sigma_c / r.own;
+    assert!((1.4..=1.75).contains(&trapping), "σ_c / own = {trapping}");
+    // States alternate: axis spring at whole advances, diagonal pair at half ones.
+    for pair in r.resistance.chunks_exact(2) {
+        assert!(pair[1].1 > 1.05 * pair[0].1, "{:?}", r.resistance);
+    }
+}
+
+/// The library's breaking strain of the 2D plate (G_c through the 4 + 4 stencil's crossing
+/// stiffness) equals the hand derivation s0 = √(8·G_c/(9·Y·l)): one axis spring (k = 3Yl/4,
+/// r0 = l) and two diagonals (k = 3Yl/8, r0 = √2·l) cross each cell width of a row plane.
+#[test]
+fn plate_breaking_strain_is_the_hand_derivation() {
+    for n in [5, 20, 40] {
+        let (library, hand) = fracture::griffith_breaking_strain(n).unwrap();
+        assert!((library / hand - 1.0).abs() < 1e-12, "{library} vs {hand}");
+    }
 }
 
 /// A split keeps particles, mass and momenta to round-off, and the pieces are the naive
@@ -92,5 +126,53 @@ fn bar_curves() {
                 s / (c.young * c.dent_strain)
             );
         }
+    }
+}
+
+/// The full Griffith plates alone, with timing:
+/// `cargo test --release -p acme-validate --test fracture -- --ignored --nocapture griffith_full`.
+#[test]
+#[ignore = "full size: run in release"]
+fn griffith_full() {
+    let t = std::time::Instant::now();
+    for r in fracture::griffith(Size::Full) {
+        show(&r);
+    }
+    println!("griffith full: {:.1} s", t.elapsed().as_secs_f64());
+}
+
+/// Griffith plates of other sizes and shapes (docs/fracture.md), `GRIFFITH_STUDY="a/l:W:H:d ..."`
+/// (W, H in units of a; d = 1 for displacement control): `cargo test --release -p acme-validate
+/// --test fracture -- --ignored --nocapture griffith_study`. Stresses in units of the reference.
+#[test]
+#[ignore = "study: run in release"]
+fn griffith_study() {
+    let spec = std::env::var("GRIFFITH_STUDY").unwrap_or_else(|_| "10:6:6:0 10:6:12:0".into());
+    for item in spec.split_whitespace() {
+        let v: Vec<usize> = item.split(':').map(|x| x.parse().unwrap()).collect();
+        let t = std::time::Instant::now();
+        let r = fracture::griffith_probe(v[0], [v[1], v[2]], v[3] == 1).unwrap();
+        let curve: Vec<String> = r
+            .resistance
+            .iter()
+            .map(|(a, s)| format!("{a}:{:.3}", s / r.reference))
+            .collect();
+        println!(
+            "STUDY a/l={} W={}a H={}a control={} particles={} solves={} sigma_c={:.4} first={:.4} own={:.4} \
+             sigma_c/own={:.4} off-line={} ({:.1} s) R-curve {}",
+            v[0],
+            v[1],
+            v[2],
+            if v[3] == 1 { "displacement" } else { "load" },
+            r.particles,
+            r.solves,
+            r.sigma_c / r.reference,
+            r.first / r.reference,
+            r.own / r.reference,
+            r.sigma_c / r.own,
+            r.off_line,
+            t.elapsed().as_secs_f64(),
+            curve.join(" ")
+        );
     }
 }
