@@ -927,6 +927,16 @@ fn griffith_plate(
     })
 }
 
+/// Mean ratio of the load a diagonal-pair state needs to that of the axis-spring state before
+/// it, over the resistance curve's (whole, half) advance pairs.
+fn pair_over_axis(resistance: &[(Real, Real)]) -> Real {
+    let ratios: Vec<Real> = resistance
+        .chunks_exact(2)
+        .map(|p| p[1].1 / p[0].1)
+        .collect();
+    ratios.iter().sum::<Real>() / ratios.len() as Real
+}
+
 /// Half-crack length of the Griffith plates (m) and their fracture energy (J/m²).
 const GRIFFITH_A: Real = 0.1;
 const GRIFFITH_G: Real = 100.0;
@@ -1063,8 +1073,7 @@ pub fn griffith(size: Size) -> Vec<CaseResult> {
                 let grips = match (&grips, i) {
                     (Ok(d), 0) => format!(
                         "; under displacement control σ_c = {:.4} × its own Griffith stress \
-                         (a/l 5 to 40, plates 6a × 6a to 24a × 24a, load or displacement control: \
-                         1.54 to 1.58, docs/fracture.md)",
+                         (other sizes and shapes: docs/fracture.md)",
                         d.sigma_c / d.griffith_lattice.unwrap_or(Real::NAN)
                     ),
                     (Err(e), 0) => format!("; displacement control failed: {e}"),
@@ -1076,7 +1085,7 @@ pub fn griffith(size: Size) -> Vec<CaseResult> {
                      reference √(E'·G_c/(π·a))/√sec(π·a/W); first break ({}) at {:.4} × reference; \
                      the plate's own Griffith stress (its compliance gives G = G_c) {:.4} × reference; \
                      σ_c = {:.4} × it: lattice trapping of the snapping 4 + 4 lattice, the tip's diagonal pair \
-                     needing ≈ 1.16 × the axis spring's load in every cell ({} breaks off the mid-line){grips}",
+                     needing {:.3} × the axis spring's load in every cell ({} breaks off the mid-line){grips}",
                     GRIFFITH_SPAN[0],
                     GRIFFITH_SPAN[1],
                     r.particles,
@@ -1087,6 +1096,7 @@ pub fn griffith(size: Size) -> Vec<CaseResult> {
                     r.first / r.reference,
                     gl / r.reference,
                     r.sigma_c / gl,
+                    pair_over_axis(&r.resistance),
                     r.off_line,
                 );
                 CaseResult::new("griffith", Mode::Modern, r.sigma_c, r.reference, check)
