@@ -136,12 +136,24 @@ impl PolyMesh {
     /// [`ShapeError::InvalidField`] for a non-finite centre or a half extent that is not
     /// positive and finite.
     pub fn cube(centre: Vector, half_extent: Real) -> Result<Self, ShapeError> {
-        check_finite("centre", &centre.to_array())?;
         check_positive("half_extent", half_extent)?;
+        Self::cuboid(centre, Vector::splat(half_extent))
+    }
+
+    /// An axis-aligned box of six rectangular faces, half extents `half` along x, y, z.
+    ///
+    /// # Errors
+    /// [`ShapeError::InvalidField`] for a non-finite centre or a half extent that is not
+    /// positive and finite.
+    pub fn cuboid(centre: Vector, half: Vector) -> Result<Self, ShapeError> {
+        check_finite("centre", &centre.to_array())?;
+        check_positive("half.x", half.x)?;
+        check_positive("half.y", half.y)?;
+        check_positive("half.z", half.z)?;
         let vertices = (0..8)
             .map(|i| {
                 let s = |bit: u32| if i & bit != 0 { 1.0 } else { -1.0 };
-                centre + half_extent * Vector::new(s(1), s(2), s(4))
+                centre + half * Vector::new(s(1), s(2), s(4))
             })
             .collect();
         let faces = [

@@ -58,7 +58,9 @@ use crate::SimError;
 use crate::config::ContactModel;
 use crate::dissipation::{ContactDamping, WaltonBraun, dashpot_ratio};
 use crate::events::Partner;
-use crate::world::{BodyState, BumperKey, ObstacleKey, Simulation, bumper_stiffness, two_mut};
+use crate::world::{
+    BodyState, BumperKey, ObstacleKey, PatchKey, Simulation, bumper_stiffness, two_mut,
+};
 
 /// History of one body pair (or body–obstacle) contact for pair-level damping.
 #[derive(Clone, Debug, Default)]
@@ -302,8 +304,10 @@ impl Simulation {
             }
         };
         let damping = self.config.damping;
+        let offsets_on = self.config.mode == acme_core::Mode::Modern;
         let by_index: HashMap<u32, BodyHandle> = handles.iter().map(|h| (h.index, *h)).collect();
         let mut live: HashMap<BumperKey, WaltonBraun> = HashMap::new();
+        let mut offsets_now: HashMap<BumperKey, (Real, Real)> = HashMap::new();
         for bc in &list.contacts {
             let (ha, hb) = (by_index[&bc.a], by_index[&bc.b]);
             let ba = self.scene.bodies.get(ha).expect("body");
@@ -324,7 +328,21 @@ impl Simulation {
                 let rate = -(vj - vi).dot(pair.normal);
                 let key = (bc.a, pair.a, bc.b, pair.b);
                 let mut hist = self.bumper_history.get(&key).copied().unwrap_or_default();
-                let overlap = d_t - pair.distance;
+                let mut overlap = d_t - pair.distance;
+                if offsets_on {
+                    // Particles that fracture leaves inside each other's tolerance (a crushed
+                    // zone splitting into fragments) start from an offset, as patches do
+                    // (collect_pushes): the overlap may grow by the step's approach only.
+                    let (last_offset, last_overlap) =
+                        self.bumper_offsets.get(&key).copied().unwrap_or((0.0, 0.0));
+                    let a_rel = sb.accel_old[j] - sa.accel_old[i];
+                    let v_rel = bb.particles.velocity[j] - ba.particles.velocity[i];
+                    let allowed = step_allowance(v_rel, a_rel, pair.normal, dt, d_t);
+                    let jump = (overlap - last_overlap - allowed).max(0.0);
+                    let offset = (last_offset + jump).min(overlap);
+                    offsets_now.insert(key, (offset, overlap));
+                    overlap -= offset;
+                }
                 let mag =
                     bumper_force(damping, &mut hist, k, e, mi * mj / (mi + mj), overlap, rate);
                 live.insert(key, hist);
@@ -341,6 +359,7 @@ impl Simulation {
         }
         // Histories of pairs that separated are dropped.
         self.bumper_history = live;
+        self.bumper_offsets = offsets_now;
         Ok(())
     }
 
@@ -381,6 +400,7 @@ impl Simulation {
             self.patch_grid.find_contacts(&clouds, search)?
         };
         let by_index: HashMap<u32, BodyHandle> = handles.iter().map(|h| (h.index, *h)).collect();
+        let mut offsets_now: HashMap<PatchKey, (Real, Real)> = HashMap::new();
         for bc in &list.contacts {
             let (ha, hb) = (by_index[&bc.a], by_index[&bc.b]);
             // Nearest partner of each patch on either side.
@@ -406,8 +426,40 @@ impl Simulation {
             let (sa, sb) = (sa.as_mut().expect("state"), sb.as_mut().expect("state"));
             // Elastic patch forces first; the pair's damping then scales them.
             let mut pushes: Vec<Push> = Vec::new();
-            collect_pushes(ba, sa, bb, sb, &near_a, kappa, Side::A, &mut pushes);
-            collect_pushes(bb, sb, ba, sa, &near_b, kappa, Side::B, &mut pushes);
+            let offsets = &self.patch_offsets;
+            let mut live_a = |p: u32| offsets.get(&(bc.a, bc.b, p)).copied();
+            collect_pushes(
+                ba,
+                sa,
+                bb,
+                sb,
+                &near_a,
+                kappa,
+                dt,
+                Side::A,
+                &mut live_a,
+                &mut pushes,
+            );
+            let mut live_b = |p: u32| offsets.get(&(bc.b, bc.a, p)).copied();
+            collect_pushes(
+                bb,
+                sb,
+                ba,
+                sa,
+                &near_b,
+                kappa,
+                dt,
+                Side::B,
+                &mut live_b,
+                &mut pushes,
+            );
+            for push in &pushes {
+                let key = match push.side {
+                    Side::A => (bc.a, bc.b, push.patch),
+                    Side::B => (bc.b, bc.a, push.patch),
+                };
+                offsets_now.insert(key, (push.offset, push.overlap));
+            }
             if pushes.is_empty() {
                 continue;
             }
@@ -451,6 +503,8 @@ impl Simulation {
             }
             self.contact_force += f_el * lambda;
         }
+        // Offsets of patches that left contact are forgotten.
+        self.patch_offsets = offsets_now;
         Ok(())
     }
 
@@ -572,6 +626,12 @@ enum Side {
 /// the other body at the same point.
 struct Push {
     side: Side,
+    /// The own patch.
+    patch: u32,
+    /// Its overlap offset (see [`collect_pushes`]).
+    offset: Real,
+    /// Its overlap.
+    overlap: Real,
     force: Vector,
     stiffness: Real,
     own: Vec<(u32, Real)>,
@@ -579,6 +639,17 @@ struct Push {
 }
 
 /// The pushes of `own`'s patches against `other`'s surface.
+///
+/// A patch's overlap can grow in one step only by what the two surfaces approached in that
+/// step. Where it grows more, the overlap did not come from motion: fracture opened the
+/// surface (a fragment's patches dropped, a patch tied to a new cell) and the patch now finds
+/// a partner it is already behind. Pushing it out at once would turn the penalty energy
+/// `½·k·g²` of that overlap into kinetic energy from nowhere (measured: a brittle plate struck
+/// at 15 m/s ended with 14× the impact energy, its fragments at 400 m/s). So the excess goes
+/// into an offset `g₀`: the penalty acts on `g − g₀`; `g₀` only shrinks (to the current
+/// overlap) as the patches separate, and is forgotten once they do, so it never does work.
+/// The allowance `2·|approach rate|·dt + 10⁻⁶·l` is never reached by a contact of intact
+/// bodies (their overlap grows by `approach·dt` at most), which therefore get no offset.
 #[allow(clippy::too_many_arguments)]
 fn collect_pushes(
     own: &Body,
@@ -587,7 +658,9 @@ fn collect_pushes(
     other_state: &BodyState,
     nearest: &BTreeMap<u32, (u32, Real)>,
     kappa: Real,
+    dt: Real,
     side: Side,
+    offset_of: &mut dyn FnMut(u32) -> Option<(Real, Real)>,
     out: &mut Vec<Push>,
 ) {
     for (&p, &(q, _)) in nearest {
@@ -602,8 +675,21 @@ fn collect_pushes(
         if gap >= 0.0 {
             continue;
         }
+        let overlap = -gap;
+        let (last_offset, last_overlap) = offset_of(p as u32).unwrap_or((0.0, 0.0));
+        let (v_own, a_own) = patch_motion(own, own_state, p);
+        let (v_other, a_other) = patch_motion(other, other_state, q);
+        let allowed = step_allowance(
+            v_own - v_other,
+            a_own - a_other,
+            pq.normal,
+            dt,
+            own.cell_size,
+        );
+        let jump = (overlap - last_overlap - allowed).max(0.0);
+        let offset = (last_offset + jump).min(overlap);
         let stiffness = 0.5 * kappa * pp.area;
-        let force = pq.normal * (stiffness * -gap);
+        let force = pq.normal * (stiffness * (overlap - offset));
         let own_w: Vec<(u32, Real)> = own.surface.corners[p]
             .iter()
             .zip(&own.surface.weights[p])
@@ -624,12 +710,42 @@ fn collect_pushes(
             .collect();
         out.push(Push {
             side,
+            patch: p as u32,
+            offset,
+            overlap,
             force,
             stiffness,
             own: own_w,
             other: other_w,
         });
     }
+}
+
+/// Velocity and acceleration of patch `p` of `body` at the start of the step: its weights
+/// applied to the particle velocities and to the accelerations that moved them.
+fn patch_motion(body: &Body, state: &BodyState, p: usize) -> (Vector, Vector) {
+    let s = &body.surface;
+    let mut v = Vector::ZERO;
+    let mut a = Vector::ZERO;
+    for (c, w) in s.corners[p].iter().zip(&s.weights[p]) {
+        if *w != 0.0 {
+            v += *w * body.particles.velocity[*c as usize];
+            a += *w
+                * state
+                    .accel_old
+                    .get(*c as usize)
+                    .copied()
+                    .unwrap_or(Vector::ZERO);
+        }
+    }
+    (v, a)
+}
+
+/// How much an overlap along `normal` may grow in one step by motion: twice the relative
+/// displacement `|v·n|·dt + ½·|a|·dt²` of the drift that just happened, plus 10⁻⁶ of a cell.
+/// Growth beyond it is an overlap that no motion explains (see [`collect_pushes`]).
+pub(crate) fn step_allowance(v: Vector, a: Vector, normal: Vector, dt: Real, l: Real) -> Real {
+    2.0 * (v.dot(normal).abs() * dt + 0.5 * a.length() * dt * dt) + 1e-6 * l
 }
 
 #[cfg(test)]

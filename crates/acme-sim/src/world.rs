@@ -94,8 +94,15 @@ pub struct Simulation {
     pub(crate) events: Vec<Event>,
     pub(crate) touching: BTreeSet<(BodyHandle, Partner)>,
     pub(crate) bumper_history: HashMap<BumperKey, WaltonBraun>,
+    /// Per bumper pair in contact (modern mode): (offset, overlap), as for patches.
+    pub(crate) bumper_offsets: HashMap<BumperKey, (Real, Real)>,
+    /// Pieces named so far per root name ("plate" → 7 after "plate/1" … "plate/7").
+    pub(crate) pieces_named: HashMap<String, u32>,
     pub(crate) obstacle_history: HashMap<ObstacleKey, WaltonBraun>,
     pub(crate) pair_history: BTreeMap<(BodyHandle, Partner), PairHistory>,
+    /// Per patch in contact: (offset, overlap) — the part of its overlap that no approach
+    /// explains (surfaces that fracture brings together already overlapping), contact.rs.
+    pub(crate) patch_offsets: HashMap<PatchKey, (Real, Real)>,
     pub(crate) grid: GridBroadphase,
     pub(crate) patch_grid: GridBroadphase,
     pub(crate) voxel: Option<VoxelBroadphase>,
@@ -133,8 +140,11 @@ impl Simulation {
             events: Vec::new(),
             touching: BTreeSet::new(),
             bumper_history: HashMap::new(),
+            bumper_offsets: HashMap::new(),
+            pieces_named: HashMap::new(),
             obstacle_history: HashMap::new(),
             pair_history: BTreeMap::new(),
+            patch_offsets: HashMap::new(),
             grid: GridBroadphase::new(dim),
             patch_grid: GridBroadphase::new(dim),
             voxel,
@@ -582,6 +592,9 @@ impl Simulation {
 }
 
 /// The thesis's spring constant of a body for its bumper springs: k = Y·l.
+/// A patch of body `.0` (by index) in contact with body `.1`: `(own body, other body, patch)`.
+pub(crate) type PatchKey = (u32, u32, u32);
+
 pub(crate) fn bumper_stiffness(body: &Body) -> Real {
     body.material.young_modulus() * body.cell_size
 }

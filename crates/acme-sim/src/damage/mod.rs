@@ -93,6 +93,7 @@ impl Simulation {
             return Ok(());
         }
         let pieces = split_body(body, &parts)?;
+        let body_name = body.name.clone();
         let slot = h.index as usize;
         let parent_state = self.states.get_mut(slot).and_then(Option::take);
         self.scene.bodies.remove(h);
@@ -100,9 +101,15 @@ impl Simulation {
         let s = h.index;
         self.bumper_history
             .retain(|&(a, _, b, _), _| a != s && b != s);
+        self.bumper_offsets
+            .retain(|&(a, _, b, _), _| a != s && b != s);
+        self.patch_offsets.retain(|&(a, b, _), _| a != s && b != s);
         self.obstacle_history.retain(|&(a, _, _), _| a != s);
+        let sizes: Vec<usize> = pieces.iter().map(|p| p.body.particle_count()).collect();
+        let names = piece_names(&mut self.pieces_named, &body_name, &sizes);
         let mut handles = Vec::with_capacity(pieces.len());
-        for piece in pieces {
+        for (mut piece, name) in pieces.into_iter().zip(names) {
+            piece.body.name = name;
             let state = parent_state
                 .as_ref()
                 .map(|st| piece_state(st, &piece))
@@ -124,6 +131,39 @@ impl Simulation {
     }
 }
 
+/// Names for the pieces (of `sizes` particles) of body `parent`, flat and unique: a whole
+/// body "plate" splits into "plate/1" … "plate/n"; a piece ("plate/1") that splits again
+/// keeps its name for its largest piece and its others take the next free numbers of the
+/// root ("plate/n+1", …). So a plate that crumbles into hundreds of pieces has names
+/// "plate/1" … "plate/452", not paths of ancestry, and the main body keeps one name.
+fn piece_names(
+    counters: &mut std::collections::HashMap<String, u32>,
+    parent: &str,
+    sizes: &[usize],
+) -> Vec<String> {
+    let (root, is_piece) = match parent.rsplit_once('/') {
+        Some((root, k)) if k.parse::<u32>().is_ok() => (root, true),
+        _ => (parent, false),
+    };
+    // The largest piece (the first of equals) keeps a piece's name.
+    let keeper = is_piece.then(|| {
+        (0..sizes.len())
+            .max_by(|&a, &b| sizes[a].cmp(&sizes[b]).then(b.cmp(&a)))
+            .unwrap_or(0)
+    });
+    let next = counters.entry(root.to_owned()).or_insert(0);
+    (0..sizes.len())
+        .map(|i| {
+            if Some(i) == keeper {
+                parent.to_owned()
+            } else {
+                *next += 1;
+                format!("{root}/{next}")
+            }
+        })
+        .collect()
+}
+
 /// A piece's state: the parent's per-particle entries of its particles. The lattice's ω² of
 /// the parent bounds the piece's (it has a subset of the springs on the same masses).
 fn piece_state(parent: &BodyState, piece: &Piece) -> BodyState {
@@ -140,5 +180,33 @@ fn piece_state(parent: &BodyState, piece: &Piece) -> BodyState {
         extremes: parent.extremes,
         // Patches and scratch are rebuilt by the next force pass.
         ..BodyState::default()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::piece_names;
+
+    #[test]
+    fn pieces_get_flat_unique_names_and_the_largest_keeps_its_name() {
+        let mut counters = std::collections::HashMap::new();
+        assert_eq!(
+            piece_names(&mut counters, "plate", &[5, 3]),
+            ["plate/1", "plate/2"]
+        );
+        // plate/1 breaks into three; its largest piece (the second) keeps the name.
+        assert_eq!(
+            piece_names(&mut counters, "plate/1", &[1, 4, 1]),
+            ["plate/3", "plate/1", "plate/4"]
+        );
+        assert_eq!(
+            piece_names(&mut counters, "plate/4", &[2, 2]),
+            ["plate/4", "plate/5"]
+        );
+        // A name that only looks like a path is a root of its own.
+        assert_eq!(
+            piece_names(&mut counters, "a/b", &[1, 1]),
+            ["a/b/1", "a/b/2"]
+        );
     }
 }

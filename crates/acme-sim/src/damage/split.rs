@@ -191,8 +191,8 @@ pub fn split_body(body: &Body, components: &Components) -> Result<Vec<Piece>, Si
                 .map(|(p, &s)| (s, p as u32))
                 .collect()
         };
-        for (patch, anchor) in rebind {
-            if let Some(t) = tie_to_intact_cell(&piece, &sites, patch, anchor) {
+        for (patch, anchor, at) in rebind {
+            if let Some(t) = tie_to_intact_cell(&piece, &sites, patch, anchor, Some(at)) {
                 t.push_to(&mut surface);
             }
         }
@@ -219,7 +219,7 @@ pub fn split_body(body: &Body, components: &Components) -> Result<Vec<Piece>, Si
 /// it must tie again (split patches and new crack faces).
 type Shares = (
     Vec<EmbeddedSurface>,
-    Vec<Vec<(SurfacePatch, u32)>>,
+    Vec<Vec<(SurfacePatch, u32, Vector)>>,
     Vec<Vec<CrackFace>>,
 );
 
@@ -227,7 +227,7 @@ fn share_surface(body: &Body, label: &[u32], local: &[u32], k: usize) -> Shares 
     let src = &body.surface;
     let empty = || EmbeddedSurface::empty(body.dim, body.lattice_origin, body.cell_size);
     let mut whole: Vec<EmbeddedSurface> = (0..k).map(|_| empty()).collect();
-    let mut rebind: Vec<Vec<(SurfacePatch, u32)>> = vec![Vec::new(); k];
+    let mut rebind: Vec<Vec<(SurfacePatch, u32, Vector)>> = vec![Vec::new(); k];
     let mut cracks: Vec<Vec<CrackFace>> = vec![Vec::new(); k];
     if src.is_empty() {
         return (whole, rebind, cracks);
@@ -273,7 +273,9 @@ fn share_surface(body: &Body, label: &[u32], local: &[u32], k: usize) -> Shares 
                 .max_by(|&&a, &&b| src.weights[i][a].abs().total_cmp(&src.weights[i][b].abs()))
                 .map(|&j| local[src.corners[i][j] as usize])
                 .unwrap_or(0);
-            rebind[c as usize].push((src.reference[i], anchor));
+            // Where the patch is now, so that tying it again does not move it.
+            let at = src.current_position(i, &body.particles);
+            rebind[c as usize].push((src.reference[i], anchor, at));
         }
     }
     // Crack faces between axis neighbours that now lie in different pieces.
@@ -297,6 +299,7 @@ fn share_surface(body: &Body, label: &[u32], local: &[u32], k: usize) -> Shares 
                     particle: local[p],
                     axis,
                     sign,
+                    at: 0.5 * (body.particles.position[p] + body.particles.position[q as usize]),
                 });
             }
         }
@@ -311,6 +314,9 @@ struct CrackFace {
     particle: u32,
     axis: usize,
     sign: i32,
+    /// The face's current centre: midway between the particle and its lost neighbour, so the
+    /// two sides' crack patches start where they touch.
+    at: Vector,
 }
 
 /// Corner offsets of a dual cell (the first 4 in 2D).
@@ -366,7 +372,7 @@ fn crack_patch(piece: &Body, sites: &HashMap<[i32; 3], u32>, face: CrackFace) ->
             Dim::Three => l * l,
         },
     };
-    tie_to_intact_cell(piece, sites, patch, face.particle)
+    tie_to_intact_cell(piece, sites, patch, face.particle, Some(face.at))
 }
 
 /// Ties a reference patch to the lattice of `body` through the intact dual cell nearest to it
@@ -374,11 +380,19 @@ fn crack_patch(piece: &Body, sites: &HashMap<[i32; 3], u32>, face: CrackFace) ->
 /// and still joined by their axis springs, so that its deformation gradient is the material's
 /// and not a crack's opening. The trilinear weights are extrapolated to the patch when it lies
 /// outside the cell (exact for affine motion). `None` when no such cell exists.
+///
+/// With `at` (the patch's current centroid under its old tie), the patch's reference centroid
+/// is moved so that the new tie puts it exactly there: a patch that jumped when re-tied would
+/// jump into or out of a contact, and the penalty energy of that jump is energy from nowhere
+/// (measured: a brittle plate struck at 15 m/s gained 3× its impact energy). The shift solves
+/// `x(ξ) = at` by Newton's method on the cell's trilinear map; a cell too distorted for that
+/// (or a solution more than a cell outside it) falls back to the reference centroid.
 pub(super) fn tie_to_intact_cell(
     body: &Body,
     sites: &HashMap<[i32; 3], u32>,
-    patch: SurfacePatch,
+    mut patch: SurfacePatch,
     anchor: u32,
+    at: Option<Vector>,
 ) -> Option<TiedPatch> {
     let (dim, l) = (body.dim, body.cell_size);
     let d = dim.count();
@@ -410,7 +424,14 @@ pub(super) fn tie_to_intact_cell(
         }
     }
     let (_, c, corners) = best?;
-    let (weights, gradients) = trilinear(local_coordinates(body, patch.centroid, c), dim, l);
+    let mut xi = local_coordinates(body, patch.centroid, c);
+    if let Some(target) = at
+        && let Some(solved) = solve_local(body, &corners, c, xi, target)
+    {
+        xi = solved;
+        patch.centroid = site_origin(body, c) + l * Vector::from_array(xi);
+    }
+    let (weights, gradients) = trilinear(xi, dim, l);
     Some(TiedPatch {
         patch,
         corners,
@@ -463,7 +484,9 @@ pub(super) fn retie_cut_patches(body: &mut Body, broken: &[[u32; 2]]) -> usize {
     let ties: Vec<(usize, TiedPatch)> = cut
         .iter()
         .filter_map(|&(i, anchor)| {
-            tie_to_intact_cell(body, &sites, body.surface.reference[i], anchor).map(|t| (i, t))
+            let at = body.surface.current_position(i, &body.particles);
+            tie_to_intact_cell(body, &sites, body.surface.reference[i], anchor, Some(at))
+                .map(|t| (i, t))
         })
         .collect();
     let s = &mut body.surface;
@@ -476,12 +499,65 @@ pub(super) fn retie_cut_patches(body: &mut Body, broken: &[[u32; 2]]) -> usize {
     ties.len()
 }
 
+/// Reference position of lattice site `c`.
+fn site_origin(body: &Body, c: [i32; 3]) -> Vector {
+    body.lattice_origin + body.cell_size * Vector::new(c[0] as Real, c[1] as Real, c[2] as Real)
+}
+
 /// Coordinates of reference point `x` in the dual cell with lower corner site `c`, in cells.
 fn local_coordinates(body: &Body, x: Vector, c: [i32; 3]) -> [Real; 3] {
-    let origin = body.lattice_origin
-        + body.cell_size * Vector::new(c[0] as Real, c[1] as Real, c[2] as Real);
-    let r = (x - origin) / body.cell_size;
+    let r = (x - site_origin(body, c)) / body.cell_size;
     [r.x, r.y, if body.dim == Dim::Two { 0.0 } else { r.z }]
+}
+
+/// Local coordinates ξ in the dual cell `c` (corners `corners`) whose tie puts a patch at
+/// `target` in the current configuration: Newton's method on
+/// `r(ξ) = X(ξ) + Σ w_i(ξ)·(x_i − X_i) − target`, whose Jacobian is `l·F(ξ)`. `None` when the
+/// cell is inverted or degenerate, or the solution lies more than a cell outside it.
+fn solve_local(
+    body: &Body,
+    corners: &[u32; 8],
+    c: [i32; 3],
+    mut xi: [Real; 3],
+    target: Vector,
+) -> Option<[Real; 3]> {
+    let (dim, l) = (body.dim, body.cell_size);
+    let n = 1usize << dim.count();
+    let origin = site_origin(body, c);
+    let u: Vec<Vector> = corners
+        .iter()
+        .take(n)
+        .map(|&p| body.particles.position[p as usize] - body.reference_position(p as usize))
+        .collect();
+    for _ in 0..20 {
+        let (w, g) = trilinear(xi, dim, l);
+        let mut x = origin + l * Vector::from_array(xi);
+        let mut f = glam::DMat3::IDENTITY;
+        for i in 0..n {
+            x += w[i] * u[i];
+            f += glam::DMat3::from_cols(u[i] * g[i].x, u[i] * g[i].y, u[i] * g[i].z);
+        }
+        if dim == Dim::Two {
+            // The plane's normal direction carries no unknown.
+            f.z_axis = Vector::Z;
+        }
+        let r = x - target;
+        if r.length() <= 1e-12 * l {
+            return xi.iter().all(|v| (-1.0..=2.0).contains(v)).then_some(xi);
+        }
+        let det = f.determinant();
+        if det.is_nan() || det <= 1e-6 {
+            return None;
+        }
+        let step = f.inverse() * r / l;
+        for a in 0..dim.count() {
+            xi[a] -= step[a];
+        }
+        if xi.iter().any(|v| !v.is_finite() || v.abs() > 10.0) {
+            return None;
+        }
+    }
+    None
 }
 
 /// Whether every pair of `corners` (the first `n`) that are axis neighbours is joined by a
