@@ -656,8 +656,8 @@ struct PlateRun {
     /// √(E'·G/(π·a)) / √sec(π·a/W), E' the lattice's own plane-stress modulus (Pa).
     reference: Real,
     /// The remote stress at which the plate's own energy release rate, from its compliance
-    /// (cracks a − l and a + l), equals G (Pa); `None` when not asked for.
-    griffith_lattice: Option<Real>,
+    /// (cracks a − l and a + l), equals G (Pa).
+    griffith_lattice: Real,
     /// Breaking strain of the library (from G_c) and of the hand derivation
     /// `s0 = √(8·G_c/(9·E·l))`.
     s0: (Real, Real),
@@ -690,18 +690,30 @@ fn plate_shape(a_cells: usize, span: [usize; 2]) -> (usize, usize) {
 /// compliance; 6a × 6a is 7 % off).
 const GRIFFITH_SPAN: [usize; 2] = [4, 8];
 
-/// A 4 + 4 plate `2w + 1` × `h` particles on cells of `l` with a central crack: every spring
+/// The shape of a Griffith plate.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+struct Plate {
+    /// a/l.
+    a_cells: usize,
+    /// Width and height in units of a (both even).
+    span: [usize; 2],
+    /// 0 for the 2D 4 + 4 plate; otherwise the particle layers of a 6 + 12 slab.
+    layers: usize,
+}
+
+/// A 4 + 4 plate `2w + 1` × `h` particles on cells of `l` (or, with `layers` > 0, a 6 + 12
+/// slab `layers` particles thick with a through crack) with a central crack: every spring
 /// across the mid-line (between rows h/2 − 1 and h/2) whose midpoint lies within
 /// `crack_cells`·l of the centre column is removed.
 fn plate_body(
-    a_cells: usize,
-    span: [usize; 2],
+    plate: Plate,
     crack_cells: usize,
     l: Real,
     y: Real,
     fracture: FractureThreshold,
 ) -> Result<Body, String> {
-    let (half, h) = plate_shape(a_cells, span);
+    let (half, h) = plate_shape(plate.a_cells, plate.span);
+    let layers = plate.layers;
     let m = Material::builder("plate")
         .density(1000.0)
         .young_modulus(y)
@@ -709,7 +721,11 @@ fn plate_body(
         .build()
         .map_err(|e| e.to_string())?;
     let mut body = Body::from_grid(
-        &block_grid(Dim::Two, [2 * half + 1, h, 1], l),
+        &if layers == 0 {
+            block_grid(Dim::Two, [2 * half + 1, h, 1], l)
+        } else {
+            block_grid(Dim::Three, [2 * half + 1, h, layers], l)
+        },
         &m,
         &LatticeOptions::modern(),
     )
@@ -784,9 +800,28 @@ fn plate_case(body: &Body, control: Control) -> (Vec<Prescribed>, Vec<(u32, Vect
                 axis: 0,
                 displacement: 0.0,
             });
+            // A slab: one particle held in z as well.
+            if body.dim == Dim::Three && s[1] == lo && s[2] == 0 {
+                prescribed.push(Prescribed {
+                    particle: p,
+                    axis: 2,
+                    displacement: 0.0,
+                });
+            }
         }
     }
     (prescribed, loads)
+}
+
+/// Thickness of a plate: l in 2D, its layers times l for a slab.
+fn thickness(body: &Body) -> Real {
+    match body.dim {
+        Dim::Two => body.cell_size,
+        Dim::Three => {
+            let layers = body.particles.site.iter().map(|s| s[2]).max().unwrap_or(0) + 1;
+            layers as Real * body.cell_size
+        }
+    }
 }
 
 /// Remote stress of the solution `u` of [`plate_case`]: 1 under load control, the linear
@@ -795,7 +830,7 @@ fn plate_case(body: &Body, control: Control) -> (Vec<Prescribed>, Vec<(u32, Vect
 fn remote_stress(qs: &QuasiStatic, u: &[Vector], control: Control, top: i32, width: Real) -> Real {
     match control {
         Control::Load => 1.0,
-        Control::Displacement => qs.linear_section_force(u, 1, top) / (width * qs.body.cell_size),
+        Control::Displacement => qs.linear_section_force(u, 1, top) / (width * thickness(&qs.body)),
     }
 }
 
@@ -805,28 +840,33 @@ fn remote_stress(qs: &QuasiStatic, u: &[Vector], control: Control, top: i32, wid
 /// is never lowered); the most stretched spring breaks, with its mirror twins, and the plate
 /// is solved again. The
 /// crack has run when each tip has advanced 3 cells; σ_c is the largest remote stress needed
-/// until then. With `compliance`, the plates with cracks a ± l are solved too, giving the
+/// until then. The plates with cracks a ± l are solved too, giving the
 /// lattice's own energy release rate at a by central difference of the strain energy.
 fn griffith_plate(
-    a_cells: usize,
-    span: [usize; 2],
+    plate: Plate,
     a: Real,
     fracture: FractureThreshold,
     g_ref: Real,
     control: Control,
-    compliance: bool,
 ) -> Result<PlateRun, String> {
+    let Plate {
+        a_cells,
+        span,
+        layers,
+    } = plate;
     let l = a / a_cells as Real;
     let y = 1e9;
     let (half, h) = plate_shape(a_cells, span);
     let width = (2 * half + 1) as Real * l;
     let top = h as i32 - 1;
-    let mut qs = QuasiStatic::new(plate_body(a_cells, span, a_cells, l, y, fracture)?)?;
+    let mut qs = QuasiStatic::new(plate_body(plate, a_cells, l, y, fracture)?)?;
     let s0_library = qs.thresholds.fracture.ok_or("no breaking strain")?;
     // Σ ½·k·(s0·r0)² over the springs of one site crossing a row plane (1 axis spring,
     // k = 3Yl/4, r0 = l; 2 diagonals, k = 3Yl/8, r0 = √2·l) per area l²: G = 9/8·Y·l·s0².
     let s0_hand = match fracture {
-        FractureThreshold::Energy(g) => (8.0 * g / (9.0 * y * l)).sqrt(),
+        FractureThreshold::Energy(g) if layers == 0 => (8.0 * g / (9.0 * y * l)).sqrt(),
+        // 6 + 12: G = 1.8·Y·l·s0² (VALIDATION.md §5).
+        FractureThreshold::Energy(g) => (g / (1.8 * y * l)).sqrt(),
         _ => s0_library,
     };
     let (prescribed, loads) = plate_case(&qs.body, control);
@@ -885,12 +925,12 @@ fn griffith_plate(
             return Err(format!("crack still stable after {solves} solves"));
         }
     }
-    let griffith_lattice = if compliance {
+    let griffith_lattice = {
         // G = ±∂U/∂A (+ at fixed load, − at fixed grips), A = 2·a·l: the cracks a ± l differ
         // by 4·l² of crack area.
         let mut energy = [0.0; 2];
         for (e, cells) in energy.iter_mut().zip([a_cells - 1, a_cells + 1]) {
-            let body = plate_body(a_cells, span, cells, l, y, fracture)?;
+            let body = plate_body(plate, cells, l, y, fracture)?;
             let (p, f) = plate_case(&body, control);
             let u = statics::solve(
                 &body,
@@ -905,10 +945,8 @@ fn griffith_plate(
             *e = statics::strain_energy(&body, &u).map_err(|e| e.to_string())?;
             solves += 1;
         }
-        let g_unit = (energy[1] - energy[0]).abs() / (4.0 * l * l);
-        Some(sigma_at_a.unwrap_or(1.0) * (g_ref / g_unit).sqrt())
-    } else {
-        None
+        let g_unit = (energy[1] - energy[0]).abs() / (4.0 * l * thickness(&qs.body));
+        sigma_at_a.unwrap_or(1.0) * (g_ref / g_unit).sqrt()
     };
     let (e_plate, _) = plate_moduli(y)?;
     let feddersen = (1.0 / (std::f64::consts::PI * a / width).cos()).sqrt();
@@ -959,8 +997,11 @@ pub fn griffith_breaking_strain(a_cells: usize) -> Result<(Real, Real), String> 
     let l = GRIFFITH_A / a_cells as Real;
     let y = 1e9;
     let body = plate_body(
-        a_cells,
-        GRIFFITH_SPAN,
+        Plate {
+            a_cells,
+            span: GRIFFITH_SPAN,
+            layers: 0,
+        },
         0,
         l,
         y,
@@ -997,13 +1038,16 @@ pub struct GriffithProbe {
 }
 
 /// One Griffith plate outside the case, for the studies of docs/fracture.md: a/l =
-/// `a_cells`, `span` = [width, height] in units of a, load or displacement control.
+/// `a_cells`, `span` = [width, height] in units of a, load or displacement control; with
+/// `layers` > 0 a 6 + 12 slab that many particles thick with a through crack (its reference is
+/// the 2D one, E' = Y: only `own` and `sigma_c / own` mean something there).
 ///
 /// # Errors
 /// A message when a plate cannot be built or solved.
 pub fn griffith_probe(
     a_cells: usize,
     span: [usize; 2],
+    layers: usize,
     displacement: bool,
 ) -> Result<GriffithProbe, String> {
     let control = if displacement {
@@ -1012,18 +1056,20 @@ pub fn griffith_probe(
         Control::Load
     };
     let r = griffith_plate(
-        a_cells,
-        span,
+        Plate {
+            a_cells,
+            span,
+            layers,
+        },
         GRIFFITH_A,
         FractureThreshold::Energy(GRIFFITH_G),
         GRIFFITH_G,
         control,
-        true,
     )?;
     Ok(GriffithProbe {
         sigma_c: r.sigma_c,
         reference: r.reference,
-        own: r.griffith_lattice.unwrap_or(Real::NAN),
+        own: r.griffith_lattice,
         first: r.first,
         resistance: r.resistance,
         off_line: r.off_line,
@@ -1046,35 +1092,39 @@ pub fn griffith(size: Size) -> Vec<CaseResult> {
     let check = Check::Relative(0.15);
     let runs = [coarse, fine].map(|n| {
         griffith_plate(
-            n,
-            GRIFFITH_SPAN,
+            Plate {
+                a_cells: n,
+                span: GRIFFITH_SPAN,
+                layers: 0,
+            },
             GRIFFITH_A,
             fracture,
             GRIFFITH_G,
             Control::Load,
-            true,
         )
     });
     let grips = griffith_plate(
-        coarse,
-        GRIFFITH_SPAN,
+        Plate {
+            a_cells: coarse,
+            span: GRIFFITH_SPAN,
+            layers: 0,
+        },
         GRIFFITH_A,
         fracture,
         GRIFFITH_G,
         Control::Displacement,
-        true,
     );
     let (e_plate, nu) = plate_moduli(1.0).unwrap_or((Real::NAN, Real::NAN));
     let mut out = Vec::new();
     for (i, (n, r)) in [coarse, fine].iter().zip(&runs).enumerate() {
         out.push(match r {
             Ok(r) => {
-                let gl = r.griffith_lattice.unwrap_or(Real::NAN);
+                let gl = r.griffith_lattice;
                 let grips = match (&grips, i) {
                     (Ok(d), 0) => format!(
                         "; under displacement control σ_c = {:.4} × its own Griffith stress \
                          (other sizes and shapes: docs/fracture.md)",
-                        d.sigma_c / d.griffith_lattice.unwrap_or(Real::NAN)
+                        d.sigma_c / d.griffith_lattice
                     ),
                     (Err(e), 0) => format!("; displacement control failed: {e}"),
                     _ => String::new(),
@@ -1141,13 +1191,15 @@ pub fn fracture_classic_mesh_dependence(size: Size) -> CaseResult {
     let fracture = FractureThreshold::Strain(s);
     let runs = [coarse, fine].map(|n| {
         griffith_plate(
-            n,
-            GRIFFITH_SPAN,
+            Plate {
+                a_cells: n,
+                span: GRIFFITH_SPAN,
+                layers: 0,
+            },
             GRIFFITH_A,
             fracture,
             GRIFFITH_G,
             Control::Load,
-            false,
         )
     });
     match &runs {

@@ -67,7 +67,7 @@ fn griffith_is_mesh_objective_and_the_fixed_strain_is_not() {
 /// the tip axis spring and the diagonal pair behind it, the pair needing more in every cell.
 #[test]
 fn griffith_reference_is_the_plates_own_and_the_gap_is_trapping() {
-    let r = fracture::griffith_probe(10, [4, 8], false).unwrap();
+    let r = fracture::griffith_probe(10, [4, 8], 0, false).unwrap();
     let own = r.own / r.reference;
     assert!(
         (own - 1.0).abs() < 0.02,
@@ -141,8 +141,8 @@ fn griffith_full() {
     println!("griffith full: {:.1} s", t.elapsed().as_secs_f64());
 }
 
-/// Griffith plates of other sizes and shapes (docs/fracture.md), `GRIFFITH_STUDY="a/l:W:H:d ..."`
-/// (W, H in units of a; d = 1 for displacement control): `cargo test --release -p acme-validate
+/// Griffith plates of other sizes and shapes (docs/fracture.md), `GRIFFITH_STUDY="a/l:W:H:d[:t] ..."`
+/// (W, H in units of a; d = 1 for displacement control; t > 0: a 6 + 12 slab t particles thick): `cargo test --release -p acme-validate
 /// --test fracture -- --ignored --nocapture griffith_study`. Stresses in units of the reference.
 #[test]
 #[ignore = "study: run in release"]
@@ -151,18 +151,25 @@ fn griffith_study() {
     for item in spec.split_whitespace() {
         let v: Vec<usize> = item.split(':').map(|x| x.parse().unwrap()).collect();
         let t = std::time::Instant::now();
-        let r = fracture::griffith_probe(v[0], [v[1], v[2]], v[3] == 1).unwrap();
+        let r = fracture::griffith_probe(
+            v[0],
+            [v[1], v[2]],
+            v.get(4).copied().unwrap_or(0),
+            v[3] == 1,
+        )
+        .unwrap();
         let curve: Vec<String> = r
             .resistance
             .iter()
             .map(|(a, s)| format!("{a}:{:.3}", s / r.reference))
             .collect();
         println!(
-            "STUDY a/l={} W={}a H={}a control={} particles={} solves={} sigma_c={:.4} first={:.4} own={:.4} \
+            "STUDY a/l={} W={}a H={}a layers={} control={} particles={} solves={} sigma_c={:.4} first={:.4} own={:.4} \
              sigma_c/own={:.4} off-line={} ({:.1} s) R-curve {}",
             v[0],
             v[1],
             v[2],
+            v.get(4).copied().unwrap_or(0),
             if v[3] == 1 { "displacement" } else { "load" },
             r.particles,
             r.solves,
