@@ -116,14 +116,8 @@ fn disc(
         ..LatticeOptions::modern()
     };
     let mut body = Body::from_grid(&grid, &material, &options)?;
-    // A 2D lattice is a plate one cell thick (its masses are ρ·l³, its springs Y·l), but a
-    // curve's patches carry their length as area: give them the plate's thickness, so the
-    // contact traction acts on the same plate as the lattice.
-    let mut patches = solid.surface_patches(grid.cell_size / 2.0)?;
-    for p in &mut patches {
-        p.area *= grid.cell_size;
-    }
-    body.embed_surface(&patches)?;
+    // A curve's patches carry their length; the contact gives them the plate's thickness l.
+    body.embed_surface(&solid.surface_patches(grid.cell_size / 2.0)?)?;
     Ok(body)
 }
 

@@ -547,8 +547,9 @@ impl Simulation {
                     for (pi, patch) in st.patches.iter().enumerate() {
                         let (d, n) = obstacle.signed_distance(patch.centroid)?;
                         if d < 0.0 {
-                            let mag = kappa * patch.area * (-d);
-                            pushes.push((pi, n * mag, kappa * patch.area));
+                            let area = contact_area(body, patch.area);
+                            let mag = kappa * area * (-d);
+                            pushes.push((pi, n * mag, kappa * area));
                             f_el += mag;
                             normal_sum += n * mag;
                         }
@@ -688,7 +689,7 @@ fn collect_pushes(
         );
         let jump = (overlap - last_overlap - allowed).max(0.0);
         let offset = (last_offset + jump).min(overlap);
-        let stiffness = 0.5 * kappa * pp.area;
+        let stiffness = 0.5 * kappa * contact_area(own, pp.area);
         let force = pq.normal * (stiffness * (overlap - offset));
         let own_w: Vec<(u32, Real)> = own.surface.corners[p]
             .iter()
@@ -718,6 +719,17 @@ fn collect_pushes(
             own: own_w,
             other: other_w,
         });
+    }
+}
+
+/// The area a patch of `body` presses with: its area in 3D; in 2D its length times the
+/// lattice's thickness l, for a 2D lattice is a plate one cell thick (its masses are ρ·l³ and
+/// its springs Y·l), so the traction must act on the same plate (a length alone made 2D
+/// contact 1/l times too stiff).
+fn contact_area(body: &Body, area: Real) -> Real {
+    match body.dim {
+        acme_shape::Dim::Two => area * body.cell_size,
+        acme_shape::Dim::Three => area,
     }
 }
 

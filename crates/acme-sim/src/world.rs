@@ -298,6 +298,19 @@ impl Simulation {
                     .unwrap_or(Vector::ZERO);
                 let uniform = body.particles.velocity.iter().all(|v| *v == v0);
                 st.affected = vec![!uniform; n];
+                if uniform {
+                    // A body at rest may still start strained (a pre-stressed part): the ends
+                    // of every spring off its rest length carry force from the first step.
+                    let p = &body.particles.position;
+                    let s = &body.springs;
+                    for (&[a, b], &l0) in s.ends.iter().zip(&s.rest_length) {
+                        let l = (p[b as usize] - p[a as usize]).length();
+                        if (l - l0).abs() > 1e-12 * l0 {
+                            st.affected[a as usize] = true;
+                            st.affected[b as usize] = true;
+                        }
+                    }
+                }
             }
             st.peripheral = body.peripheral_indices();
             // The scene may have been edited: derive the neighbour table afresh.
@@ -407,6 +420,9 @@ impl Simulation {
     pub fn step(&mut self) -> Result<StepReport, SimError> {
         if !self.started {
             self.ensure_states();
+            if self.config.skip_unaffected {
+                self.advance_affected_front();
+            }
             self.compute_accelerations(0.0)?;
             self.energy_peak = self.energy().total().abs();
             self.started = true;
@@ -419,6 +435,11 @@ impl Simulation {
             drift(&mut p.position, &p.velocity, &st.accel, dt);
             std::mem::swap(&mut st.accel, &mut st.accel_old);
         }
+        if self.config.skip_unaffected {
+            // Before the forces: a particle next to one that just moved may feel it now, so the
+            // front takes in the neighbours first and the skipping is exact (tests/affected.rs).
+            self.advance_affected_front();
+        }
         self.compute_accelerations(dt)?;
         for (h, body) in self.scene.bodies.iter_mut() {
             let st = self.states[h.index as usize].as_mut().expect("state");
@@ -430,9 +451,6 @@ impl Simulation {
         }
         self.time += dt;
         self.step += 1;
-        if self.config.skip_unaffected {
-            self.advance_affected_front();
-        }
         // Dents, fractures and splits (damage/mod.rs) on the positions at the end of the step.
         self.damage_step()?;
         self.watchdog()?;
