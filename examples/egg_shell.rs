@@ -1,0 +1,292 @@
+//! A hollow egg dropped onto the ground cracks into pieces.
+//!
+//! The shell is a solid of two NURBS eggs, an outer one (equatorial radius 2 cm, the upper
+//! half 1.3 times as tall) and an inner one 3 mm smaller all round, so the cookie cutter fills
+//! only the space between them (MODEL.md §2). E = 5 GPa, ρ = 2000 kg/m³, fracture energy
+//! G_c = 15 J/m² (the breaking strain follows from the cell size, docs/fracture.md). It starts
+//! just above the ground (a stone slab on a half-space) with the speed of a fall from
+//! `--height`. Prints the cracks and the pieces, writes frames (plain text, VTK) and a PNG of
+//! the end state under `out/egg_shell/`.
+//!
+//! The default, 24 cells across, runs in about 10 s and keeps the energy (0.289 → 0.274 J:
+//! the cracks take the rest). At 40 cells across the run still gains energy after some
+//! splits (0.29 → 10 J): a known gap, docs/fracture.md; the example then prints a warning.
+//!
+//! ```text
+//! cargo run --release --example egg_shell -- [--cells N] [--height H] [--out DIR] [--no-frames]
+//!     [--verbose]
+//! ```
+
+use std::error::Error;
+use std::path::PathBuf;
+use std::time::Instant;
+
+use acme::collide::Obstacle;
+use acme::core::{Body, FractureThreshold, LatticeOptions, Material, Scene};
+use acme::shape::{Dim, NurbsSurface, PolyMesh, RasterOptions, Shell, Solid, Vector};
+use acme::sim::frames::{FrameFormats, FrameOptions, FrameSchedule, PngOptions, View, render_png};
+use acme::sim::{Event, FrameWriter, SimConfig, Simulation};
+
+struct Args {
+    cells: usize,
+    height: f64,
+    out: PathBuf,
+    frames: bool,
+    verbose: bool,
+}
+
+fn parse_args() -> Result<Args, Box<dyn Error>> {
+    let mut a = Args {
+        cells: 24,
+        height: 1.0,
+        verbose: false,
+        out: PathBuf::from("out/egg_shell"),
+        frames: true,
+    };
+    let mut it = std::env::args().skip(1);
+    while let Some(arg) = it.next() {
+        match arg.as_str() {
+            "--cells" => a.cells = it.next().ok_or("missing N")?.parse()?,
+            "--height" => a.height = it.next().ok_or("missing H")?.parse()?,
+            "--out" => a.out = PathBuf::from(it.next().ok_or("missing DIR")?),
+            "--no-frames" => a.frames = false,
+            "--verbose" => a.verbose = true,
+            "-h" | "--help" => {
+                println!(
+                    "egg_shell [--cells N] [--height H] [--out DIR] [--no-frames] [--verbose]"
+                );
+                std::process::exit(0);
+            }
+            other => return Err(format!("unknown argument {other}").into()),
+        }
+    }
+    Ok(a)
+}
+
+fn main() -> Result<(), Box<dyn Error>> {
+    let args = parse_args()?;
+    let g = 9.81;
+    let (r, elongation, wall) = (0.02, 1.3, 0.003);
+    let ri = r - wall;
+    // The inner egg's top is `wall` below the outer one's.
+    let elongation_inner = (r * elongation - wall) / ri;
+    let material = Material::builder("egg")
+        .color([235, 215, 170])
+        .density(2000.0)
+        .young_modulus(5e9)
+        .fracture(FractureThreshold::Energy(15.0))
+        .build()?;
+    // The egg's lowest point a hair above the ground (z = 0).
+    let lift = 0.5 * (2.0 * r * (1.0 + elongation)) / args.cells as f64;
+    let centre = Vector::new(0.0, 0.0, r + lift);
+    let solid = Solid::new(vec![
+        Shell::from(NurbsSurface::egg(centre, r, elongation)?),
+        Shell::from(NurbsSurface::egg(centre, ri, elongation_inner)?),
+    ])?;
+    let mut egg = Body::from_solid(
+        &solid,
+        &RasterOptions {
+            cells: args.cells,
+            ..Default::default()
+        },
+        &material,
+        &LatticeOptions::modern(),
+    )?;
+    let s0 = material
+        .fracture_strain(egg.options.stencil, Dim::Three, egg.cell_size)?
+        .unwrap_or(f64::NAN);
+    let v = (2.0 * g * args.height).sqrt();
+    egg.set_velocity(Vector::new(0.0, 0.0, -v), Vector::ZERO)?;
+    let particles = egg.particle_count();
+    let mass = egg.total_mass();
+    let l = egg.cell_size;
+    let mut scene = Scene::new(
+        Dim::Three,
+        (
+            Vector::new(-0.05, -0.05, -0.02),
+            Vector::new(0.05, 0.05, 0.07),
+        ),
+    )?;
+    let he = scene.insert(egg)?;
+    // The ground: a stone slab (6 × 6 cm, two cells thick, E = 20 GPa) on a half-space. Its
+    // cells are no larger than the egg's: the bumper tolerance of fragments is the largest
+    // cell size in the scene.
+    let stone = Material::builder("ground")
+        .color([120, 120, 120])
+        .density(2500.0)
+        .young_modulus(2e10)
+        .build()?;
+    let slab_cells = (0.06 / l).ceil() as usize;
+    let slab_l = 0.06 / slab_cells as f64;
+    let slab = Body::from_solid(
+        &Solid::from_shell(PolyMesh::cuboid(
+            Vector::new(0.0, 0.0, -slab_l),
+            Vector::new(0.03, 0.03, slab_l),
+        )?),
+        &RasterOptions {
+            cells: slab_cells,
+            ..Default::default()
+        },
+        &stone,
+        &LatticeOptions::modern(),
+    )?;
+    let slab_particles = slab.particle_count();
+    let hs = scene.insert(slab)?;
+    let mut config = SimConfig::modern();
+    config.gravity = Vector::new(0.0, 0.0, -g);
+    let mut sim = Simulation::new(scene, config)?;
+    sim.add_obstacle(Obstacle::HalfSpace {
+        point: Vector::new(0.0, 0.0, -2.0 * slab_l),
+        normal: Vector::Z,
+    })?;
+
+    let end = 1.5e-3;
+    let mut writer = if args.frames {
+        Some(FrameWriter::create(
+            &args.out,
+            FrameOptions {
+                formats: FrameFormats {
+                    plain: true,
+                    vtk: true,
+                    png: None,
+                    gif: None,
+                },
+                overwrite: true,
+                ..Default::default()
+            },
+        )?)
+    } else {
+        None
+    };
+    let mut clock = FrameSchedule::every_time(end / 30.0)
+        .with_max_frames(31)
+        .clock()?;
+    let e_start = sim.energy();
+    let started = Instant::now();
+    let (mut broken, mut splits, mut first_break) = (0usize, 0usize, None);
+    if let (Some(w), Some(k)) = (writer.as_mut(), clock.poll(0, 0.0)) {
+        w.write(&sim.frame(k))?;
+    }
+    while sim.time() < end {
+        let rep = sim.step()?;
+        for e in sim.drain_events() {
+            match e {
+                Event::Fractured { .. } => {
+                    broken += 1;
+                    first_break.get_or_insert(rep.time);
+                }
+                Event::Split { .. } => splits += 1,
+                _ => {}
+            }
+        }
+        if let (Some(w), Some(k)) = (writer.as_mut(), clock.poll(rep.step, rep.time)) {
+            w.write(&sim.frame(k))?;
+        }
+        if args.verbose && rep.step % 100 == 0 {
+            eprintln!(
+                "step {} t = {:.3} ms dt = {:.2e} s: {} bodies, {broken} springs broken, E = {:.4e} J",
+                rep.step,
+                1e3 * rep.time,
+                rep.dt,
+                sim.scene().bodies.len(),
+                sim.energy().total()
+            );
+        }
+    }
+    let wall_s = started.elapsed().as_secs_f64();
+    let mut pieces: Vec<(String, f64, usize)> = sim
+        .scene()
+        .bodies
+        .iter()
+        .filter(|(h, _)| *h != hs)
+        .map(|(_, b)| (b.name.clone(), b.total_mass(), b.particle_count()))
+        .collect();
+    pieces.sort_by(|a, b| b.1.total_cmp(&a.1));
+    let total: f64 = pieces.iter().map(|p| p.1).sum();
+    println!(
+        "egg_shell: hollow NURBS egg (r = 2 cm, wall 3 mm, E = 5 GPa, G_c = 15 J/m², s0 = {:.2e}) \
+         dropped from {} m ({v:.2} m/s) onto the ground",
+        s0, args.height
+    );
+    println!(
+        "  cell {:.2} mm, {} particles ({:.2} g) and a slab of {} on the ground, {} steps, \
+         {:.2} ms simulated, {:.1} s wall",
+        1e3 * l,
+        particles,
+        1e3 * mass,
+        slab_particles,
+        sim.steps(),
+        1e3 * sim.time(),
+        wall_s
+    );
+    let e_end = sim.energy();
+    println!(
+        "  energy (kinetic + springs + gravity): {:.4} J at the start, {:.4} J at the end",
+        e_start.total(),
+        e_end.total()
+    );
+    if e_end.total() > 1.01 * e_start.total() {
+        println!(
+            "  WARNING: the energy rose {:.1}× during the run: a known gap of fine fragmenting \
+             runs (docs/fracture.md); coarser cells conserve it",
+            e_end.total() / e_start.total()
+        );
+    }
+    println!(
+        "  {broken} springs broke (first at {:.3} ms), {splits} splits: {} {}, {} the whole egg",
+        1e3 * first_break.unwrap_or(f64::NAN),
+        pieces.len(),
+        if pieces.len() == 1 { "piece" } else { "pieces" },
+        if sim.scene().bodies.contains(he) {
+            "still"
+        } else {
+            "none is"
+        }
+    );
+    let (mut momentum, mut lowest) = (Vector::ZERO, f64::INFINITY);
+    for (_, b) in sim.scene().bodies.iter().filter(|(h, _)| *h != hs) {
+        momentum += b.momentum();
+        for x in &b.particles.position {
+            lowest = lowest.min(x.z);
+        }
+    }
+    println!(
+        "  the shell's centre of mass moves at {:+.2} m/s vertically; its lowest particle is at \
+         z = {:.2} mm",
+        momentum.z / total,
+        1e3 * lowest
+    );
+    let singles = pieces.iter().filter(|p| p.2 == 1).count();
+    println!("  masses: total {:.3} g; the largest:", 1e3 * total);
+    for (name, m, n) in pieces.iter().take(8) {
+        println!("    {name:<16} {:>8.3} g  {n:>5} particles", 1e3 * m);
+    }
+    if pieces.len() > 8 {
+        println!(
+            "    ... {} more ({} of them single particles)",
+            pieces.len() - 8,
+            singles
+        );
+    }
+    let png = args.out.join("egg_shell.png");
+    if let Some(w) = writer {
+        let image = render_png(
+            &sim.frame(0),
+            &PngOptions {
+                width: 900,
+                height: 700,
+                view: View::Xz,
+                ..Default::default()
+            },
+        )?;
+        image.save(&png)?;
+        let summary = w.finish()?;
+        println!(
+            "  wrote {} frames to {} and {}",
+            summary.frames_written,
+            summary.dir.display(),
+            png.display()
+        );
+    }
+    Ok(())
+}
