@@ -16,8 +16,11 @@ use std::time::Instant;
 use acme::collide::Obstacle;
 use acme::core::{Body, DentThreshold, LatticeOptions, Material, Scene};
 use acme::shape::{Dim, PolyMesh, RasterOptions, Solid, Sphere, Vector};
-use acme::sim::frames::{FrameFormats, FrameOptions, FrameSchedule, PngOptions, View, render_png};
-use acme::sim::{Event, FrameWriter, SimConfig, Simulation};
+use acme::sim::frames::View;
+use acme::sim::{SimConfig, Simulation};
+
+#[path = "common/mod.rs"]
+mod common;
 
 struct Args {
     cells: usize,
@@ -109,26 +112,7 @@ fn main() -> Result<(), Box<dyn Error>> {
     })?;
 
     let end = 3.0e-3;
-    let mut writer = if args.frames {
-        Some(FrameWriter::create(
-            &args.out,
-            FrameOptions {
-                formats: FrameFormats {
-                    plain: true,
-                    vtk: true,
-                    png: None,
-                    gif: None,
-                },
-                overwrite: true,
-                ..Default::default()
-            },
-        )?)
-    } else {
-        None
-    };
-    let mut clock = FrameSchedule::every_time(end / 30.0)
-        .with_max_frames(31)
-        .clock()?;
+    let mut writer = common::frame_writer(&args.out, args.frames)?;
     // Depth of the top face at the impact point below the top face's rim, and the plate's
     // top-centre particles (within one cell of the axis) and rim particles (beyond 3 cm).
     let top_site = {
@@ -162,30 +146,16 @@ fn main() -> Result<(), Box<dyn Error>> {
     };
     let e_start = sim.energy();
     let started = Instant::now();
-    let (mut dent_events, mut dented_springs, mut deepest) = (0usize, 0usize, 0.0f64);
-    let mut late = Vec::new();
-    if let (Some(w), Some(k)) = (writer.as_mut(), clock.poll(0, 0.0)) {
-        w.write(&sim.frame(k))?;
-    }
-    while sim.time() < end {
-        let rep = sim.step()?;
-        for e in sim.drain_events() {
-            if let Event::Dented { springs, .. } = e {
-                dent_events += 1;
-                dented_springs += springs;
-            }
-        }
+    let (mut deepest, mut late) = (0.0f64, Vec::new());
+    let tally = common::run(&mut sim, end, &mut writer, false, |sim, rep| {
         if rep.step % 20 == 0 {
-            let d = depth(&sim);
+            let d = depth(sim);
             deepest = deepest.max(d);
             if rep.time > 0.7 * end {
                 late.push(d);
             }
         }
-        if let (Some(w), Some(k)) = (writer.as_mut(), clock.poll(rep.step, rep.time)) {
-            w.write(&sim.frame(k))?;
-        }
-    }
+    })?;
     let wall = started.elapsed().as_secs_f64();
     let plate = sim.scene().bodies.get(hp).ok_or("plate")?;
     let ball = sim.scene().bodies.get(hb).ok_or("ball")?;
@@ -216,22 +186,12 @@ fn main() -> Result<(), Box<dyn Error>> {
         1e3 * sim.time(),
         wall
     );
-    let e_end = sim.energy();
+    common::print_energy(e_start.total(), sim.energy().total());
     println!(
-        "  energy (kinetic + springs + gravity): {:.4} J at the start, {:.4} J at the end",
-        e_start.total(),
-        e_end.total()
-    );
-    if e_end.total() > 1.01 * e_start.total() {
-        println!(
-            "  WARNING: the energy rose {:.1}× during the run: a known gap of fine fragmenting \
-             runs (docs/fracture.md); coarser cells conserve it",
-            e_end.total() / e_start.total()
-        );
-    }
-    println!(
-        "  {dent_events} dent events ({dented_springs} spring dents); {plastic} of {} plate springs \
-         keep a plastic rest length",
+        "  {} dent events ({} spring dents); {plastic} of {} plate springs keep a plastic rest \
+         length",
+        tally.dent_events,
+        tally.dented_springs,
         plate.spring_count()
     );
     if rebound > 0.0 {
@@ -247,36 +207,16 @@ fn main() -> Result<(), Box<dyn Error>> {
         1e3 * deepest,
         1e3 * permanent
     );
-    let png = args.out.join("dent.png");
-    if let Some(w) = writer {
-        // A slice through the impact point (|y| < 1.5 cells), seen from the side.
-        let mut slice = sim.frame(0);
-        for fb in &mut slice.bodies {
-            let keep: Vec<bool> = fb.positions.iter().map(|x| x.y.abs() < 1.5 * l).collect();
+    // A slice through the impact point (|y| < 1.5 cells), seen from the side.
+    let mut slice = sim.frame(0);
+    for fb in &mut slice.bodies {
+        let keep: Vec<bool> = fb.positions.iter().map(|x| x.y.abs() < 1.5 * l).collect();
+        let mut k = keep.iter();
+        fb.positions.retain(|_| *k.next().unwrap_or(&false));
+        if let Some(p) = fb.peripheral.as_mut() {
             let mut k = keep.iter();
-            fb.positions.retain(|_| *k.next().unwrap_or(&false));
-            if let Some(p) = fb.peripheral.as_mut() {
-                let mut k = keep.iter();
-                p.retain(|_| *k.next().unwrap_or(&false));
-            }
+            p.retain(|_| *k.next().unwrap_or(&false));
         }
-        let image = render_png(
-            &slice,
-            &PngOptions {
-                width: 900,
-                height: 600,
-                view: View::Xz,
-                ..Default::default()
-            },
-        )?;
-        image.save(&png)?;
-        let summary = w.finish()?;
-        println!(
-            "  wrote {} frames to {} and {}",
-            summary.frames_written,
-            summary.dir.display(),
-            png.display()
-        );
     }
-    Ok(())
+    common::finish(writer, &slice, &args.out.join("dent.png"), View::Xz)
 }

@@ -22,8 +22,11 @@ use std::time::Instant;
 use acme::collide::Obstacle;
 use acme::core::{Body, FractureThreshold, LatticeOptions, Material, Scene};
 use acme::shape::{Dim, PolyMesh, RasterOptions, Solid, Sphere, Vector};
-use acme::sim::frames::{FrameFormats, FrameOptions, FrameSchedule, PngOptions, View, render_png};
-use acme::sim::{Event, FrameWriter, SimConfig, Simulation};
+use acme::sim::frames::View;
+use acme::sim::{SimConfig, Simulation};
+
+#[path = "common/mod.rs"]
+mod common;
 
 struct Args {
     cells: usize,
@@ -129,69 +132,13 @@ fn main() -> Result<(), Box<dyn Error>> {
     }
 
     let end = args.time;
-    let mut writer = if args.frames {
-        Some(FrameWriter::create(
-            &args.out,
-            FrameOptions {
-                formats: FrameFormats {
-                    plain: true,
-                    vtk: true,
-                    png: None,
-                    gif: None,
-                },
-                overwrite: true,
-                ..Default::default()
-            },
-        )?)
-    } else {
-        None
-    };
-    let mut clock = FrameSchedule::every_time(end / 30.0)
-        .with_max_frames(31)
-        .clock()?;
+    let mut writer = common::frame_writer(&args.out, args.frames)?;
     let e_start = sim.energy();
     let started = Instant::now();
-    let (mut broken, mut splits, mut first_break) = (0usize, 0usize, None);
-    if let (Some(w), Some(k)) = (writer.as_mut(), clock.poll(0, 0.0)) {
-        w.write(&sim.frame(k))?;
-    }
-    while sim.time() < end {
-        let rep = sim.step()?;
-        for e in sim.drain_events() {
-            match e {
-                Event::Fractured { .. } => {
-                    broken += 1;
-                    first_break.get_or_insert(rep.time);
-                }
-                Event::Split { .. } => splits += 1,
-                _ => {}
-            }
-        }
-        if let (Some(w), Some(k)) = (writer.as_mut(), clock.poll(rep.step, rep.time)) {
-            w.write(&sim.frame(k))?;
-        }
-        if args.verbose && rep.step % 50 == 0 {
-            let e = sim.energy();
-            eprintln!(
-                "step {} t = {:.3} ms dt = {:.2e} s: {} bodies, {broken} springs broken, E = {:.4e} J",
-                rep.step,
-                1e3 * rep.time,
-                rep.dt,
-                sim.scene().bodies.len(),
-                e.total(),
-            );
-        }
-    }
+    let tally = common::run(&mut sim, end, &mut writer, args.verbose, |_, _| {})?;
     let wall = started.elapsed().as_secs_f64();
     // The pieces: every body but the ball (the plate's handle is gone once it split).
-    let mut pieces: Vec<(String, f64, usize)> = sim
-        .scene()
-        .bodies
-        .iter()
-        .filter(|(h, _)| *h != hb)
-        .map(|(_, b)| (b.name.clone(), b.total_mass(), b.particle_count()))
-        .collect();
-    pieces.sort_by(|a, b| b.1.total_cmp(&a.1));
+    let pieces = common::pieces(&sim, &[hb]);
     let total: f64 = pieces.iter().map(|p| p.1).sum();
     println!(
         "shatter: ball r = 1.5 cm (E = 5 GPa) at {} m/s onto a brittle plate 10 × 10 × {:.2} cm \
@@ -208,23 +155,12 @@ fn main() -> Result<(), Box<dyn Error>> {
         1e3 * sim.time(),
         wall
     );
-    let e_end = sim.energy();
+    common::print_energy(e_start.total(), sim.energy().total());
     println!(
-        "  energy (kinetic + springs + gravity): {:.4} J at the start, {:.4} J at the end",
-        e_start.total(),
-        e_end.total()
-    );
-    if e_end.total() > 1.01 * e_start.total() {
-        println!(
-            "  WARNING: the energy rose {:.1}× during the run: a known gap of fine fragmenting \
-             runs (docs/fracture.md); coarser cells conserve it",
-            e_end.total() / e_start.total()
-        );
-    }
-    println!(
-        "  {broken} springs broke (first at {:.3} ms), {splits} splits; the plate is {} {} \
-         (whole plate: {})",
-        1e3 * first_break.unwrap_or(f64::NAN),
+        "  {} springs broke (first at {:.3} ms), {} splits; the plate is {} {} (whole plate: {})",
+        tally.broken,
+        1e3 * tally.first_break.unwrap_or(f64::NAN),
+        tally.splits,
         pieces.len(),
         if pieces.len() == 1 { "piece" } else { "pieces" },
         if sim.scene().bodies.contains(hp) {
@@ -233,41 +169,16 @@ fn main() -> Result<(), Box<dyn Error>> {
             "gone"
         }
     );
-    let singles = pieces.iter().filter(|p| p.2 == 1).count();
     println!(
         "  masses: total {:.2} g of {:.2} g; the largest:",
         1e3 * total,
         1e3 * plate_mass
     );
-    for (name, m, n) in pieces.iter().take(8) {
-        println!("    {:<24} {:>8.3} g  {n:>5} particles", name, 1e3 * m);
-    }
-    if pieces.len() > 8 {
-        println!(
-            "    ... {} more ({} of them single particles)",
-            pieces.len() - 8,
-            singles
-        );
-    }
-    let png = args.out.join("shatter.png");
-    if let Some(w) = writer {
-        let image = render_png(
-            &sim.frame(0),
-            &PngOptions {
-                width: 900,
-                height: 600,
-                view: View::Oblique,
-                ..Default::default()
-            },
-        )?;
-        image.save(&png)?;
-        let summary = w.finish()?;
-        println!(
-            "  wrote {} frames to {} and {}",
-            summary.frames_written,
-            summary.dir.display(),
-            png.display()
-        );
-    }
-    Ok(())
+    common::print_pieces(&pieces);
+    common::finish(
+        writer,
+        &sim.frame(0),
+        &args.out.join("shatter.png"),
+        View::Oblique,
+    )
 }
