@@ -104,9 +104,9 @@ pub fn print_energy(start: f64, end: f64) {
     );
     if end > 1.01 * start {
         println!(
-            "  WARNING: the energy rose {:.1}× during the run: a known gap of fine fragmenting \
-             runs (docs/fracture.md); coarser cells conserve it",
-            end / start
+            "  WARNING: the energy rose by {:.1} % during the run: a known gap of fragmenting \
+             runs (docs/fracture.md)",
+            100.0 * (end / start - 1.0)
         );
     }
 }

@@ -526,6 +526,9 @@ impl Simulation {
         };
         let handles: Vec<BodyHandle> = self.scene.bodies.handles();
         let mut live: HashSet<ObstacleKey> = HashSet::new();
+        let offsets_on = self.config.mode == acme_core::Mode::Modern;
+        let mut offsets_now: [HashMap<ObstacleKey, (Real, Real)>; 2] =
+            [HashMap::new(), HashMap::new()];
         for h in handles {
             let body = self.scene.bodies.get(h).expect("body");
             let surface = beta.is_some() && !body.surface.is_empty();
@@ -547,8 +550,25 @@ impl Simulation {
                     for (pi, patch) in st.patches.iter().enumerate() {
                         let (d, n) = obstacle.signed_distance(patch.centroid)?;
                         if d < 0.0 {
+                            let mut overlap = -d;
+                            if offsets_on {
+                                // As for body pairs (collect_pushes): overlap that no motion
+                                // explains (a patch that fracture put behind the obstacle)
+                                // starts from an offset.
+                                let okey = (h.index, pi as u32, oi);
+                                let (last_offset, last_overlap) = self.obstacle_offsets[0]
+                                    .get(&okey)
+                                    .copied()
+                                    .unwrap_or((0.0, 0.0));
+                                let (v, a) = patch_motion(body, st, pi);
+                                let allowed = step_allowance(v, a, n, dt, body.cell_size);
+                                let jump = (overlap - last_overlap - allowed).max(0.0);
+                                let offset = (last_offset + jump).min(overlap);
+                                offsets_now[0].insert(okey, (offset, overlap));
+                                overlap -= offset;
+                            }
                             let area = contact_area(body, patch.area);
-                            let mag = kappa * area * (-d);
+                            let mag = kappa * area * overlap;
                             pushes.push((pi, n * mag, kappa * area));
                             f_el += mag;
                             normal_sum += n * mag;
@@ -593,6 +613,19 @@ impl Simulation {
                         live.insert(hkey);
                         let hist = self.obstacle_history.entry(hkey).or_default();
                         let m = body.particles.mass[i];
+                        let mut overlap = overlap;
+                        if offsets_on && overlap > 0.0 {
+                            let (last_offset, last_overlap) = self.obstacle_offsets[1]
+                                .get(&hkey)
+                                .copied()
+                                .unwrap_or((0.0, 0.0));
+                            let allowed =
+                                step_allowance(v, st.accel_old[i], c.normal, dt, body.cell_size);
+                            let jump = (overlap - last_overlap - allowed).max(0.0);
+                            let offset = (last_offset + jump).min(overlap);
+                            offsets_now[1].insert(hkey, (offset, overlap));
+                            overlap -= offset;
+                        }
                         let mag = bumper_force(damping, hist, k, e, m, overlap, rate);
                         if overlap <= 0.0 {
                             continue;
@@ -612,6 +645,7 @@ impl Simulation {
         }
         // A particle that left the obstacle starts its next contact afresh.
         self.obstacle_history.retain(|k, _| live.contains(k));
+        self.obstacle_offsets = offsets_now;
         Ok(())
     }
 }
@@ -755,8 +789,13 @@ fn patch_motion(body: &Body, state: &BodyState, p: usize) -> (Vector, Vector) {
 
 /// How much an overlap along `normal` may grow in one step by motion: twice the relative
 /// displacement `|v·n|·dt + ½·|a|·dt²` of the drift that just happened, plus 10⁻⁶ of a cell.
-/// Growth beyond it is an overlap that no motion explains (see [`collect_pushes`]).
+/// Growth beyond it is an overlap that no motion explains (see [`collect_pushes`]). The first
+/// force pass (`dt = 0`, before any step) allows everything: bodies placed overlapping are
+/// pushed apart, as the user set them up.
 pub(crate) fn step_allowance(v: Vector, a: Vector, normal: Vector, dt: Real, l: Real) -> Real {
+    if dt == 0.0 {
+        return Real::INFINITY;
+    }
     2.0 * (v.dot(normal).abs() * dt + 0.5 * a.length() * dt * dt) + 1e-6 * l
 }
 

@@ -86,7 +86,7 @@ pub struct Piece {
 /// The embedded surface, if any, is shared out: a patch whose particles (its corners of
 /// non-zero weight or gradient) all lie in one piece goes to that piece unchanged; a patch
 /// whose corners lie in several goes to the piece that holds the largest share of its weight
-/// and is tied again there ([`tie_to_intact_cell`] around its heaviest corner in that piece),
+/// and is tied again there (`tie_to_intact_cell` around its heaviest corner in that piece),
 /// or dropped if no intact cell is left around it. Every axis-neighbour pair that the split
 /// separates gives each side a new patch on the crack face (centroid at the cell face, area
 /// l², or l in 2D, normal toward the other piece), tied the same way, so pieces meet each
