@@ -514,6 +514,9 @@ impl Simulation {
                 &mut st.force,
             ));
             st.contact_k.iter_mut().for_each(|k| *k = 0.0);
+            // The patches of the last pass are stale: the body-pair pass or the obstacle pass
+            // (for a body that meets no other) computes them afresh (tests/single_body_wall.rs).
+            st.patch_pos.clear();
         }
         self.contact_force = 0.0;
         let mut touching = BTreeSet::new();
