@@ -99,9 +99,9 @@ pub struct Simulation {
     /// Pieces named so far per root name ("plate" → 7 after "plate/1" … "plate/7").
     pub(crate) pieces_named: HashMap<String, u32>,
     pub(crate) obstacle_history: HashMap<ObstacleKey, WaltonBraun>,
-    /// Per (body, particle or patch, obstacle) in contact, modern mode: (offset, overlap),
-    /// as for body pairs; patches and particles in separate maps (their indices overlap).
-    pub(crate) obstacle_offsets: [HashMap<ObstacleKey, (Real, Real)>; 2],
+    /// Per (body, particle, obstacle) bumper in contact, modern mode: (offset, overlap), as
+    /// for body pairs.
+    pub(crate) obstacle_offsets: HashMap<ObstacleKey, (Real, Real)>,
     pub(crate) pair_history: BTreeMap<(BodyHandle, Partner), PairHistory>,
     /// Per patch in contact: (offset, overlap) — the part of its overlap that no approach
     /// explains (surfaces that fracture brings together already overlapping), contact.rs.
@@ -144,7 +144,7 @@ impl Simulation {
             touching: BTreeSet::new(),
             bumper_history: HashMap::new(),
             bumper_offsets: HashMap::new(),
-            obstacle_offsets: [HashMap::new(), HashMap::new()],
+            obstacle_offsets: HashMap::new(),
             pieces_named: HashMap::new(),
             obstacle_history: HashMap::new(),
             pair_history: BTreeMap::new(),

@@ -105,9 +105,7 @@ impl Simulation {
             .retain(|&(a, _, b, _), _| a != s && b != s);
         self.patch_offsets.retain(|&(a, b, _), _| a != s && b != s);
         self.obstacle_history.retain(|&(a, _, _), _| a != s);
-        for map in &mut self.obstacle_offsets {
-            map.retain(|&(a, _, _), _| a != s);
-        }
+        self.obstacle_offsets.retain(|&(a, _, _), _| a != s);
         let sizes: Vec<usize> = pieces.iter().map(|p| p.body.particle_count()).collect();
         let names = piece_names(&mut self.pieces_named, &body_name, &sizes);
         let mut handles = Vec::with_capacity(pieces.len());
