@@ -721,7 +721,15 @@ fn collect_pushes(
         // The reaction acts at x_p: q's weights linearised to x_p's reference point.
         let f = other.surface.deformation_gradient(q, &other.particles);
         let dx = solve(f, pp.centroid - pq.centroid);
-        let w = linearised_weights(&other.surface.weights[q], &other.surface.gradients[q], dx);
+        let mut w = linearised_weights(&other.surface.weights[q], &other.surface.gradients[q], dx);
+        // A crushed cell (fracture) has a near-singular F, and weights linearised through it
+        // grow without bound (measured: 249 on one particle, an impulse far past the stable
+        // step). There the reaction falls back to q's own weights: the pair then carries a
+        // moment (x_p − x_q) × f, at most a cell's lever, instead of an unstable kick.
+        let own_sum: Real = other.surface.weights[q].iter().map(|w| w.abs()).sum();
+        if w.iter().map(|w| w.abs()).sum::<Real>() > 2.0 * own_sum + 1.0 {
+            w = other.surface.weights[q];
+        }
         let other_w: Vec<(u32, Real)> = other.surface.corners[q]
             .iter()
             .zip(&w)
