@@ -8,9 +8,8 @@
 //! `--height`. Prints the cracks and the pieces, writes frames (plain text, VTK) and a PNG of
 //! the end state under `out/egg_shell/`.
 //!
-//! The default, 24 cells across, runs in about 10 s and keeps the energy (0.289 → 0.274 J:
-//! the cracks take the rest). At 40 cells across the run still gains energy after some
-//! splits (0.29 → 10 J): a known gap, docs/fracture.md; the example then prints a warning.
+//! The default, 24 cells across, runs in about 10 s; the energy falls 0.289 → 0.284 J (the
+//! cracks take the rest). `--cells 40` (9445 particles, ~90 s) falls 0.288 → 0.241 J.
 //!
 //! ```text
 //! cargo run --release --example egg_shell -- [--cells N] [--height H] [--out DIR] [--no-frames]
