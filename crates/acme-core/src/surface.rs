@@ -311,9 +311,18 @@ impl EmbeddedSurface {
         }
     }
 
-    /// All patches in the current configuration.
+    /// All patches in the current configuration (on rayon above 2048 patches, with the
+    /// `parallel` feature; each patch is computed alone, so the result is the serial one).
     #[must_use]
     pub fn current_patches(&self, particles: &Particles) -> Vec<SurfacePatch> {
+        #[cfg(feature = "parallel")]
+        if self.len() > 2048 {
+            use rayon::prelude::*;
+            return (0..self.len())
+                .into_par_iter()
+                .map(|k| self.current_patch(k, particles))
+                .collect();
+        }
         (0..self.len())
             .map(|k| self.current_patch(k, particles))
             .collect()

@@ -465,17 +465,15 @@ impl Simulation {
             }
             let key = (ha, Partner::Body(hb));
             touching.insert(key);
-            let (ca, cb) = (ba.centre_of_mass(), bb.centre_of_mass());
+            let ((ma, ca, pa), (mb, cb, pb)) = (motion(ba), motion(bb));
             let hist = self.pair_history.entry(key).or_insert_with(|| {
                 let d = cb - ca;
                 let n = d.normalize_or_zero();
                 PairHistory::new(n, d.dot(n))
             });
             let delta = hist.touch - (cb - ca).dot(hist.normal);
-            let rate = -(bb.momentum() / bb.total_mass() - ba.momentum() / ba.total_mass())
-                .dot(hist.normal);
+            let rate = -(pb / mb - pa / ma).dot(hist.normal);
             let f_el: Real = pushes.iter().map(|p| p.force.dot(hist.normal).abs()).sum();
-            let (ma, mb) = (ba.total_mass(), bb.total_mass());
             let e = ba.material.restitution().min(bb.material.restitution());
             let lambda = hist.scale(
                 self.config.damping,
@@ -564,14 +562,14 @@ impl Simulation {
                         continue;
                     }
                     touching.insert(key);
-                    let com = body.centre_of_mass();
+                    let (mass, com, momentum) = motion(body);
                     let hist = self.pair_history.entry(key).or_insert_with(|| {
                         let n = normal_sum.normalize_or_zero();
                         PairHistory::new(n, com.dot(n))
                     });
                     let delta = hist.touch - com.dot(hist.normal);
-                    let rate = -(body.momentum() / body.total_mass()).dot(hist.normal);
-                    let lambda = hist.scale(damping, e, body.total_mass(), delta, rate, f_el);
+                    let rate = -(momentum / mass).dot(hist.normal);
+                    let lambda = hist.scale(damping, e, mass, delta, rate, f_el);
                     for (pi, f, k) in pushes {
                         body.surface.spread(pi, f * lambda, &mut st.force);
                         for (c, w) in body.surface.corners[pi]
@@ -760,6 +758,19 @@ fn contact_area(body: &Body, area: Real) -> Real {
         acme_shape::Dim::Two => area * body.cell_size,
         acme_shape::Dim::Three => area,
     }
+}
+
+/// A body's mass, centre of mass and linear momentum in one pass over its particles (the pair
+/// damping needs all three every step; separate calls walked the particles ten times a pair).
+fn motion(body: &Body) -> (Real, Vector, Vector) {
+    let p = &body.particles;
+    let (mut m, mut moment, mut momentum) = (0.0, Vector::ZERO, Vector::ZERO);
+    for ((&x, &v), &mi) in p.position.iter().zip(&p.velocity).zip(&p.mass) {
+        m += mi;
+        moment += mi * x;
+        momentum += mi * v;
+    }
+    (m, moment / m, momentum)
 }
 
 /// Velocity and acceleration of patch `p` of `body` at the start of the step: its weights

@@ -22,6 +22,29 @@ pub enum Integrator {
 #[inline]
 pub fn drift(position: &mut [Vector], velocity: &[Vector], accel: &[Vector], t: Real) {
     let h = 0.5 * t * t;
+    #[cfg(feature = "parallel")]
+    if position.len() > PARALLEL_ABOVE {
+        use rayon::prelude::*;
+        position
+            .par_chunks_mut(CHUNK)
+            .zip(velocity.par_chunks(CHUNK))
+            .zip(accel.par_chunks(CHUNK))
+            .for_each(|((p, v), a)| drift_serial(p, v, a, t, h));
+        return;
+    }
+    drift_serial(position, velocity, accel, t, h);
+}
+
+/// Particles above which the updates run on rayon, in chunks of [`CHUNK`]; each particle is
+/// updated alone, so the result is the serial one bit for bit.
+#[cfg(feature = "parallel")]
+const PARALLEL_ABOVE: usize = 8192;
+/// Particles per rayon task.
+#[cfg(feature = "parallel")]
+const CHUNK: usize = 4096;
+
+#[inline]
+fn drift_serial(position: &mut [Vector], velocity: &[Vector], accel: &[Vector], t: Real, h: Real) {
     for ((p, v), a) in position.iter_mut().zip(velocity).zip(accel) {
         *p += *v * t + *a * h;
     }
@@ -39,9 +62,22 @@ pub fn kick_classic(velocity: &mut [Vector], accel_old: &[Vector], t: Real) {
 #[inline]
 pub fn kick_verlet(velocity: &mut [Vector], accel_old: &[Vector], accel_new: &[Vector], t: Real) {
     let h = 0.5 * t;
-    for ((v, a0), a1) in velocity.iter_mut().zip(accel_old).zip(accel_new) {
-        *v += (*a0 + *a1) * h;
+    let kick = |v: &mut [Vector], a0: &[Vector], a1: &[Vector]| {
+        for ((v, a0), a1) in v.iter_mut().zip(a0).zip(a1) {
+            *v += (*a0 + *a1) * h;
+        }
+    };
+    #[cfg(feature = "parallel")]
+    if velocity.len() > PARALLEL_ABOVE {
+        use rayon::prelude::*;
+        velocity
+            .par_chunks_mut(CHUNK)
+            .zip(accel_old.par_chunks(CHUNK))
+            .zip(accel_new.par_chunks(CHUNK))
+            .for_each(|((v, a0), a1)| kick(v, a0, a1));
+        return;
     }
+    kick(velocity, accel_old, accel_new);
 }
 
 #[cfg(test)]
