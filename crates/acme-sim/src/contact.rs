@@ -338,8 +338,7 @@ impl Simulation {
                     let a_rel = sb.accel_old[j] - sa.accel_old[i];
                     let v_rel = bb.particles.velocity[j] - ba.particles.velocity[i];
                     let allowed = step_allowance(v_rel, a_rel, pair.normal, dt, d_t);
-                    let jump = (overlap - last_overlap - allowed).max(0.0);
-                    let offset = (last_offset + jump).min(overlap);
+                    let offset = grown_offset(last_offset, last_overlap, overlap, allowed);
                     offsets_now.insert(key, (offset, overlap));
                     overlap -= offset;
                 }
@@ -606,8 +605,7 @@ impl Simulation {
                                 .unwrap_or((0.0, 0.0));
                             let allowed =
                                 step_allowance(v, st.accel_old[i], c.normal, dt, body.cell_size);
-                            let jump = (overlap - last_overlap - allowed).max(0.0);
-                            let offset = (last_offset + jump).min(overlap);
+                            let offset = grown_offset(last_offset, last_overlap, overlap, allowed);
                             offsets_now.insert(hkey, (offset, overlap));
                             overlap -= offset;
                         }
@@ -706,8 +704,7 @@ fn collect_pushes(
             dt,
             own.cell_size,
         );
-        let jump = (overlap - last_overlap - allowed).max(0.0);
-        let offset = (last_offset + jump).min(overlap);
+        let offset = grown_offset(last_offset, last_overlap, overlap, allowed);
         let stiffness = 0.5 * kappa * contact_area(own, pp.area);
         let force = pq.normal * (stiffness * (overlap - offset));
         let own_w: Vec<(u32, Real)> = own.surface.corners[p]
@@ -793,6 +790,20 @@ fn patch_motion(body: &Body, state: &BodyState, p: usize) -> (Vector, Vector) {
     (v, a)
 }
 
+/// The offset of a contact's overlap after a step: the part of the overlap's growth beyond
+/// `allowed` (what motion explains) is added to the last offset, and the offset never exceeds
+/// the overlap, so it shrinks as the surfaces separate. The penalty acts on `overlap − offset`
+/// and an offset never does work: energy can only be lost by it, never made.
+pub(crate) fn grown_offset(
+    last_offset: Real,
+    last_overlap: Real,
+    overlap: Real,
+    allowed: Real,
+) -> Real {
+    let jump = (overlap - last_overlap - allowed).max(0.0);
+    (last_offset + jump).min(overlap)
+}
+
 /// How much an overlap along `normal` may grow in one step by motion: twice the relative
 /// displacement `|v·n|·dt + ½·|a|·dt²` of the drift that just happened, plus 10⁻⁶ of a cell.
 /// Growth beyond it is an overlap that no motion explains (see [`collect_pushes`]). The first
@@ -861,6 +872,22 @@ mod tests {
         // e = 0.99.
         let c = dashpot_factor(0.99);
         assert!((c / 0.03 - 1.0).abs() < 0.02, "{c}");
+    }
+
+    #[test]
+    fn overlap_that_motion_explains_gets_no_offset_and_a_jump_is_absorbed() {
+        // Growth within the allowance: no offset, the whole overlap pushes.
+        assert_eq!(grown_offset(0.0, 0.0, 1e-4, 2e-4), 0.0);
+        assert_eq!(grown_offset(0.0, 1e-4, 2.5e-4, 2e-4), 0.0);
+        // A new contact already 3 mm deep with 1 µm allowed: all but 1 µm is offset.
+        let g0 = grown_offset(0.0, 0.0, 3e-3, 1e-6);
+        assert!((g0 - (3e-3 - 1e-6)).abs() < 1e-15);
+        // Pressing further by motion keeps the offset; the push grows.
+        assert_eq!(grown_offset(g0, 3e-3, 3.1e-3, 2e-4), g0);
+        // Separating shrinks it with the overlap, so the push never jumps up.
+        assert_eq!(grown_offset(g0, 3e-3, 1e-3, 2e-4), 1e-3);
+        // An infinite allowance (the first force pass) never offsets.
+        assert_eq!(grown_offset(0.0, 0.0, 5e-3, Real::INFINITY), 0.0);
     }
 
     #[test]
