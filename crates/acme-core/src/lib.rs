@@ -59,4 +59,4 @@ pub use options::{LatticeOptions, Mode};
 pub use particles::{ParticleClass, Particles, SpringTable, Springs};
 pub use scene::{BodyHandle, BodySet, Scene};
 pub use stencil::{SpringConstants, Stencil, SurfaceFactors};
-pub use surface::{EmbeddedSurface, PatchBinding};
+pub use surface::{EmbeddedSurface, PatchBinding, corner_offsets, trilinear};

@@ -352,7 +352,10 @@ fn dual_cell(x: Vector, dim: Dim, origin: Vector, l: Real) -> [i64; 3] {
     [r.x.floor() as i64, r.y.floor() as i64, z]
 }
 
-fn corner_offsets(dim: Dim) -> &'static [[i32; 3]] {
+/// Site offsets of a dual cell's corners from its lower corner, in the order of
+/// [`EmbeddedSurface::corners`] and of [`trilinear`]'s weights: 8 in 3D, the first 4 in 2D.
+#[must_use]
+pub fn corner_offsets(dim: Dim) -> &'static [[i32; 3]] {
     const C3: [[i32; 3]; 8] = [
         [0, 0, 0],
         [1, 0, 0],
@@ -369,8 +372,18 @@ fn corner_offsets(dim: Dim) -> &'static [[i32; 3]] {
     }
 }
 
-/// Trilinear weights and gradients at local coordinate ξ (in cells; may lie outside [0, 1]).
-fn trilinear(xi: Vector, dim: Dim, l: Real) -> ([Real; 8], [Vector; 8]) {
+/// Trilinear (bilinear in 2D) weights of a dual cell's corners ([`corner_offsets`]) and their
+/// spatial gradients at local coordinate ξ (in cells; may lie outside [0, 1], which
+/// extrapolates), for a cell of edge `l`. The weights sum to 1 and reproduce affine fields.
+///
+/// ```
+/// use acme_core::trilinear;
+/// use acme_shape::{Dim, Vector};
+/// let (w, _) = trilinear(Vector::splat(0.5), Dim::Three, 1.0);
+/// assert!(w.iter().all(|&w| (w - 0.125).abs() < 1e-15));
+/// ```
+#[must_use]
+pub fn trilinear(xi: Vector, dim: Dim, l: Real) -> ([Real; 8], [Vector; 8]) {
     let mut w = [0.0; 8];
     let mut g = [Vector::ZERO; 8];
     let d = dim.count();

@@ -7,14 +7,19 @@ use acme_core::statics::block_grid;
 use acme_core::{Body, Dim, LatticeOptions, Material, Scene, Vector};
 use acme_sim::{Integrator, SimConfig, Simulation, TimestepRule};
 
-fn run(skip: bool) -> Vec<Vector> {
+/// The 6×4×4 block of the thesis's lattice, undisplaced.
+fn block() -> Body {
     let grid = block_grid(Dim::Three, [6, 4, 4], 0.01);
     let m = Material::builder("block")
         .density(1000.0)
         .young_modulus(1e6)
         .build()
         .unwrap();
-    let mut body = Body::from_grid(&grid, &m, &LatticeOptions::classic()).unwrap();
+    Body::from_grid(&grid, &m, &LatticeOptions::classic()).unwrap()
+}
+
+fn run(skip: bool) -> Vec<Vector> {
+    let mut body = block();
     // Displace one corner particle: the body is at rest but strained.
     body.particles.position[0] += Vector::new(1e-4, 0.0, 0.0);
     let mut scene = Scene::new(Dim::Three, (Vector::splat(-0.1), Vector::splat(0.1))).unwrap();
@@ -70,14 +75,5 @@ fn a_strained_body_at_rest_moves_alike_with_and_without_skipping() {
 
 /// The lattice's reference positions (undisplaced block).
 fn run_reference() -> Vec<Vector> {
-    let grid = block_grid(Dim::Three, [6, 4, 4], 0.01);
-    let m = Material::builder("block")
-        .density(1000.0)
-        .young_modulus(1e6)
-        .build()
-        .unwrap();
-    Body::from_grid(&grid, &m, &LatticeOptions::classic())
-        .unwrap()
-        .particles
-        .position
+    block().particles.position
 }

@@ -6,7 +6,7 @@ use std::collections::HashMap;
 use acme_core::{
     Body, EmbeddedSurface, MaterialBuilder, PatchBinding, SpringTable, Springs, SurfacePatch,
 };
-use acme_core::{Particles, Vector};
+use acme_core::{Particles, Vector, corner_offsets};
 use acme_shape::{Dim, Real};
 
 use crate::SimError;
@@ -183,13 +183,7 @@ pub fn split_body(body: &Body, components: &Components) -> Result<Vec<Piece>, Si
         let sites: HashMap<[i32; 3], u32> = if rebind.is_empty() && cracks.is_empty() {
             HashMap::new()
         } else {
-            piece
-                .particles
-                .site
-                .iter()
-                .enumerate()
-                .map(|(p, &s)| (s, p as u32))
-                .collect()
+            site_index(&piece)
         };
         for (patch, anchor, at) in rebind {
             if let Some(t) = tie_to_intact_cell(&piece, &sites, patch, anchor, Some(at)) {
@@ -279,13 +273,7 @@ fn share_surface(body: &Body, label: &[u32], local: &[u32], k: usize) -> Shares 
         }
     }
     // Crack faces between axis neighbours that now lie in different pieces.
-    let sites: HashMap<[i32; 3], u32> = body
-        .particles
-        .site
-        .iter()
-        .enumerate()
-        .map(|(p, &s)| (s, p as u32))
-        .collect();
+    let sites = site_index(body);
     for (p, &sp) in body.particles.site.iter().enumerate() {
         for axis in 0..body.dim.count() {
             for sign in [-1i32, 1] {
@@ -319,43 +307,10 @@ struct CrackFace {
     at: Vector,
 }
 
-/// Corner offsets of a dual cell (the first 4 in 2D).
-const CORNERS: [[i32; 3]; 8] = [
-    [0, 0, 0],
-    [1, 0, 0],
-    [0, 1, 0],
-    [1, 1, 0],
-    [0, 0, 1],
-    [1, 0, 1],
-    [0, 1, 1],
-    [1, 1, 1],
-];
-
 /// Trilinear (bilinear in 2D) weights and their gradients at local coordinate `xi` of a dual
-/// cell of edge `l`, as `acme_core::EmbeddedSurface` uses them.
+/// cell of edge `l`: acme-core's, so a re-tied patch moves as the surface's own do.
 fn trilinear(xi: [Real; 3], dim: Dim, l: Real) -> ([Real; 8], [Vector; 8]) {
-    let d = dim.count();
-    let mut w = [0.0; 8];
-    let mut g = [Vector::ZERO; 8];
-    for (n, q) in CORNERS.iter().enumerate().take(1 << d) {
-        let f: [Real; 3] = [0, 1, 2].map(|a| match (a < d, q[a]) {
-            (false, _) => 1.0,
-            (true, 1) => xi[a],
-            (true, _) => 1.0 - xi[a],
-        });
-        let df: [Real; 3] = [0, 1, 2].map(|a| match (a < d, q[a]) {
-            (false, _) => 0.0,
-            (true, 1) => 1.0 / l,
-            (true, _) => -1.0 / l,
-        });
-        w[n] = f[0] * f[1] * f[2];
-        g[n] = Vector::new(
-            df[0] * f[1] * f[2],
-            f[0] * df[1] * f[2],
-            f[0] * f[1] * df[2],
-        );
-    }
-    (w, g)
+    acme_core::trilinear(Vector::from_array(xi), dim, l)
 }
 
 /// The patch of a crack face: centroid at the cell face, area l² (l in 2D), normal toward the
@@ -405,7 +360,7 @@ pub(super) fn tie_to_intact_cell(
             *ca -= ((choice >> a) & 1) as i32;
         }
         let mut corners = [anchor; 8];
-        let complete = CORNERS.iter().take(n).enumerate().all(|(k, q)| {
+        let complete = corner_offsets(dim).iter().enumerate().all(|(k, q)| {
             let site = [c[0] + q[0], c[1] + q[1], c[2] + q[2]];
             sites.get(&site).map(|&i| corners[k] = i).is_some()
         });
@@ -474,13 +429,7 @@ pub(super) fn retie_cut_patches(body: &mut Body, broken: &[[u32; 2]]) -> usize {
     if cut.is_empty() {
         return 0;
     }
-    let sites: HashMap<[i32; 3], u32> = body
-        .particles
-        .site
-        .iter()
-        .enumerate()
-        .map(|(p, &s)| (s, p as u32))
-        .collect();
+    let sites = site_index(body);
     let ties: Vec<(usize, TiedPatch)> = cut
         .iter()
         .filter_map(|&(i, anchor)| {
@@ -578,14 +527,22 @@ fn joined(body: &Body, a: u32, b: u32) -> bool {
         .any(|&s| body.springs.ends[s as usize].contains(&b))
 }
 
+/// Particle index of every lattice site of `body`.
+fn site_index(body: &Body) -> HashMap<[i32; 3], u32> {
+    body.particles
+        .site
+        .iter()
+        .enumerate()
+        .map(|(p, &s)| (s, p as u32))
+        .collect()
+}
+
 /// Whether some particle of `body` is the lower corner of a complete dual cell.
 fn has_complete_cell(body: &Body) -> bool {
-    let n = 1usize << body.dim.count();
     let sites: std::collections::HashSet<[i32; 3]> = body.particles.site.iter().copied().collect();
     body.particles.site.iter().any(|s| {
-        CORNERS
+        corner_offsets(body.dim)
             .iter()
-            .take(n)
             .all(|q| sites.contains(&[s[0] + q[0], s[1] + q[1], s[2] + q[2]]))
     })
 }
