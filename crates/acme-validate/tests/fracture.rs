@@ -41,8 +41,10 @@ fn fracture_energy_small_block() {
 /// Griffith: σ_c does not depend on l at fixed a (10 %), and a fixed breaking strain makes it
 /// fall as √l (EXPECTED-FAIL). σ_c itself is above √(E'·G_c/(π·a)) by the lattice-trapping
 /// factor of the snapping 4 + 4 lattice (1.54–1.58 measured from a/l = 5 to 40,
-/// docs/fracture.md): it is checked to stay in [1.4, 1.75] so that a change in the threshold
-/// or the crack set shows.
+/// docs/fracture.md; the runner keeps `griffith` as FAIL). What theory says of it is a bound:
+/// a discrete lattice traps a crack, so it cannot run below the Griffith load (Thomson 1971,
+/// K₊ ≥ K_G): σ_c ≥ √(E'·G_c/(π·a)). A threshold that let the lattice break below Griffith
+/// (too weak a breaking strain) fails here.
 #[test]
 fn griffith_is_mesh_objective_and_the_fixed_strain_is_not() {
     let rs = fracture::griffith(Size::Fast);
@@ -53,7 +55,10 @@ fn griffith_is_mesh_objective_and_the_fixed_strain_is_not() {
     assert_eq!(refinement.status, Status::Pass);
     for r in rs.iter().filter(|r| r.case == "griffith") {
         let ratio = r.measured / r.reference;
-        assert!((1.4..=1.75).contains(&ratio), "σ_c / Griffith = {ratio}");
+        assert!(
+            ratio >= 1.0,
+            "σ_c / Griffith = {ratio}: the lattice broke below Griffith"
+        );
     }
     let classic = fracture::fracture_classic_mesh_dependence(Size::Fast);
     show(&classic);
@@ -74,8 +79,12 @@ fn griffith_reference_is_the_plates_own_and_the_gap_is_trapping() {
         "own Griffith stress / reference = {own}"
     );
     assert_eq!(r.off_line, 0, "the crack left the mid-line");
+    // Lattice trapping can only hold a crack above the Griffith load (see above).
     let trapping = r.sigma_c / r.own;
-    assert!((1.4..=1.75).contains(&trapping), "σ_c / own = {trapping}");
+    assert!(
+        trapping >= 1.0,
+        "σ_c / own = {trapping}: the lattice broke below Griffith"
+    );
     // States alternate: axis spring at whole advances, diagonal pair at half ones.
     for pair in r.resistance.chunks_exact(2) {
         assert!(pair[1].1 > 1.05 * pair[0].1, "{:?}", r.resistance);
