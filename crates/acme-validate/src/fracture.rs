@@ -348,35 +348,26 @@ pub struct BarCurve {
 /// A message when the bar cannot be built or a solve fails.
 pub fn bar_curve(mode: Mode, size: Size) -> Result<BarCurve, String> {
     let (l, y) = (0.01, 1e6);
-    let (cells, options, dent, end, steps) = match (mode, size) {
-        (Mode::Classic, Size::Fast) => (
+    let (fast, options, dent, end, steps) = match mode {
+        Mode::Classic => (
             [12, 2, 2],
             LatticeOptions::classic(),
             DentThreshold::Strain(0.01),
             0.035,
             40,
         ),
-        (Mode::Classic, Size::Full) => (
-            [24, 4, 4],
-            LatticeOptions::classic(),
-            DentThreshold::Strain(0.01),
-            0.035,
-            40,
-        ),
-        (Mode::Modern, Size::Fast) => (
+        Mode::Modern => (
             [12, 4, 4],
             LatticeOptions::modern(),
             DentThreshold::YieldStress(1e4),
             0.03,
             30,
         ),
-        (Mode::Modern, Size::Full) => (
-            [24, 8, 8],
-            LatticeOptions::modern(),
-            DentThreshold::YieldStress(1e4),
-            0.03,
-            30,
-        ),
+    };
+    // The full size is the fast bar with every side doubled.
+    let cells = match size {
+        Size::Fast => fast,
+        Size::Full => fast.map(|n| 2 * n),
     };
     let m = material("bar", y, dent, FractureThreshold::None);
     let mut bar = Bar::new(cells, l, &m, options)?;
