@@ -1,0 +1,221 @@
+//! Golden hashes: every particle's position and velocity, bit for bit, after a fixed number of
+//! steps of a two-body impact with fracture (modern) and of a classic bumper impact. Written
+//! before the API and pipeline redesign (issue 9) so that the redesign can prove it changed no
+//! result; a change to the physics that is meant must update the hashes in the same commit and
+//! say why.
+
+use acme_core::{Body, FractureThreshold, LatticeOptions, Material, Mode, Scene};
+use acme_shape::{Dim, PolyMesh, RasterOptions, Solid, Sphere, Vector};
+use acme_sim::{Event, Integrator, SimConfig, Simulation};
+
+/// FNV-1a over the bits of every position and velocity, in body then particle order.
+fn state_hash(sim: &Simulation) -> u64 {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    let mut eat = |x: f64| {
+        for b in x.to_bits().to_le_bytes() {
+            h ^= u64::from(b);
+            h = h.wrapping_mul(0x0000_0100_0000_01b3);
+        }
+    };
+    for (_, body) in sim.scene().bodies.iter() {
+        for (p, v) in body.particles.position.iter().zip(&body.particles.velocity) {
+            for x in p.to_array().into_iter().chain(v.to_array()) {
+                eat(x);
+            }
+        }
+    }
+    h
+}
+
+fn body(solid: &Solid, cells: usize, material: &Material, mode: Mode) -> Body {
+    let grid = solid
+        .rasterize(&RasterOptions {
+            cells,
+            ..Default::default()
+        })
+        .unwrap();
+    let mut b = Body::from_grid(&grid, material, &LatticeOptions::for_mode(mode)).unwrap();
+    if mode == Mode::Modern {
+        b.embed_surface(&solid.surface_patches(grid.cell_size / 2.0).unwrap())
+            .unwrap();
+    }
+    b
+}
+
+/// A spinning steel ball at `speed` onto a brittle plate (the `shatter` scene, coarse).
+fn impact(mode: Mode, speed: f64, spin: f64, steps: usize) -> (Simulation, usize) {
+    let (side, cells) = (0.10, 12);
+    let l = side / cells as f64;
+    let thick = 2.0 * l;
+    let glass = Material::builder("plate")
+        .density(2500.0)
+        .young_modulus(2e9)
+        .fracture(FractureThreshold::Energy(2.0))
+        .build()
+        .unwrap();
+    let steel = Material::builder("ball")
+        .density(7800.0)
+        .young_modulus(5e9)
+        .build()
+        .unwrap();
+    let plate = body(
+        &Solid::from_shell(
+            PolyMesh::cuboid(
+                Vector::new(0.0, 0.0, 0.5 * thick),
+                Vector::new(0.5 * side, 0.5 * side, 0.5 * thick),
+            )
+            .unwrap(),
+        ),
+        cells,
+        &glass,
+        mode,
+    );
+    let r = 0.025;
+    let mut ball = body(
+        &Solid::from_shell(Sphere::new(Vector::new(0.0, 0.0, thick + r + 0.5 * l), r).unwrap()),
+        7,
+        &steel,
+        mode,
+    );
+    ball.set_velocity(
+        Vector::new(0.0, 0.0, -speed),
+        Vector::new(0.0, spin * speed, 0.0),
+    )
+    .unwrap();
+    let mut scene = Scene::new(
+        Dim::Three,
+        (Vector::new(-0.1, -0.1, -0.1), Vector::new(0.1, 0.1, 0.1)),
+    )
+    .unwrap();
+    scene.insert(plate).unwrap();
+    scene.insert(ball).unwrap();
+    let mut sim = Simulation::new(scene, SimConfig::for_mode(mode)).unwrap();
+    let mut broken = 0;
+    for _ in 0..steps {
+        sim.step().unwrap();
+        broken += sim
+            .drain_events()
+            .iter()
+            .filter(|e| matches!(e, Event::Fractured { .. }))
+            .count();
+    }
+    (sim, broken)
+}
+
+#[test]
+fn modern_impact_with_fracture_is_unchanged() {
+    let (sim, broken) = impact(Mode::Modern, 20.0, 1.5, 400);
+    let h = state_hash(&sim);
+    println!("modern: {broken} springs broken, hash {h:#018x}");
+    assert!(
+        broken > 0,
+        "the scene must fracture to guard the damage stages"
+    );
+    assert_eq!(h, GOLDEN_MODERN, "hash {h:#018x}");
+}
+
+/// Two spinning rubber spheres, slightly off-centre, in classic mode (bumper springs, the
+/// 6-stencil, the affected front), `steps` steps.
+fn classic_pair(steps: usize) -> Simulation {
+    let rubber = Material::builder("rubber")
+        .density(1100.0)
+        .young_modulus(10e6)
+        .build()
+        .unwrap();
+    let (r, cells) = (0.05, 11);
+    let l = 2.0 * r / cells as f64;
+    let mut scene = Scene::new(
+        Dim::Three,
+        (Vector::new(-0.2, -0.1, -0.1), Vector::new(0.2, 0.1, 0.1)),
+    )
+    .unwrap();
+    for (x, v) in [(-1.0, 0.5), (1.0, -0.5)] {
+        let c = Vector::new(x * (r + 0.25 * l), 0.02 * x, 0.0);
+        let mut b = body(
+            &Solid::from_shell(Sphere::new(c, r).unwrap()),
+            cells,
+            &rubber,
+            Mode::Classic,
+        );
+        b.set_velocity(Vector::new(v, 0.0, 0.0), Vector::new(0.0, 0.0, 3.0 * v))
+            .unwrap();
+        scene.insert(b).unwrap();
+    }
+    // The thesis's own integrator and halving rule blow up within a few steps (VALIDATION.md
+    // §9.3, §9.4); the validation's classic contact steps with velocity Verlet instead.
+    let config = SimConfig {
+        integrator: Integrator::VelocityVerlet,
+        timestep: SimConfig::modern().timestep,
+        ..SimConfig::classic()
+    };
+    let mut sim = Simulation::new(scene, config).unwrap();
+    let mut touched = false;
+    for _ in 0..steps {
+        sim.step().unwrap();
+        touched |= sim
+            .drain_events()
+            .iter()
+            .any(|e| matches!(e, Event::ContactBegan { .. }));
+    }
+    assert!(touched, "the spheres must meet to guard the contact stages");
+    sim
+}
+
+#[test]
+fn classic_impact_is_unchanged() {
+    let sim = classic_pair(400);
+    let h = state_hash(&sim);
+    println!("classic: hash {h:#018x}");
+    assert_eq!(h, GOLDEN_CLASSIC, "hash {h:#018x}");
+}
+
+/// Two rubber spheres 21 cells across in modern mode with e = 0.5 (Walton–Braun), large enough
+/// (9,890 particles, over 2,048 patches a body) that the parallel stages run.
+#[test]
+fn modern_pair_on_the_parallel_paths_is_unchanged() {
+    let rubber = Material::builder("rubber")
+        .density(1100.0)
+        .young_modulus(10e6)
+        .restitution(0.5)
+        .build()
+        .unwrap();
+    let (r, cells) = (0.05, 21);
+    let l = 2.0 * r / cells as f64;
+    let mut scene = Scene::new(
+        Dim::Three,
+        (Vector::new(-0.2, -0.1, -0.1), Vector::new(0.2, 0.1, 0.1)),
+    )
+    .unwrap();
+    for (x, v) in [(-1.0, 2.0), (1.0, -2.0)] {
+        let c = Vector::new(x * (r + 0.25 * l), 0.01 * x, 0.0);
+        let mut b = body(
+            &Solid::from_shell(Sphere::new(c, r).unwrap()),
+            cells,
+            &rubber,
+            Mode::Modern,
+        );
+        b.set_velocity(Vector::new(v, 0.0, 0.0), Vector::new(0.0, 0.0, v))
+            .unwrap();
+        scene.insert(b).unwrap();
+    }
+    let mut sim = Simulation::new(scene, SimConfig::modern()).unwrap();
+    let mut force: f64 = 0.0;
+    for _ in 0..150 {
+        force = force.max(sim.step().unwrap().contact_force);
+    }
+    assert!(force > 0.0, "the spheres must meet");
+    let h = state_hash(&sim);
+    println!(
+        "modern pair: {} particles, hash {h:#018x}",
+        sim.scene()
+            .bodies
+            .iter()
+            .map(|(_, b)| b.particle_count())
+            .sum::<usize>()
+    );
+    assert_eq!(h, GOLDEN_PAIR, "hash {h:#018x}");
+}
+
+const GOLDEN_PAIR: u64 = 0xb86c_2bc1_4847_2819;
+const GOLDEN_MODERN: u64 = 0x75d3_feac_d4a5_4076;
+const GOLDEN_CLASSIC: u64 = 0xcf60_087e_f35a_2b98;
