@@ -15,8 +15,8 @@ use std::time::Instant;
 
 use acme::collide::Obstacle;
 use acme::core::{Body, DentThreshold, LatticeOptions, Material, Scene};
+use acme::io::{Frame, FrameSchedule, PngOptions, Recorder, RecorderOptions, View};
 use acme::shape::{Dim, PolyMesh, RasterOptions, Solid, Sphere, Vector};
-use acme::sim::frames::View;
 use acme::sim::{SimConfig, Simulation};
 
 #[path = "common/mod.rs"]
@@ -112,7 +112,15 @@ fn main() -> Result<(), Box<dyn Error>> {
     })?;
 
     let end = 3.0e-3;
-    let mut writer = common::frame_writer(&args.out, args.frames)?;
+    // 31 evenly spaced frames, plain text and VTK; an earlier run's frames are replaced.
+    let mut options =
+        RecorderOptions::new(FrameSchedule::every_time(end / 30.0).with_max_frames(31));
+    options.overwrite = true;
+    let mut recorder = if args.frames {
+        Recorder::create(&args.out, options)?
+    } else {
+        Recorder::without_frames(options)?
+    };
     // Depth of the top face at the impact point below the top face's rim, and the plate's
     // top-centre particles (within one cell of the axis) and rim particles (beyond 3 cm).
     let top_site = {
@@ -147,7 +155,7 @@ fn main() -> Result<(), Box<dyn Error>> {
     let e_start = sim.energy();
     let started = Instant::now();
     let (mut deepest, mut late) = (0.0f64, Vec::new());
-    let tally = common::run(&mut sim, end, &mut writer, false, |sim, rep| {
+    let tally = common::run(&mut sim, end, &mut recorder, false, |sim, rep| {
         if rep.step % 20 == 0 {
             let d = depth(sim);
             deepest = deepest.max(d);
@@ -208,7 +216,7 @@ fn main() -> Result<(), Box<dyn Error>> {
         1e3 * permanent
     );
     // A slice through the impact point (|y| < 1.5 cells), seen from the side.
-    let mut slice = sim.frame(0);
+    let mut slice = Frame::from_simulation(&sim, 0);
     for fb in &mut slice.bodies {
         let keep: Vec<bool> = fb.positions.iter().map(|x| x.y.abs() < 1.5 * l).collect();
         let mut k = keep.iter();
@@ -218,5 +226,25 @@ fn main() -> Result<(), Box<dyn Error>> {
             p.retain(|_| *k.next().unwrap_or(&false));
         }
     }
-    common::finish(writer, &slice, &args.out.join("dent.png"), View::Xz)
+    // The end state as a picture beside the frames (none with --no-frames).
+    let png = recorder.write_png(
+        &slice,
+        "dent.png",
+        &PngOptions {
+            width: 900,
+            height: 600,
+            view: View::Xz,
+            ..Default::default()
+        },
+    )?;
+    let summary = recorder.finish()?;
+    if let (Some(dir), Some(png)) = (summary.dir(), png) {
+        println!(
+            "  wrote {} frames to {} and {}",
+            summary.frames_written(),
+            dir.display(),
+            png.display()
+        );
+    }
+    Ok(())
 }

@@ -22,8 +22,8 @@ use std::time::Instant;
 
 use acme::collide::Obstacle;
 use acme::core::{Body, FractureThreshold, LatticeOptions, Material, Scene};
+use acme::io::{Frame, FrameSchedule, PngOptions, Recorder, RecorderOptions, View};
 use acme::shape::{Dim, NurbsSurface, PolyMesh, RasterOptions, Shell, Solid, Vector};
-use acme::sim::frames::View;
 use acme::sim::{SimConfig, Simulation};
 
 #[path = "common/mod.rs"]
@@ -143,10 +143,18 @@ fn main() -> Result<(), Box<dyn Error>> {
     })?;
 
     let end = 1.5e-3;
-    let mut writer = common::frame_writer(&args.out, args.frames)?;
+    // 31 evenly spaced frames, plain text and VTK; an earlier run's frames are replaced.
+    let mut options =
+        RecorderOptions::new(FrameSchedule::every_time(end / 30.0).with_max_frames(31));
+    options.overwrite = true;
+    let mut recorder = if args.frames {
+        Recorder::create(&args.out, options)?
+    } else {
+        Recorder::without_frames(options)?
+    };
     let e_start = sim.energy();
     let started = Instant::now();
-    let tally = common::run(&mut sim, end, &mut writer, args.verbose, |_, _| {})?;
+    let tally = common::run(&mut sim, end, &mut recorder, args.verbose, |_, _| {})?;
     let wall_s = started.elapsed().as_secs_f64();
     let pieces = common::pieces(&sim, &[hs]);
     let total: f64 = pieces.iter().map(|p| p.1).sum();
@@ -195,10 +203,25 @@ fn main() -> Result<(), Box<dyn Error>> {
     );
     println!("  masses: total {:.3} g; the largest:", 1e3 * total);
     common::print_pieces(&pieces);
-    common::finish(
-        writer,
-        &sim.frame(0),
-        &args.out.join("egg_shell.png"),
-        View::Xz,
-    )
+    // The end state as a picture beside the frames (none with --no-frames).
+    let png = recorder.write_png(
+        &Frame::from_simulation(&sim, 0),
+        "egg_shell.png",
+        &PngOptions {
+            width: 900,
+            height: 600,
+            view: View::Xz,
+            ..Default::default()
+        },
+    )?;
+    let summary = recorder.finish()?;
+    if let (Some(dir), Some(png)) = (summary.dir(), png) {
+        println!(
+            "  wrote {} frames to {} and {}",
+            summary.frames_written(),
+            dir.display(),
+            png.display()
+        );
+    }
+    Ok(())
 }

@@ -21,8 +21,8 @@ use std::time::Instant;
 
 use acme::collide::Obstacle;
 use acme::core::{Body, FractureThreshold, LatticeOptions, Material, Scene};
+use acme::io::{Frame, FrameSchedule, PngOptions, Recorder, RecorderOptions, View};
 use acme::shape::{Dim, PolyMesh, RasterOptions, Solid, Sphere, Vector};
-use acme::sim::frames::View;
 use acme::sim::{SimConfig, Simulation};
 
 #[path = "common/mod.rs"]
@@ -132,10 +132,18 @@ fn main() -> Result<(), Box<dyn Error>> {
     }
 
     let end = args.time;
-    let mut writer = common::frame_writer(&args.out, args.frames)?;
+    // 31 evenly spaced frames, plain text and VTK; an earlier run's frames are replaced.
+    let mut options =
+        RecorderOptions::new(FrameSchedule::every_time(end / 30.0).with_max_frames(31));
+    options.overwrite = true;
+    let mut recorder = if args.frames {
+        Recorder::create(&args.out, options)?
+    } else {
+        Recorder::without_frames(options)?
+    };
     let e_start = sim.energy();
     let started = Instant::now();
-    let tally = common::run(&mut sim, end, &mut writer, args.verbose, |_, _| {})?;
+    let tally = common::run(&mut sim, end, &mut recorder, args.verbose, |_, _| {})?;
     let wall = started.elapsed().as_secs_f64();
     // The pieces: every body but the ball (the plate's handle is gone once it split).
     let pieces = common::pieces(&sim, &[hb]);
@@ -175,10 +183,25 @@ fn main() -> Result<(), Box<dyn Error>> {
         1e3 * plate_mass
     );
     common::print_pieces(&pieces);
-    common::finish(
-        writer,
-        &sim.frame(0),
-        &args.out.join("shatter.png"),
-        View::Oblique,
-    )
+    // The end state as a picture beside the frames (none with --no-frames).
+    let png = recorder.write_png(
+        &Frame::from_simulation(&sim, 0),
+        "shatter.png",
+        &PngOptions {
+            width: 900,
+            height: 600,
+            view: View::Oblique,
+            ..Default::default()
+        },
+    )?;
+    let summary = recorder.finish()?;
+    if let (Some(dir), Some(png)) = (summary.dir(), png) {
+        println!(
+            "  wrote {} frames to {} and {}",
+            summary.frames_written(),
+            dir.display(),
+            png.display()
+        );
+    }
+    Ok(())
 }

@@ -35,12 +35,12 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use acme::core::{Body, BodyHandle, LatticeOptions, Material, Scene, Stencil};
-use acme::shape::{Circle, Dim, RasterOptions, Real, Solid, Vector};
-use acme::sim::frames::{
-    Camera, Frame, FrameBody, FrameFormats, FrameOptions, FrameSchedule, PngOptions, View,
-    render_png,
+use acme::io::{
+    Camera, Frame, FrameBody, FrameOptions, FrameSchedule, FrameWriter, PngOptions, Recorder,
+    RecorderOptions, View, render_png, write_png_image,
 };
-use acme::sim::{FrameWriter, SimConfig, Simulation};
+use acme::shape::{Circle, Dim, RasterOptions, Real, Solid, Vector};
+use acme::sim::{SimConfig, Simulation};
 use glam::DVec2;
 
 const RADIUS: Real = 0.05;
@@ -255,7 +255,7 @@ fn strain_png(
         }
         image
     };
-    image.save(path)?;
+    write_png_image(&image, path)?;
     Ok(())
 }
 
@@ -290,28 +290,19 @@ fn run(args: &Args, run: &Run) -> Result<Outcome, Box<dyn Error>> {
     let mut sim = Simulation::new(scene, SimConfig::modern())?;
 
     let dir = args.out.join(run.name);
-    let frame_options = || FrameOptions {
-        formats: FrameFormats {
-            plain: true,
-            vtk: true,
-            png: None,
-            gif: None,
-        },
-        overwrite: true,
-        ..Default::default()
-    };
-    let mut writer = if args.frames {
-        Some(FrameWriter::create(&dir, frame_options())?)
-    } else {
-        None
-    };
     // Hertz-like estimate of the contact time, only to size the run: 2D discs ring for about
     // a few transits of the sound speed across a diameter.
     let c0 = (YOUNG / DENSITY).sqrt();
     let end = 12.0 * RADIUS / c0 + gap / v;
-    let mut clock = FrameSchedule::every_time(end / 40.0)
-        .with_max_frames(41)
-        .clock()?;
+    // 41 evenly spaced frames, plain text and VTK; an earlier run's frames are replaced.
+    let mut options =
+        RecorderOptions::new(FrameSchedule::every_time(end / 40.0).with_max_frames(41));
+    options.overwrite = true;
+    let mut recorder = if args.frames {
+        Recorder::create(&dir, options)?
+    } else {
+        Recorder::without_frames(options)?
+    };
 
     let com = |sim: &Simulation| {
         let s = sim.scene();
@@ -336,9 +327,7 @@ fn run(args: &Args, run: &Run) -> Result<Outcome, Box<dyn Error>> {
     let started = Instant::now();
     let (mut t_on, mut t_off) = (None, None);
     let mut deepest = (0.0, [Vec::new(), Vec::new()], None::<Frame>);
-    if let (Some(w), Some(k)) = (writer.as_mut(), clock.poll(0, 0.0)) {
-        w.write(&sim.frame(k))?;
-    }
+    recorder.record(&sim)?;
     while sim.time() < end {
         let rep = sim.step()?;
         if rep.contact_force > 0.0 {
@@ -353,12 +342,10 @@ fn run(args: &Args, run: &Run) -> Result<Outcome, Box<dyn Error>> {
             deepest = (
                 approach,
                 [positions(&sim, ha), positions(&sim, hb)],
-                Some(sim.frame(0)),
+                Some(Frame::from_simulation(&sim, 0)),
             );
         }
-        if let (Some(w), Some(k)) = (writer.as_mut(), clock.poll(rep.step, rep.time)) {
-            w.write(&sim.frame(k))?;
-        }
+        recorder.record(&sim)?;
         // Well after separation there is nothing more to see.
         if t_off.is_some_and(|t| rep.time > t + 0.2 * end) {
             break;
@@ -379,10 +366,13 @@ fn run(args: &Args, run: &Run) -> Result<Outcome, Box<dyn Error>> {
         let contact = com_ref + Vector::new(toward * RADIUS, 0.0, 0.0);
         profile(body, &deepest.1[k], contact, &mut prof);
     }
-    if let Some(w) = writer {
-        w.finish()?;
+    if recorder.finish()?.frames.is_some() {
         if let Some(frame) = deepest.2.as_ref() {
-            let mut w = FrameWriter::create(dir.join("deepest"), frame_options())?;
+            let options = FrameOptions {
+                overwrite: true,
+                ..Default::default()
+            };
+            let mut w = FrameWriter::create(dir.join("deepest"), options)?;
             w.write(frame)?;
             w.finish()?;
         }

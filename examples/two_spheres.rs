@@ -20,11 +20,11 @@ use std::path::PathBuf;
 use std::time::Instant;
 
 use acme::core::{Body, LatticeOptions, Material, Mode, Scene};
-use acme::shape::{RasterOptions, Solid, Sphere, Vector};
-use acme::sim::frames::{
-    FrameFormats, FrameOptions, FrameSchedule, PngOptions, Progress, ProgressOptions, View,
+use acme::io::{
+    Frame, FrameSchedule, PngOptions, ProgressOptions, Recorder, RecorderOptions, View,
 };
-use acme::sim::{ContactDamping, FrameWriter, SimConfig, Simulation};
+use acme::shape::{RasterOptions, Solid, Sphere, Vector};
+use acme::sim::{ContactDamping, SimConfig, Simulation};
 
 /// Hertz, VALIDATION.md §1.2 (ν = 0.25, v = 1 m/s).
 const HERTZ_TC: f64 = 7.430e-3;
@@ -160,28 +160,18 @@ fn main() -> Result<(), Box<dyn Error>> {
     let mut sim = Simulation::new(scene, config)?;
 
     let end = 2.0 * HERTZ_TC + gap / v;
-    let mut writer = if args.frames {
-        let formats = FrameFormats {
-            plain: true,
-            vtk: true,
-            png: None,
-            gif: None,
-        };
-        Some(FrameWriter::create(
-            &args.out,
-            FrameOptions {
-                formats,
-                overwrite: true,
-                ..Default::default()
-            },
-        )?)
+    // 41 evenly spaced frames (plain text and VTK, an earlier run's replaced) and a progress
+    // bar on a terminal.
+    let mut options =
+        RecorderOptions::new(FrameSchedule::every_time(end / 40.0).with_max_frames(41));
+    options.overwrite = true;
+    options.progress = Some(ProgressOptions::default());
+    options.end_time = Some(end);
+    let mut recorder = if args.frames {
+        Recorder::create(&args.out, options)?
     } else {
-        None
+        Recorder::without_frames(options)?
     };
-    let mut clock = FrameSchedule::every_time(end / 40.0)
-        .with_max_frames(41)
-        .clock()?;
-    let mut progress = Progress::new(end, ProgressOptions::default())?;
 
     let com = |sim: &Simulation| {
         let s = sim.scene();
@@ -200,9 +190,7 @@ fn main() -> Result<(), Box<dyn Error>> {
     let (mut t_on, mut t_off) = (None, None);
     let mut f_max: f64 = 0.0;
     let mut approach_max: f64 = 0.0;
-    if let (Some(w), Some(k)) = (writer.as_mut(), clock.poll(0, 0.0)) {
-        w.write(&sim.frame(k))?;
-    }
+    recorder.record(&sim)?;
     while sim.time() < end {
         let rep = sim.step()?;
         if rep.contact_force > 0.0 {
@@ -214,14 +202,22 @@ fn main() -> Result<(), Box<dyn Error>> {
         }
         let (pa, pb, _, _) = com(&sim);
         approach_max = approach_max.max(d0 - (pb - pa).x);
-        if let (Some(w), Some(k)) = (writer.as_mut(), clock.poll(rep.step, rep.time)) {
-            w.write(&sim.frame(k))?;
-            progress.set_frames_written(w.frames_written());
-        }
-        progress.update(rep.step, rep.time);
+        recorder.record(&sim)?;
     }
-    progress.finish();
     let wall = started.elapsed().as_secs_f64();
+    // The end state as a picture beside the frames (none with --no-frames); finishing the
+    // recorder closes the progress bar before the results are printed.
+    let png = recorder.write_png(
+        &Frame::from_simulation(&sim, 0),
+        "collision.png",
+        &PngOptions {
+            width: 900,
+            height: 600,
+            view: View::Oblique,
+            ..Default::default()
+        },
+    )?;
+    let summary = recorder.finish()?;
     let (_, _, va1, vb1) = com(&sim);
     let e = -(vb1 - va1).x / v_before;
     // The approach of the centres counts from first touch of the exact surfaces.
@@ -267,24 +263,11 @@ fn main() -> Result<(), Box<dyn Error>> {
         "  {:<22} {:>12.4} {:>12} (set {})",
         "restitution e", e, "-", args.restitution
     );
-    if let Some(w) = writer {
-        let png = args.out.join("collision.png");
-        let frame = sim.frame(0);
-        let image = acme::sim::frames::render_png(
-            &frame,
-            &PngOptions {
-                width: 900,
-                height: 600,
-                view: View::Oblique,
-                ..Default::default()
-            },
-        )?;
-        image.save(&png)?;
-        let summary = w.finish()?;
+    if let (Some(dir), Some(png)) = (summary.dir(), png) {
         println!(
             "  wrote {} frames to {} (open frames.pvd in ParaView) and {}",
-            summary.frames_written,
-            summary.dir.display(),
+            summary.frames_written(),
+            dir.display(),
             png.display()
         );
     }

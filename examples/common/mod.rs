@@ -1,15 +1,14 @@
-//! What the impact examples (`dent`, `shatter`, `egg_shell`) share: the frame writer, the run
-//! loop that writes frames and counts damage events, and the printed summary lines. Each
-//! example includes it with `#[path = "common/mod.rs"] mod common;`.
+//! What the impact examples (`dent`, `shatter`, `egg_shell`) share: the run loop that records
+//! frames and counts damage events, and the printed summary lines. Each example includes it
+//! with `#[path = "common/mod.rs"] mod common;`.
 
 #![allow(dead_code)]
 
 use std::error::Error;
-use std::path::Path;
 
 use acme::core::BodyHandle;
-use acme::sim::frames::{FrameFormats, FrameOptions, FrameSchedule};
-use acme::sim::{Event, FrameWriter, Simulation, StepReport};
+use acme::io::Recorder;
+use acme::sim::{Event, Simulation, StepReport};
 
 /// The damage events of a run.
 #[derive(Clone, Copy, Debug, Default)]
@@ -26,42 +25,17 @@ pub struct Tally {
     pub first_break: Option<f64>,
 }
 
-/// Plain-text and VTK frames under `out` (an earlier run's frames there are replaced), or none.
-pub fn frame_writer(out: &Path, enabled: bool) -> Result<Option<FrameWriter>, Box<dyn Error>> {
-    if !enabled {
-        return Ok(None);
-    }
-    Ok(Some(FrameWriter::create(
-        out,
-        FrameOptions {
-            formats: FrameFormats {
-                plain: true,
-                vtk: true,
-                png: None,
-                gif: None,
-            },
-            overwrite: true,
-            ..Default::default()
-        },
-    )?))
-}
-
-/// Steps `sim` until `end` (s), writing 31 evenly spaced frames, counting damage events, and
-/// calling `each` after every step. With `verbose`, prints a line every 100 steps.
+/// Steps `sim` until `end` (s), recording the start and every step, counting damage events,
+/// and calling `each` after every step. With `verbose`, prints a line every 100 steps.
 pub fn run(
     sim: &mut Simulation,
     end: f64,
-    writer: &mut Option<FrameWriter>,
+    recorder: &mut Recorder,
     verbose: bool,
     mut each: impl FnMut(&Simulation, &StepReport),
 ) -> Result<Tally, Box<dyn Error>> {
-    let mut clock = FrameSchedule::every_time(end / 30.0)
-        .with_max_frames(31)
-        .clock()?;
     let mut tally = Tally::default();
-    if let (Some(w), Some(k)) = (writer.as_mut(), clock.poll(0, 0.0)) {
-        w.write(&sim.frame(k))?;
-    }
+    recorder.record(sim)?;
     while sim.time() < end {
         let rep = sim.step()?;
         for e in sim.drain_events() {
@@ -79,9 +53,7 @@ pub fn run(
             }
         }
         each(sim, &rep);
-        if let (Some(w), Some(k)) = (writer.as_mut(), clock.poll(rep.step, rep.time)) {
-            w.write(&sim.frame(k))?;
-        }
+        recorder.record(sim)?;
         if verbose && rep.step % 100 == 0 {
             eprintln!(
                 "step {} t = {:.3} ms dt = {:.2e} s: {} bodies, {} springs broken, E = {:.4e} J",
@@ -136,35 +108,4 @@ pub fn print_pieces(pieces: &[(String, f64, usize)]) {
             pieces.len() - 8
         );
     }
-}
-
-/// Renders `frame` to `png` (900 × 600, `view`), closes the frame writer and says where
-/// everything went; without a writer (`--no-frames`) writes nothing.
-pub fn finish(
-    writer: Option<FrameWriter>,
-    frame: &acme::sim::frames::Frame,
-    png: &Path,
-    view: acme::sim::frames::View,
-) -> Result<(), Box<dyn Error>> {
-    let Some(w) = writer else {
-        return Ok(());
-    };
-    let image = acme::sim::frames::render_png(
-        frame,
-        &acme::sim::frames::PngOptions {
-            width: 900,
-            height: 600,
-            view,
-            ..Default::default()
-        },
-    )?;
-    image.save(png)?;
-    let summary = w.finish()?;
-    println!(
-        "  wrote {} frames to {} and {}",
-        summary.frames_written,
-        summary.dir.display(),
-        png.display()
-    );
-    Ok(())
 }

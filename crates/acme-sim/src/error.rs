@@ -46,7 +46,4 @@ pub enum SimError {
     /// A model error (bodies, materials).
     #[error(transparent)]
     Core(#[from] acme_core::CoreError),
-    /// Writing frames failed.
-    #[error(transparent)]
-    Frames(#[from] crate::frames::FrameError),
 }

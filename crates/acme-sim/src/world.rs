@@ -203,39 +203,6 @@ impl Simulation {
         self.step
     }
 
-    /// A frame of the scene now (thesis ch. 6: extents, bodies, colors, particle positions).
-    #[must_use]
-    pub fn frame(&self, index: u64) -> crate::frames::Frame {
-        let bodies = self
-            .scene
-            .bodies
-            .iter()
-            .map(|(_, b)| {
-                let mut fb = crate::frames::FrameBody::new(
-                    b.name.clone(),
-                    b.material.color(),
-                    b.particles.position.clone(),
-                );
-                fb.peripheral = Some(
-                    b.particles
-                        .class
-                        .iter()
-                        .map(|c| *c == acme_core::ParticleClass::Peripheral)
-                        .collect(),
-                );
-                fb
-            })
-            .collect();
-        crate::frames::Frame {
-            index,
-            step: self.step,
-            time: self.time,
-            dim: self.scene.dim,
-            extents: self.scene.extents,
-            bodies,
-        }
-    }
-
     /// Takes the events of the steps since the last call.
     pub fn drain_events(&mut self) -> Vec<Event> {
         std::mem::take(&mut self.events)

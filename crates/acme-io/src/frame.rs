@@ -1,77 +1,12 @@
-//! Frames: snapshots of the scene saved while a run goes, for animation after it (thesis ch. 6,
-//! MODEL.md §10).
-//!
-//! A [`Frame`] is plain data: the scene extents, and per body its name, color, particle count and
-//! particle positions (what the thesis stores), plus the frame's index, step and simulated time.
-//! It does not depend on the simulation's body type, so anything that can list positions can
-//! write frames.
-//!
-//! # Key pieces
-//! - [`FrameSchedule`] says how often (every n steps or every Δt of simulated time) and how many;
-//!   its [`FrameClock`] decides at each step whether a frame is due. Time-based frame k is due at
-//!   the first step with t ≥ k·Δt: no drift (k·Δt is never accumulated) and never two frames for
-//!   one slot.
-//! - [`FrameWriter`] writes each frame as one numbered file per format into one directory:
-//!   `frame_000042.txt` (plain), `frame_000042.vtu` (VTK, with the `frames.pvd` index that
-//!   ParaView plays as an animation), `frame_000042.png`, and optionally `frames.gif` at the end.
-//! - [`render_png`] draws one frame into an image without ParaView; [`Progress`] is the run's
-//!   progress bar on stderr.
-//!
-//! # Safety of the files
-//! Every file is written to a hidden temporary file in the same directory, synced, then renamed
-//! over its final name, so a reader (or a crash) never sees half a frame; the `.pvd` index is
-//! rewritten the same way after every frame, so it is always a valid file listing only complete
-//! frames. [`FrameWriter::create`] refuses a directory that already holds frames unless
-//! [`FrameOptions::overwrite`] is set (then the old frame files are removed first, so two runs
-//! never mix).
-//!
-//! # The plain format (version 1)
-//! Text, one item per line, numbers in Rust's shortest round-trip form (`{:e}`), so reading a
-//! frame back gives the same `f64` bits ([`read_plain_frame`]):
-//! ```text
-//! acme-frame 1
-//! index 42
-//! step 1000
-//! time 1.25e-3
-//! dim 3
-//! extents -1e-1 -1e-1 -1e-1 1e-1 1e-1 1e-1
-//! bodies 1
-//! body 0
-//! name sphere A
-//! color 230 60 40
-//! particles 2 classes
-//! 1e-2 0e0 -3.5e-2 p
-//! 2e-2 0e0 -3.5e-2 i
-//! end
-//! ```
-//! `extents` is min x y z then max x y z; `dim` is 2 or 3 (2D frames still write z); each
-//! position line is x y z, followed by `p` (peripheral) or `i` (interior) when the `particles`
-//! line says `classes`. The name is the rest of its line, verbatim (no line breaks allowed).
-//! docs/frames.md has the full specification.
-//!
-//! # Performance
-//! Writing is O(particles) per frame. The `.pvd` index is rewritten whole after each frame
-//! (O(frames) bytes; 1000 frames is about 100 kB per rewrite). The GIF is encoded frame by
-//! frame as the run goes, so memory stays at one small image.
-
-mod atomic;
-mod error;
-mod plain;
-mod progress;
-mod render;
-mod schedule;
-mod vtk;
-mod writer;
-
-pub use error::FrameError;
-pub use plain::{format_plain_frame, parse_plain_frame, read_plain_frame, write_plain_frame};
-pub use progress::{Progress, ProgressOptions};
-pub use render::{Background, Camera, PngOptions, View, render_png};
-pub use schedule::{FrameClock, FrameInterval, FrameSchedule};
-pub use writer::{FrameFormats, FrameOptions, FrameSummary, FrameWriter, GifOptions};
+//! The frame: plain data of the scene at one step, and how one is taken from a simulation.
 
 use acme_shape::{Dim, Real, Vector};
 use serde::{Deserialize, Serialize};
+
+use acme_core::ParticleClass;
+use acme_sim::Simulation;
+
+use crate::FrameError;
 
 /// One saved frame: the scene at the end of a step.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -119,6 +54,71 @@ impl FrameBody {
 }
 
 impl Frame {
+    /// The scene of `sim` now, as frame number `index` (thesis ch. 6): the scene's dimension and
+    /// extents, and per body in scene order its name, material color, particle positions and
+    /// particle classes (peripheral or interior), at the simulation's step and time.
+    ///
+    /// ```
+    /// use acme_io::Frame;
+    /// use acme_core::{Body, LatticeOptions, Material, Scene};
+    /// use acme_shape::{Dim, RasterOptions, Solid, Sphere, Vector};
+    /// use acme_sim::{SimConfig, Simulation};
+    ///
+    /// let material = Material::builder("rubber")
+    ///     .color([200, 40, 40])
+    ///     .density(1100.0)
+    ///     .young_modulus(1e7)
+    ///     .build()?;
+    /// let ball = Body::from_solid(
+    ///     &Solid::from_shell(Sphere::new(Vector::ZERO, 0.01)?),
+    ///     &RasterOptions { cells: 4, ..Default::default() },
+    ///     &material,
+    ///     &LatticeOptions::modern(),
+    /// )?;
+    /// let n = ball.particle_count();
+    /// let mut scene = Scene::new(Dim::Three, (Vector::splat(-0.1), Vector::splat(0.1)))?;
+    /// scene.insert(ball)?;
+    /// let sim = Simulation::new(scene, SimConfig::modern())?;
+    ///
+    /// let frame = Frame::from_simulation(&sim, 0);
+    /// assert_eq!((frame.step, frame.time), (0, 0.0));
+    /// assert_eq!(frame.bodies[0].name, "rubber");
+    /// assert_eq!(frame.bodies[0].color, [200, 40, 40]);
+    /// assert_eq!(frame.particle_count(), n);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    #[must_use]
+    pub fn from_simulation(sim: &Simulation, index: u64) -> Self {
+        let scene = sim.scene();
+        let bodies = scene
+            .bodies
+            .iter()
+            .map(|(_, b)| {
+                let mut fb = FrameBody::new(
+                    b.name.clone(),
+                    b.material.color(),
+                    b.particles.position.clone(),
+                );
+                fb.peripheral = Some(
+                    b.particles
+                        .class
+                        .iter()
+                        .map(|c| *c == ParticleClass::Peripheral)
+                        .collect(),
+                );
+                fb
+            })
+            .collect();
+        Self {
+            index,
+            step: sim.steps(),
+            time: sim.time(),
+            dim: scene.dim,
+            extents: scene.extents,
+            bodies,
+        }
+    }
+
     /// The total particle count over all bodies.
     #[must_use]
     pub fn particle_count(&self) -> usize {

@@ -1,18 +1,29 @@
 //! The frame writer: one directory per run, one numbered file per frame and format.
 
-use std::fs::{self, File};
+use std::fs;
+#[cfg(feature = "png")]
+use std::fs::File;
+#[cfg(feature = "png")]
 use std::io::{self, Write};
 use std::path::{Path, PathBuf};
+#[cfg(feature = "png")]
 use std::sync::{Arc, Mutex};
 
+#[cfg(feature = "png")]
 use image::codecs::gif::{GifEncoder, Repeat};
+#[cfg(feature = "png")]
 use image::codecs::png::{CompressionType, FilterType, PngEncoder};
+#[cfg(feature = "png")]
 use image::{Delay, ImageEncoder, RgbImage};
 use serde::{Deserialize, Serialize};
 
-use super::atomic::{self, TMP_PREFIX, TMP_SUFFIX};
-use super::render::{PngOptions, render_png};
-use super::{Frame, FrameError, plain, vtk};
+use crate::atomic::{self, TMP_PREFIX, TMP_SUFFIX};
+use crate::render::PngOptions;
+#[cfg(feature = "png")]
+use crate::render::render_png;
+#[cfg(feature = "vtk")]
+use crate::vtk;
+use crate::{Frame, FrameError, plain};
 
 /// The ParaView index file's name in the output directory.
 pub(crate) const PVD_NAME: &str = "frames.pvd";
@@ -46,16 +57,20 @@ impl Default for GifOptions {
 }
 
 /// Which files each frame is written as.
+///
+/// Every field is there whatever the features; a format whose feature is off is refused by
+/// [`FrameWriter::create`] with [`FrameError::FeatureDisabled`].
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct FrameFormats {
     /// The plain text format, `frame_NNNNNN.txt`. Default on.
     pub plain: bool,
-    /// VTK unstructured grid, `frame_NNNNNN.vtu`, and the `frames.pvd` index. Default on.
+    /// VTK unstructured grid, `frame_NNNNNN.vtu`, and the `frames.pvd` index (feature `vtk`).
+    /// Default on when the feature is, off otherwise.
     pub vtk: bool,
-    /// A rendered picture per frame, `frame_NNNNNN.png`. Default off.
+    /// A rendered picture per frame, `frame_NNNNNN.png` (feature `png`). Default off.
     pub png: Option<PngOptions>,
-    /// An animated GIF of the run, `frames.gif`, completed by [`FrameWriter::finish`]. Default
-    /// off.
+    /// An animated GIF of the run, `frames.gif`, completed by [`FrameWriter::finish`] (feature
+    /// `png`). Default off.
     pub gif: Option<GifOptions>,
 }
 
@@ -63,7 +78,7 @@ impl Default for FrameFormats {
     fn default() -> Self {
         Self {
             plain: true,
-            vtk: true,
+            vtk: cfg!(feature = "vtk"),
             png: None,
             gif: None,
         }
@@ -102,7 +117,7 @@ pub struct FrameSummary {
 /// Writes a run's frames into one directory (see the module doc for files and guarantees).
 ///
 /// ```no_run
-/// # use acme_sim::frames::*;
+/// # use acme_io::*;
 /// # fn frames() -> Vec<Frame> { Vec::new() }
 /// let mut writer = FrameWriter::create("out/run1", FrameOptions::default())?;
 /// for frame in frames() {
@@ -119,7 +134,9 @@ pub struct FrameWriter {
     last_index: Option<u64>,
     summary: FrameSummary,
     /// (time, file name) of every VTU written, for the `.pvd` index.
+    #[cfg(feature = "vtk")]
     pvd_entries: Vec<(f64, String)>,
+    #[cfg(feature = "png")]
     gif: Option<GifStream>,
 }
 
@@ -152,8 +169,8 @@ impl FrameWriter {
     /// # Errors
     /// [`FrameError::ExistingFrames`] naming the directory if it already holds frame files and
     /// `options.overwrite` is off; [`FrameError::BadOption`] if no format is on or an image
-    /// option is out of range; [`FrameError::Io`] if the directory cannot be created, listed or
-    /// cleaned.
+    /// option is out of range; [`FrameError::FeatureDisabled`] for a format whose feature is
+    /// off; [`FrameError::Io`] if the directory cannot be created, listed or cleaned.
     pub fn create(dir: impl AsRef<Path>, options: FrameOptions) -> Result<Self, FrameError> {
         let dir = dir.as_ref().to_path_buf();
         let f = &options.formats;
@@ -162,6 +179,16 @@ impl FrameWriter {
                 field: "FrameOptions::formats",
                 reason: "no format is on (plain, vtk, png, gif)".into(),
             });
+        }
+        let off = |field, feature| Err(FrameError::FeatureDisabled { field, feature });
+        if f.vtk && !cfg!(feature = "vtk") {
+            return off("FrameFormats::vtk", "vtk");
+        }
+        if f.png.is_some() && !cfg!(feature = "png") {
+            return off("FrameFormats::png", "png");
+        }
+        if f.gif.is_some() && !cfg!(feature = "png") {
+            return off("FrameFormats::gif", "png");
         }
         if let Some(png) = &f.png {
             png.validate()?;
@@ -213,7 +240,9 @@ impl FrameWriter {
             dir,
             options,
             last_index: None,
+            #[cfg(feature = "vtk")]
             pvd_entries: Vec::new(),
+            #[cfg(feature = "png")]
             gif: None,
         })
     }
@@ -242,7 +271,7 @@ impl FrameWriter {
     /// # Errors
     /// [`FrameError::IndexNotIncreasing`] if `frame.index` is not above the last one written
     /// (it would replace a frame of this run); the errors of [`Frame::validate`]; and
-    /// [`FrameError::Io`], [`FrameError::Vtk`] or [`FrameError::Image`] naming the file.
+    /// [`FrameError::Io`], `FrameError::Vtk` or `FrameError::Image` naming the file.
     pub fn write(&mut self, frame: &Frame) -> Result<(), FrameError> {
         if let Some(last) = self.last_index
             && frame.index <= last
@@ -261,6 +290,7 @@ impl FrameWriter {
             atomic::write_atomic(&path, text.as_bytes(), sync)?;
             self.summary.files.push(path);
         }
+        #[cfg(feature = "vtk")]
         if formats.vtk {
             let path = self.frame_path(frame.index, "vtu");
             let bytes = vtk::vtu_bytes(frame, &path)?;
@@ -272,6 +302,7 @@ impl FrameWriter {
             atomic::write_atomic(&pvd, vtk::pvd_text(&self.pvd_entries).as_bytes(), sync)?;
             self.summary.pvd = Some(pvd);
         }
+        #[cfg(feature = "png")]
         if let Some(png) = &formats.png {
             let path = self.frame_path(frame.index, "png");
             let image = render_png(frame, png)?;
@@ -279,6 +310,7 @@ impl FrameWriter {
             atomic::write_atomic(&path, &bytes, sync)?;
             self.summary.files.push(path);
         }
+        #[cfg(feature = "png")]
         if let Some(gif) = &formats.gif
             && self.summary.frames_written.is_multiple_of(gif.every_nth)
         {
@@ -300,8 +332,9 @@ impl FrameWriter {
     /// loses only the GIF.
     ///
     /// # Errors
-    /// [`FrameError::Io`] or [`FrameError::Image`] if the GIF cannot be completed.
+    /// [`FrameError::Io`] or `FrameError::Image` if the GIF cannot be completed.
     pub fn finish(mut self) -> Result<FrameSummary, FrameError> {
+        #[cfg(feature = "png")]
         if let Some(stream) = self.gif.take() {
             let sync = !self.options.no_sync;
             self.summary.gif = Some(stream.finish(sync)?);
@@ -310,6 +343,7 @@ impl FrameWriter {
     }
 }
 
+#[cfg(feature = "png")]
 impl Drop for FrameWriter {
     /// A writer dropped without [`FrameWriter::finish`] (an error, a panic) removes its unfinished
     /// GIF, so no temporary file stays behind.
@@ -322,14 +356,60 @@ impl Drop for FrameWriter {
     }
 }
 
+#[cfg(feature = "vtk")]
 fn file_name(path: &Path) -> String {
     path.file_name()
         .map(|n| n.to_string_lossy().into_owned())
         .unwrap_or_default()
 }
 
+/// Renders `frame` and writes it as a PNG at `path`, atomically (temporary file, sync, rename).
+/// The encoding is the writer's PNG frames' (fast compression, adaptive filter), which is
+/// also what the image crate's `save` does.
+///
+/// Available with feature `png`.
+///
+/// # Errors
+/// The errors of [`render_png`], and [`FrameError::Io`] or `FrameError::Image` naming the file.
+#[cfg(feature = "png")]
+pub fn write_png(
+    frame: &Frame,
+    options: &PngOptions,
+    path: impl AsRef<Path>,
+) -> Result<(), FrameError> {
+    write_png_synced(frame, options, path.as_ref(), true)
+}
+
+/// [`write_png`] with the choice of fsync.
+#[cfg(feature = "png")]
+pub(crate) fn write_png_synced(
+    frame: &Frame,
+    options: &PngOptions,
+    path: &Path,
+    sync: bool,
+) -> Result<(), FrameError> {
+    let image = render_png(frame, options)?;
+    let bytes = encode_png(&image, path)?;
+    atomic::write_atomic(path, &bytes, sync)
+}
+
+/// Writes an image (one [`render_png`] made, perhaps composed further) as a PNG at `path`,
+/// atomically, encoded as [`write_png`] does.
+///
+/// Available with feature `png`.
+///
+/// # Errors
+/// [`FrameError::Io`] or `FrameError::Image` naming the file.
+#[cfg(feature = "png")]
+pub fn write_png_image(image: &RgbImage, path: impl AsRef<Path>) -> Result<(), FrameError> {
+    let path = path.as_ref();
+    let bytes = encode_png(image, path)?;
+    atomic::write_atomic(path, &bytes, true)
+}
+
 /// A PNG's bytes, fast compression (frames are many; size matters less than time).
-pub(crate) fn encode_png(image: &RgbImage, path: &Path) -> Result<Vec<u8>, FrameError> {
+#[cfg(feature = "png")]
+fn encode_png(image: &RgbImage, path: &Path) -> Result<Vec<u8>, FrameError> {
     let mut bytes = Vec::new();
     PngEncoder::new_with_quality(&mut bytes, CompressionType::Fast, FilterType::Adaptive)
         .write_image(
@@ -346,6 +426,7 @@ pub(crate) fn encode_png(image: &RgbImage, path: &Path) -> Result<Vec<u8>, Frame
 }
 
 /// A GIF being encoded into its temporary file, frame by frame, renamed into place at the end.
+#[cfg(feature = "png")]
 struct GifStream {
     path: PathBuf,
     tmp: PathBuf,
@@ -356,6 +437,7 @@ struct GifStream {
     delay: Delay,
 }
 
+#[cfg(feature = "png")]
 impl std::fmt::Debug for GifStream {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.debug_struct("GifStream")
@@ -366,11 +448,13 @@ impl std::fmt::Debug for GifStream {
 
 /// A file whose first write error is kept: the GIF encoder writes its trailer on drop and
 /// discards errors there, so the writer reads them from the latch instead.
+#[cfg(feature = "png")]
 struct LatchedFile {
     file: File,
     error: Arc<Mutex<Option<io::Error>>>,
 }
 
+#[cfg(feature = "png")]
 impl LatchedFile {
     fn latch<T>(&self, result: io::Result<T>) -> io::Result<T> {
         if let Err(e) = &result
@@ -383,6 +467,7 @@ impl LatchedFile {
     }
 }
 
+#[cfg(feature = "png")]
 impl Write for LatchedFile {
     fn write(&mut self, buf: &[u8]) -> io::Result<usize> {
         let r = self.file.write(buf);
@@ -395,6 +480,7 @@ impl Write for LatchedFile {
     }
 }
 
+#[cfg(feature = "png")]
 impl GifStream {
     fn open(path: &Path, options: &GifOptions) -> Result<Self, FrameError> {
         let tmp = atomic::tmp_path(path);

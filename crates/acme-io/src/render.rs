@@ -7,12 +7,19 @@
 //! left, and fades with depth), with a depth buffer so nearer particles hide farther ones: the
 //! same picture as drawing back to front, without sorting. 2D frames are drawn flat, in the
 //! body colors exactly.
+//!
+//! The options are always there (a [`FrameFormats`](crate::FrameFormats) names them); the
+//! drawing, [`Camera`] and [`render_png`] are feature `png`.
 
+#[cfg(feature = "png")]
 use acme_shape::{Dim, Real, Vector};
+#[cfg(feature = "png")]
 use image::{Rgb, RgbImage};
 use serde::{Deserialize, Serialize};
 
-use super::{Frame, FrameError};
+#[cfg(feature = "png")]
+use crate::Frame;
+use crate::FrameError;
 
 /// The direction the scene is seen from (orthographic projection).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
@@ -41,6 +48,7 @@ pub enum Background {
     Dark,
 }
 
+#[cfg(feature = "png")]
 impl Background {
     fn rgb(self) -> Rgb<u8> {
         match self {
@@ -121,6 +129,7 @@ impl PngOptions {
 }
 
 /// The fraction of the image's shorter side left free around the scene extents.
+#[cfg(feature = "png")]
 const MARGIN_FRACTION: Real = 0.05;
 
 /// The orthographic camera that [`render_png`] uses: where a world point lands in the image.
@@ -129,6 +138,9 @@ const MARGIN_FRACTION: Real = 0.05;
 /// the projected scene extents is the image centre (width/2, height/2), and the scale (pixels per
 /// metre) is the largest that fits the projected extents into the image less a margin of 5 % of
 /// its shorter side on every edge.
+///
+/// Available with feature `png`.
+#[cfg(feature = "png")]
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Camera {
     /// Screen right, in world coordinates (unit).
@@ -147,6 +159,7 @@ pub struct Camera {
     depth_range: (Real, Real),
 }
 
+#[cfg(feature = "png")]
 impl Camera {
     /// The camera that frames `frame`'s extents in an image of `options`' size.
     ///
@@ -232,6 +245,7 @@ impl Camera {
 /// volume per particle, or the square root of area per particle for a flat body (a plate, or any
 /// 2D body), or length per particle for a line. Overestimates a sphere's lattice spacing by
 /// about 24 % (a box holds 6/π as much as the ball), which suits the overlap the discs need.
+#[cfg(feature = "png")]
 fn spacing_estimate(positions: &[Vector], dim: Dim) -> Real {
     let n = positions.len() as Real;
     let (lo, hi) = positions.iter().fold(
@@ -263,6 +277,9 @@ fn spacing_estimate(positions: &[Vector], dim: Dim) -> Real {
 /// # Errors
 /// [`FrameError::BadOption`] for bad options, and the errors of [`Frame::validate`] (a NaN
 /// position is refused, not drawn).
+///
+/// Available with feature `png`.
+#[cfg(feature = "png")]
 pub fn render_png(frame: &Frame, options: &PngOptions) -> Result<RgbImage, FrameError> {
     let camera = Camera::fit(frame, options)?;
     let (w, h) = camera.size;
@@ -335,6 +352,7 @@ pub fn render_png(frame: &Frame, options: &PngOptions) -> Result<RgbImage, Frame
 /// Fills the disc of `radius` around (cx, cy), always including the pixel that holds the centre,
 /// where the depth test passes. `depth_at(nz)` gives a pixel's depth from the sphere normal's z;
 /// `shade(dx, dy, nz, depth)` its color, from the offset in radii (dx right, dy down).
+#[cfg(feature = "png")]
 fn draw_particle(
     image: &mut RgbImage,
     depth: &mut [Real],
@@ -373,6 +391,7 @@ fn draw_particle(
 }
 
 /// The twelve edges of the extents box (four in 2D), one pixel wide, under everything.
+#[cfg(feature = "png")]
 fn draw_outline(image: &mut RgbImage, camera: &Camera, frame: &Frame, color: Rgb<u8>) {
     let (lo, hi) = frame.extents;
     let corner = |c: usize| {
@@ -395,6 +414,7 @@ fn draw_outline(image: &mut RgbImage, camera: &Camera, frame: &Frame, color: Rgb
     }
 }
 
+#[cfg(feature = "png")]
 fn draw_line(image: &mut RgbImage, (x0, y0): (Real, Real), (x1, y1): (Real, Real), color: Rgb<u8>) {
     let (w, h) = (image.width() as i64, image.height() as i64);
     let mut plot = |x: Real, y: Real| {

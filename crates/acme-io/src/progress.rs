@@ -10,16 +10,8 @@ use std::time::{Duration, Instant};
 
 use acme_shape::Real;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
-use serde::{Deserialize, Serialize};
 
-use super::FrameError;
-
-/// Options of a [`Progress`] bar.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
-pub struct ProgressOptions {
-    /// Never draw, even on a terminal. Default off.
-    pub quiet: bool,
-}
+use crate::{FrameError, ProgressOptions};
 
 /// The bar's length in ticks: simulated time is shown in steps of 1/10 000 of the end time.
 const TICKS: u64 = 10_000;
@@ -27,6 +19,8 @@ const TICKS: u64 = 10_000;
 const REFRESH: Duration = Duration::from_millis(100);
 
 /// A progress bar over simulated time.
+///
+/// Available with feature `progress`.
 #[derive(Debug)]
 pub struct Progress {
     bar: ProgressBar,

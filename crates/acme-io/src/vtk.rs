@@ -10,7 +10,7 @@ use vtkio::model::{
     VertexNumbers, Vtk,
 };
 
-use super::{Frame, FrameError};
+use crate::{Frame, FrameError};
 
 /// The frame as a VTU file's bytes: every particle a vertex cell, with point data `body` (the
 /// body's index, UInt32), `color` (RGB, UInt8 × 3) and, when every body gives particle classes,

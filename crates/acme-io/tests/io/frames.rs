@@ -1,45 +1,18 @@
 //! Frames: schedule, plain format, VTK + pvd, PNG / GIF rendering, writer policy, progress.
 
 use std::fs;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
-use acme_shape::{Dim, Real, Vector};
-use acme_sim::frames::{
+use acme_io::{
     Background, Camera, Frame, FrameBody, FrameError, FrameFormats, FrameInterval, FrameOptions,
     FrameSchedule, FrameWriter, GifOptions, PngOptions, Progress, ProgressOptions, View,
     format_plain_frame, parse_plain_frame, read_plain_frame, render_png, write_plain_frame,
 };
+use acme_shape::{Dim, Real, Vector};
+
+use crate::Scratch;
 
 // ---------------------------------------------------------------- helpers
-
-/// A fresh, empty directory for one test (removed by `Scratch`'s drop).
-struct Scratch(PathBuf);
-
-impl Scratch {
-    fn new(name: &str) -> Self {
-        let dir = std::env::temp_dir().join(format!("acme-frames-{}-{name}", std::process::id()));
-        let _ = fs::remove_dir_all(&dir);
-        fs::create_dir_all(&dir).unwrap();
-        Self(dir)
-    }
-    fn path(&self) -> &Path {
-        &self.0
-    }
-    fn names(&self) -> Vec<String> {
-        let mut v: Vec<String> = fs::read_dir(&self.0)
-            .unwrap()
-            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-            .collect();
-        v.sort();
-        v
-    }
-}
-
-impl Drop for Scratch {
-    fn drop(&mut self) {
-        let _ = fs::remove_dir_all(&self.0);
-    }
-}
 
 /// Lattice sites of spacing `l` strictly inside a ball (3D) or disc (2D, z = 0).
 fn ball(centre: Vector, radius: Real, l: Real, dim: Dim) -> Vec<Vector> {
@@ -1055,7 +1028,7 @@ fn outline_edges_have_no_gaps() {
 }
 
 /// Timing of one large frame in every format (not a check; run with
-/// `cargo test -p acme-sim --test frames -- --ignored --nocapture timing`).
+/// `cargo test -p acme-io --test io -- --ignored --nocapture timing`).
 #[test]
 #[ignore = "timing report, not a check"]
 fn timing_of_a_sphere60_frame() {

@@ -1,8 +1,12 @@
-//! The one error type of the frames module.
+//! The one error type of acme-io.
 
 use std::path::{Path, PathBuf};
 
-/// Everything that can go wrong while scheduling, writing, reading or rendering frames.
+/// Everything that can go wrong while scheduling, writing, reading or rendering frames, or
+/// recording a run.
+///
+/// Variants that only a feature can produce exist only with that feature; the enum is
+/// `#[non_exhaustive]`, so a `match` written without a feature still compiles with it.
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
 pub enum FrameError {
@@ -83,7 +87,19 @@ pub enum FrameError {
         /// What was expected.
         reason: String,
     },
+    /// Output was asked for that this build of acme-io does not include: turn the named Cargo
+    /// feature on (or the format off).
+    #[error("{field} needs acme-io's Cargo feature `{feature}`, which this build does not enable")]
+    FeatureDisabled {
+        /// The option that asked for it, e.g. `FrameFormats::vtk`.
+        field: &'static str,
+        /// The feature it needs (`vtk`, `png`).
+        feature: &'static str,
+    },
     /// vtkio could not build or encode the VTU file.
+    ///
+    /// Available with feature `vtk`.
+    #[cfg(feature = "vtk")]
     #[error("VTK output for {path}: {message}")]
     Vtk {
         /// The file being written.
@@ -92,6 +108,9 @@ pub enum FrameError {
         message: String,
     },
     /// The image crate could not encode a PNG or GIF.
+    ///
+    /// Available with feature `png`.
+    #[cfg(feature = "png")]
     #[error("image encoding for {path}: {source}")]
     Image {
         /// The file being written.
@@ -101,6 +120,9 @@ pub enum FrameError {
         source: image::ImageError,
     },
     /// A progress-bar template was rejected by indicatif.
+    ///
+    /// Available with feature `progress`.
+    #[cfg(feature = "progress")]
     #[error("progress bar template: {0}")]
     ProgressTemplate(String),
 }

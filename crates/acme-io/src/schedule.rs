@@ -3,7 +3,7 @@
 use acme_shape::Real;
 use serde::{Deserialize, Serialize};
 
-use super::FrameError;
+use crate::FrameError;
 
 /// How far apart frames are.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]

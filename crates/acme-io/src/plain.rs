@@ -6,7 +6,7 @@ use std::path::Path;
 
 use acme_shape::{Dim, Real, Vector};
 
-use super::{Frame, FrameBody, FrameError, atomic};
+use crate::{Frame, FrameBody, FrameError, atomic};
 
 /// The first word of every plain frame file.
 pub(crate) const MAGIC: &str = "acme-frame";

@@ -6,7 +6,7 @@ use std::fs::{self, OpenOptions};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
-use super::FrameError;
+use crate::FrameError;
 
 /// The prefix and suffix that mark our temporary files (`.frame_000001.vtu.tmp`).
 pub(crate) const TMP_PREFIX: &str = ".";
