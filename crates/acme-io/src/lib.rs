@@ -103,6 +103,12 @@
 //! (O(frames) bytes; 1000 frames is about 100 kB per rewrite). The GIF is encoded frame by
 //! frame as the run goes, so memory stays at one small image.
 
+// The docs name feature-gated items; a build without them keeps the text, not the links.
+#![cfg_attr(
+    not(all(feature = "vtk", feature = "png", feature = "progress")),
+    allow(rustdoc::broken_intra_doc_links)
+)]
+
 mod atomic;
 mod error;
 mod frame;

@@ -174,17 +174,20 @@ fn a_recorder_without_frames_writes_nothing() {
 #[test]
 fn bad_recorder_options_are_refused_naming_the_field() {
     let dir = Scratch::new("recorder-bad");
+    // Both constructors refuse the same options with the same field.
     let field_of = |options: RecorderOptions| {
-        for result in [
+        let fields: Vec<&str> = [
             Recorder::create(dir.path(), options),
             Recorder::without_frames(options),
-        ] {
-            match result {
-                Err(FrameError::BadOption { field, .. }) => return field,
-                other => panic!("expected BadOption, got {other:?}"),
-            }
-        }
-        unreachable!()
+        ]
+        .into_iter()
+        .map(|result| match result {
+            Err(FrameError::BadOption { field, .. }) => field,
+            other => panic!("expected BadOption, got {other:?}"),
+        })
+        .collect();
+        assert_eq!(fields[0], fields[1]);
+        fields[0]
     };
     let good = RecorderOptions::new(FrameSchedule::every_steps(1));
     let mut no_end = good;
