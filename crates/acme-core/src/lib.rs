@@ -41,6 +41,7 @@
 //!   its stiffness, with rayon; the results are bit-for-bit those of the serial path.
 
 mod body;
+mod builder;
 mod error;
 mod lattice;
 mod material;
@@ -53,6 +54,7 @@ mod surface;
 
 pub use acme_shape::{Dim, Real, SurfacePatch, Vector};
 pub use body::Body;
+pub use builder::{BodyBuilder, PATCH_SPACING, Resolution};
 pub use error::CoreError;
 pub use material::{DentThreshold, FractureThreshold, MassSpec, Material, MaterialBuilder};
 pub use options::{LatticeOptions, Mode};

@@ -125,6 +125,70 @@ impl Lattice {
         })
     }
 
+    /// A lattice of spacing exactly `l` covering `aabb`: as many cells per axis as cover the
+    /// extent (a whole number up to rounding gets exactly that many), centred on the box so the
+    /// shape's margin is the same on both sides.
+    pub(crate) fn with_cell_size(
+        dim: Dim,
+        aabb: (Vector, Vector),
+        l: Real,
+    ) -> Result<Self, ShapeError> {
+        if !(l.is_finite() && l > 0.0) {
+            return Err(invalid(
+                "cell_size",
+                format!("must be positive and finite, got {l}"),
+            ));
+        }
+        let (lo, hi) = aabb;
+        let ext = hi - lo;
+        let axes = dim.count();
+        let largest = (0..axes).map(|a| ext[a]).fold(0.0, Real::max);
+        if !(largest.is_finite() && largest > 0.0) {
+            return Err(invalid(
+                "aabb",
+                format!("extent must be positive and finite, got {ext:?}"),
+            ));
+        }
+        let mut dims = [1usize; 3];
+        let mut origin = match dim {
+            Dim::Two => Vector::new(lo.x, lo.y, 0.0),
+            Dim::Three => lo,
+        };
+        for a in 0..axes {
+            let n = ext[a] / l;
+            if !(n.is_finite() && n < MAX_GRID_CELLS as Real) {
+                return Err(invalid(
+                    "cell_size",
+                    format!("{l} m is too small for an extent of {} m", ext[a]),
+                ));
+            }
+            let rounded = n.round();
+            let n = if (n - rounded).abs() <= 1e-9 * rounded.max(1.0) {
+                rounded
+            } else {
+                n.ceil()
+            };
+            dims[a] = (n as usize).max(1);
+            origin[a] -= 0.5 * (dims[a] as Real * l - ext[a]);
+        }
+        let total = dims.iter().try_fold(1usize, |acc, &d| acc.checked_mul(d));
+        match total {
+            Some(t) if t <= MAX_GRID_CELLS => {}
+            _ => {
+                return Err(invalid(
+                    "cell_size",
+                    format!("grid {dims:?} exceeds {MAX_GRID_CELLS} cells"),
+                ));
+            }
+        }
+        Ok(Self {
+            dim,
+            origin,
+            l,
+            dims,
+        })
+    }
+
     /// Coordinate `axis` of the centres of cells with index `i` along that axis.
     #[inline]
     pub(crate) fn centre(&self, axis: usize, i: usize) -> Real {

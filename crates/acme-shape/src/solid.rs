@@ -206,13 +206,34 @@ impl Solid {
     /// [`crate::MAX_GRID_CELLS`] cells.
     pub fn rasterize(&self, opts: &RasterOptions) -> Result<CellGrid, ShapeError> {
         let lat = Lattice::new(self.dim, self.aabb, opts.cells)?;
-        let axes: Vec<usize> = match opts.fill {
+        self.rasterize_on(&lat, opts.fill)
+    }
+
+    /// Rasterises on cells of exactly `cell_size` (m), as many as cover the solid's box, the
+    /// grid centred on the box: for bodies that must share one lattice spacing whatever their
+    /// sizes. [`Solid::rasterize`] instead fixes the number of cells across.
+    ///
+    /// # Errors
+    /// [`ShapeError::InvalidField`] (`cell_size`) for a size that is not positive and finite, or
+    /// so small that the grid would exceed [`crate::MAX_GRID_CELLS`].
+    pub fn rasterize_with_cell_size(
+        &self,
+        cell_size: Real,
+        fill: FillMethod,
+    ) -> Result<CellGrid, ShapeError> {
+        let lat = Lattice::with_cell_size(self.dim, self.aabb, cell_size)?;
+        self.rasterize_on(&lat, fill)
+    }
+
+    fn rasterize_on(&self, lat: &Lattice, fill: FillMethod) -> Result<CellGrid, ShapeError> {
+        let lat = *lat;
+        let axes: Vec<usize> = match fill {
             FillMethod::ScanParity => vec![0],
             FillMethod::SeedFill => (0..lat.axes()).collect(),
         };
         let tess = self.tessellations(&lat);
         let scan = self.scan_shells(&lat, &tess, &axes);
-        Ok(rasterize(&lat, &scan, opts.fill))
+        Ok(rasterize(&lat, &scan, fill))
     }
 
     /// The thesis's own rasterisation of NURBS shells: parametric sample points no more than
