@@ -8,10 +8,10 @@ use crate::{Body, CoreError, LatticeOptions, Material, Mode, Stencil};
 /// The spacing of the surface patches a modern body carries, in cells: every patch is at most
 /// half a cell across.
 ///
-/// Chosen by measurement (docs/contact.md, "Patch spacing"): at half a cell every validation
-/// case of the Hertz group was measured, and the two-sphere figures move by less than 0.3 % of
-/// Hertz's values between a spacing of one cell and a quarter, so half a cell is converged to
-/// the lattice's own error at a quarter of the patches' cost.
+/// Chosen by measurement (docs/contact.md, "Patch spacing"): the two-sphere figures move by at
+/// most 0.5 % of Hertz's values between a spacing of one cell and a quarter (the lattice's own
+/// error is ten times that), and at half a cell they agree with a quarter to 0.1 % at 20 cells
+/// per radius for a quarter of the patches.
 pub const PATCH_SPACING: Real = 0.5;
 
 /// How fine a body's lattice is.
