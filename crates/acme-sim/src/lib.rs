@@ -30,6 +30,7 @@
 //! # Ok::<(), acme_sim::frames::FrameError>(())
 //! ```
 
+pub mod analysis;
 mod config;
 mod contact;
 pub mod damage;
@@ -42,6 +43,7 @@ pub mod integrate;
 pub mod timestep;
 mod world;
 
+pub use analysis::AnalysisError;
 pub use config::{ContactModel, SimConfig, TimestepRule};
 pub use dissipation::ContactDamping;
 pub use error::SimError;
