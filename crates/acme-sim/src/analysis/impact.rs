@@ -119,8 +119,10 @@ impl ImpactMeasurement {
     }
 }
 
-/// Centre of mass and its velocity.
-fn centre(body: &Body) -> (Vector, Vector) {
+/// A centre of mass and its velocity.
+type Centre = (Vector, Vector);
+
+fn centre(body: &Body) -> Centre {
     (body.centre_of_mass(), body.momentum() / body.total_mass())
 }
 
@@ -176,7 +178,7 @@ impl ImpactMeter {
         meter.line = d / length;
         meter.start_distance = d.dot(meter.line);
         meter.closing_speed = (va - vb).dot(meter.line);
-        if !(meter.closing_speed > 0.0) {
+        if meter.closing_speed.is_nan() || meter.closing_speed <= 0.0 {
             return Err(AnalysisError::NotApproaching {
                 closing_speed: meter.closing_speed,
             });
@@ -184,10 +186,7 @@ impl ImpactMeter {
         Ok(meter)
     }
 
-    fn centres(
-        &self,
-        sim: &Simulation,
-    ) -> Result<((Vector, Vector), (Vector, Vector)), AnalysisError> {
+    fn centres(&self, sim: &Simulation) -> Result<(Centre, Centre), AnalysisError> {
         let bodies = &sim.scene().bodies;
         let a = bodies.get(self.a).ok_or(AnalysisError::NoBody {
             role: "a",
