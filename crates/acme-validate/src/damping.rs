@@ -12,8 +12,8 @@ use acme_collide::Obstacle;
 use acme_core::{LatticeOptions, Mode, Real, Vector};
 use acme_sim::{ContactDamping, ContactModel, Integrator, SimConfig, Simulation, TimestepRule};
 
-use crate::dynamics::{DENSITY, Fallible, YOUNG, block, guard, rubber, scene};
-use crate::{CaseResult, Check, Size};
+use crate::dynamics::{DENSITY, YOUNG, block, guard, rubber, scene};
+use crate::{CaseResult, Check, Fallible, Size};
 
 /// Cell size of the bouncing particle (m).
 const CELL: Real = 0.01;

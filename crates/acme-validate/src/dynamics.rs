@@ -6,7 +6,6 @@
 //! (E = 10 MPa, ρ = 1100 kg/m³, so `c0 = √(E/ρ) = 95.35 m/s`). A case that cannot run (an error
 //! from the simulation) is reported as a FAIL line whose note carries the error.
 
-use std::error::Error;
 use std::f64::consts::PI;
 
 use acme_core::statics::{CgOptions, uniaxial_stress};
@@ -14,7 +13,7 @@ use acme_core::{Body, Dim, LatticeOptions, Material, Mode, Real, Scene, Vector};
 use acme_shape::{CellGrid, CellState, RasterOptions, Solid, Sphere};
 use acme_sim::{ContactModel, Event, Integrator, SimConfig, SimError, Simulation, TimestepRule};
 
-use crate::{CaseResult, Check, Size};
+use crate::{CaseResult, Check, Fallible, Size};
 
 /// Young's modulus of the cases (Pa), VALIDATION.md §1.2.
 pub const YOUNG: Real = 10e6;
@@ -26,9 +25,6 @@ pub const DENSITY: Real = 1100.0;
 pub fn bar_speed() -> Real {
     (YOUNG / DENSITY).sqrt()
 }
-
-/// A case's result or the error that stopped it.
-pub type Fallible<T> = Result<T, Box<dyn Error>>;
 
 /// The cases' material with restitution `e`.
 pub(crate) fn rubber(e: Real) -> Fallible<Material> {

@@ -31,7 +31,7 @@ use acme_shape::{Dim, Real, Vector};
 use acme_sim::damage::{DamageReport, Thresholds, damage_body};
 use acme_sim::{Event, SimConfig, Simulation};
 
-use crate::{CaseResult, Check, Size};
+use crate::{CaseResult, Check, Fallible, Size};
 
 /// Every case of the group.
 #[must_use]
@@ -45,7 +45,13 @@ pub fn cases(size: Size) -> Vec<CaseResult> {
 }
 
 /// A failed run as a FAIL line that says why.
-fn failed(case: &str, mode: Mode, reference: Real, check: Check, why: &str) -> CaseResult {
+fn failed(
+    case: &str,
+    mode: Mode,
+    reference: Real,
+    check: Check,
+    why: impl std::fmt::Display,
+) -> CaseResult {
     CaseResult::new(case, mode, Real::NAN, reference, check).with_note(format!("error: {why}"))
 }
 
@@ -58,10 +64,8 @@ struct QuasiStatic {
 }
 
 impl QuasiStatic {
-    fn new(body: Body) -> Result<Self, String> {
-        let thresholds = Thresholds::for_body(&body)
-            .map_err(|e| e.to_string())?
-            .ok_or("the material sets no threshold")?;
+    fn new(body: Body) -> Fallible<Self> {
+        let thresholds = Thresholds::for_body(&body)?.ok_or("the material sets no threshold")?;
         let reference = body.particles.position.clone();
         Ok(Self {
             body,
@@ -84,11 +88,7 @@ impl QuasiStatic {
 
     /// Equilibrium displacement under `prescribed` and `loads`: `K u = f + f_pre`, with the
     /// pre-stress `f_pre` of springs whose rest length differs from their as-built length.
-    fn solve(
-        &self,
-        prescribed: &[Prescribed],
-        loads: &[(u32, Vector)],
-    ) -> Result<Vec<Vector>, String> {
+    fn solve(&self, prescribed: &[Prescribed], loads: &[(u32, Vector)]) -> Fallible<Vec<Vector>> {
         let mut all = loads.to_vec();
         for (s, &[a, b]) in self.body.springs.ends.iter().enumerate() {
             let (n, r0) = self.built(s);
@@ -103,13 +103,11 @@ impl QuasiStatic {
             prescribed: prescribed.to_vec(),
             loads: all,
         };
-        statics::solve(&self.body, &case, &self.cg)
-            .map(|s| s.displacement)
-            .map_err(|e| e.to_string())
+        Ok(statics::solve(&self.body, &case, &self.cg)?.displacement)
     }
 
     /// Runs the damage pass at the positions `X + scale·u`.
-    fn judge(&mut self, u: &[Vector], scale: Real) -> Result<DamageReport, String> {
+    fn judge(&mut self, u: &[Vector], scale: Real) -> Fallible<DamageReport> {
         for ((x, x0), u) in self
             .body
             .particles
@@ -120,9 +118,9 @@ impl QuasiStatic {
         {
             *x = *x0 + scale * *u;
         }
-        let r = damage_body(&mut self.body, &self.thresholds, None).map_err(|e| e.to_string());
+        let r = damage_body(&mut self.body, &self.thresholds, None);
         self.body.particles.position.clone_from(&self.reference);
-        r
+        Ok(r?)
     }
 
     /// The as-built length between particles `a` and `b`.
@@ -142,13 +140,13 @@ impl QuasiStatic {
     }
 
     /// Breaking strain of every spring (one strain for all, the thresholds' own).
-    fn breaking_strains(&self) -> Result<Vec<Real>, String> {
+    fn breaking_strains(&self) -> Fallible<Vec<Real>> {
         let f = self.thresholds.fracture.ok_or("no breaking strain")?;
         Ok(vec![f; self.body.spring_count()])
     }
 
     /// The smallest amplitude of `u` at which a spring reaches its breaking strain.
-    fn critical_scale(&self, u: &[Vector]) -> Result<Real, String> {
+    fn critical_scale(&self, u: &[Vector]) -> Fallible<Real> {
         let th = self.breaking_strains()?;
         Ok(self
             .linear_stretches(u)
@@ -163,7 +161,7 @@ impl QuasiStatic {
     /// strain to within the relative `tie` (a linear solve is judged on its linear stretches: at a finite
     /// amplitude the squares of rotations, which a linear solve gets wrong near loose
     /// particles, would count too). Returns the broken springs (indices before removal).
-    fn break_linear(&mut self, u: &[Vector], scale: Real, tie: Real) -> Result<Vec<u32>, String> {
+    fn break_linear(&mut self, u: &[Vector], scale: Real, tie: Real) -> Fallible<Vec<u32>> {
         let th = self.breaking_strains()?;
         let broken: Vec<u32> = self
             .linear_stretches(u)
@@ -172,9 +170,7 @@ impl QuasiStatic {
             .filter(|(s, e)| scale * **e >= th[*s] * (1.0 - tie))
             .map(|(s, _)| s as u32)
             .collect();
-        self.body
-            .remove_springs(&broken)
-            .map_err(|e| e.to_string())?;
+        self.body.remove_springs(&broken)?;
         self.body.reclassify_exposed();
         Ok(broken)
     }
@@ -242,14 +238,8 @@ struct Bar {
 }
 
 impl Bar {
-    fn new(
-        cells: [usize; 3],
-        l: Real,
-        m: &Material,
-        options: LatticeOptions,
-    ) -> Result<Self, String> {
-        let body = Body::from_grid(&block_grid(Dim::Three, cells, l), m, &options)
-            .map_err(|e| e.to_string())?;
+    fn new(cells: [usize; 3], l: Real, m: &Material, options: LatticeOptions) -> Fallible<Self> {
+        let body = Body::from_grid(&block_grid(Dim::Three, cells, l), m, &options)?;
         Ok(Self {
             qs: QuasiStatic::new(body)?,
             nx: cells[0] as i32,
@@ -296,7 +286,7 @@ impl Bar {
     /// Solves at grip displacement δ and runs the damage pass until no spring changes
     /// (rest lengths stable to 1e-12·l). Returns (force before the first change, force
     /// after, number of springs that dented or broke).
-    fn load(&mut self, delta: Real) -> Result<(Real, Real, usize), String> {
+    fn load(&mut self, delta: Real) -> Fallible<(Real, Real, usize)> {
         let grips = self.grips(delta);
         let mid = self.nx / 2;
         let mut u = self.qs.solve(&grips, &[])?;
@@ -346,7 +336,7 @@ pub struct BarCurve {
 ///
 /// # Errors
 /// A message when the bar cannot be built or a solve fails.
-pub fn bar_curve(mode: Mode, size: Size) -> Result<BarCurve, String> {
+pub fn bar_curve(mode: Mode, size: Size) -> Fallible<BarCurve> {
     let (l, y) = (0.01, 1e6);
     let (fast, options, dent, end, steps) = match mode {
         Mode::Classic => (
@@ -399,10 +389,10 @@ pub fn bar_curve(mode: Mode, size: Size) -> Result<BarCurve, String> {
 pub fn dent_classic(size: Size) -> CaseResult {
     const CASE: &str = "dent-classic";
     let check = Check::Absolute(0.01);
-    let run = || -> Result<CaseResult, String> {
+    let run = || -> Fallible<CaseResult> {
         let c = bar_curve(Mode::Classic, size)?;
         if c.events < 2 {
-            return Err(format!("{} dent events", c.events));
+            return Err(format!("{} dent events", c.events).into());
         }
         // At a dent every chain carries k·s·l (k = Y·l) on a cell l²: stress Y·s.
         let peak = c.points.iter().map(|p| p.1).fold(0.0, Real::max);
@@ -428,7 +418,7 @@ pub fn yield_plateau(size: Size) -> CaseResult {
     const CASE: &str = "yield-plateau";
     let check = Check::Relative(0.02);
     let sy = 1e4;
-    let run = || -> Result<CaseResult, String> {
+    let run = || -> Fallible<CaseResult> {
         let c = bar_curve(Mode::Modern, size)?;
         let eps = c.dent_strain;
         let after: Vec<Real> = {
@@ -490,7 +480,7 @@ struct PullApart {
 /// grip opening is raised just enough for the next spring to break (linear elasticity: the
 /// stretches scale with it), the most stretched spring breaks, the block is solved again, and
 /// so on until the two halves are apart.
-fn pull_apart(cells: [usize; 3], l: Real, gc: Real) -> Result<PullApart, String> {
+fn pull_apart(cells: [usize; 3], l: Real, gc: Real) -> Fallible<PullApart> {
     let [nx, ny, nz] = cells;
     let m = material(
         "block",
@@ -502,8 +492,7 @@ fn pull_apart(cells: [usize; 3], l: Real, gc: Real) -> Result<PullApart, String>
         &block_grid(Dim::Three, cells, l),
         &m,
         &LatticeOptions::modern(),
-    )
-    .map_err(|e| e.to_string())?;
+    )?;
     // Crack plane between z sites zc − 1 and zc; the pre-crack covers x < nx/2.
     let (zc, xc, top) = (nz as i32 / 2, nx as i32 / 2, nz as i32 - 1);
     let crosses = |site: &[[i32; 3]], [a, b]: [u32; 2]| {
@@ -521,7 +510,7 @@ fn pull_apart(cells: [usize; 3], l: Real, gc: Real) -> Result<PullApart, String>
         })
         .map(|s| s as u32)
         .collect();
-    body.remove_springs(&precrack).map_err(|e| e.to_string())?;
+    body.remove_springs(&precrack)?;
     body.reclassify_exposed();
     let ligament = ((nx as i32 - xc) as Real) * ny as Real * l * l;
     let mut qs = QuasiStatic::new(body)?;
@@ -579,7 +568,7 @@ fn pull_apart(cells: [usize; 3], l: Real, gc: Real) -> Result<PullApart, String>
             }
         }
         if solves > 40 * nx * ny {
-            return Err(format!("still joined after {solves} solves"));
+            return Err(format!("still joined after {solves} solves").into());
         }
     }
     Ok(PullApart {
@@ -663,10 +652,8 @@ struct PlateRun {
 
 /// In-plane Young's modulus and Poisson's ratio of the 4 + 4 lattice from its spring
 /// constants: `E' = (C11² − C12²)/C11`, `ν = C12/C11` (a sheet one cell thick: plane stress).
-fn plate_moduli(y: Real) -> Result<(Real, Real), String> {
-    let (c11, c12, _) = Stencil::FaceDiagonal
-        .effective_constants(Dim::Two, y, 1.0)
-        .map_err(|e| e.to_string())?;
+fn plate_moduli(y: Real) -> Fallible<(Real, Real)> {
+    let (c11, c12, _) = Stencil::FaceDiagonal.effective_constants(Dim::Two, y, 1.0)?;
     Ok(((c11 * c11 - c12 * c12) / c11, c12 / c11))
 }
 
@@ -702,15 +689,14 @@ fn plate_body(
     l: Real,
     y: Real,
     fracture: FractureThreshold,
-) -> Result<Body, String> {
+) -> Fallible<Body> {
     let (half, h) = plate_shape(plate.a_cells, plate.span);
     let layers = plate.layers;
     let m = Material::builder("plate")
         .density(1000.0)
         .young_modulus(y)
         .fracture(fracture)
-        .build()
-        .map_err(|e| e.to_string())?;
+        .build()?;
     let mut body = Body::from_grid(
         &if layers == 0 {
             block_grid(Dim::Two, [2 * half + 1, h, 1], l)
@@ -719,8 +705,7 @@ fn plate_body(
         },
         &m,
         &LatticeOptions::modern(),
-    )
-    .map_err(|e| e.to_string())?;
+    )?;
     let crack: Vec<u32> = (0..body.spring_count())
         .filter(|&s| {
             mid_line_offset(&body, half, h, body.springs.ends[s])
@@ -728,7 +713,7 @@ fn plate_body(
         })
         .map(|s| s as u32)
         .collect();
-    body.remove_springs(&crack).map_err(|e| e.to_string())?;
+    body.remove_springs(&crack)?;
     Ok(body)
 }
 
@@ -839,7 +824,7 @@ fn griffith_plate(
     fracture: FractureThreshold,
     g_ref: Real,
     control: Control,
-) -> Result<PlateRun, String> {
+) -> Fallible<PlateRun> {
     let Plate {
         a_cells,
         span,
@@ -889,7 +874,7 @@ fn griffith_plate(
         // One break (with its twins) per solve: at a held load the others are judged again.
         let broken = qs.break_linear(&u, critical, tie)?;
         if broken.is_empty() {
-            return Err(format!("nothing broke at scale {critical:e}"));
+            return Err(format!("nothing broke at scale {critical:e}").into());
         }
         let offsets: Vec<Option<Real>> = broken
             .iter()
@@ -913,7 +898,7 @@ fn griffith_plate(
             break;
         }
         if solves > 400 {
-            return Err(format!("crack still stable after {solves} solves"));
+            return Err(format!("crack still stable after {solves} solves").into());
         }
     }
     let griffith_lattice = {
@@ -930,10 +915,9 @@ fn griffith_plate(
                     loads: f,
                 },
                 &qs.cg,
-            )
-            .map_err(|e| e.to_string())?
+            )?
             .displacement;
-            *e = statics::strain_energy(&body, &u).map_err(|e| e.to_string())?;
+            *e = statics::strain_energy(&body, &u)?;
             solves += 1;
         }
         let g_unit = (energy[1] - energy[0]).abs() / (4.0 * l * thickness(&qs.body));
@@ -984,7 +968,7 @@ fn griffith_sizes(size: Size) -> [usize; 2] {
 ///
 /// # Errors
 /// A message when the plate cannot be built.
-pub fn griffith_breaking_strain(a_cells: usize) -> Result<(Real, Real), String> {
+pub fn griffith_breaking_strain(a_cells: usize) -> Fallible<(Real, Real)> {
     let l = GRIFFITH_A / a_cells as Real;
     let y = 1e9;
     let body = plate_body(
@@ -998,8 +982,7 @@ pub fn griffith_breaking_strain(a_cells: usize) -> Result<(Real, Real), String> 
         y,
         FractureThreshold::Energy(GRIFFITH_G),
     )?;
-    let library = Thresholds::for_body(&body)
-        .map_err(|e| e.to_string())?
+    let library = Thresholds::for_body(&body)?
         .and_then(|t| t.fracture)
         .ok_or("no breaking strain")?;
     Ok((library, (8.0 * GRIFFITH_G / (9.0 * y * l)).sqrt()))
@@ -1040,7 +1023,7 @@ pub fn griffith_probe(
     span: [usize; 2],
     layers: usize,
     displacement: bool,
-) -> Result<GriffithProbe, String> {
+) -> Fallible<GriffithProbe> {
     let control = if displacement {
         Control::Displacement
     } else {
@@ -1234,7 +1217,7 @@ pub fn split_conservation(size: Size) -> CaseResult {
         Size::Fast => [8, 4, 4],
         Size::Full => [16, 8, 8],
     };
-    let run = || -> Result<CaseResult, String> {
+    let run = || -> Fallible<CaseResult> {
         let l = 0.01;
         let m = material(
             "block",
@@ -1246,8 +1229,7 @@ pub fn split_conservation(size: Size) -> CaseResult {
             &block_grid(Dim::Three, cells, l),
             &m,
             &LatticeOptions::modern(),
-        )
-        .map_err(|e| e.to_string())?;
+        )?;
         // Cut across x at the middle, except the springs of one particle column (a ligament).
         let xc = cells[0] as i32 / 2;
         let cut: Vec<u32> = (0..body.spring_count())
@@ -1263,10 +1245,9 @@ pub fn split_conservation(size: Size) -> CaseResult {
             })
             .map(|s| s as u32)
             .collect();
-        body.remove_springs(&cut).map_err(|e| e.to_string())?;
+        body.remove_springs(&cut)?;
         body.reclassify_exposed();
-        body.set_velocity(Vector::new(0.3, -0.2, 0.1), Vector::new(2.0, -1.0, 3.0))
-            .map_err(|e| e.to_string())?;
+        body.set_velocity(Vector::new(0.3, -0.2, 0.1), Vector::new(2.0, -1.0, 3.0))?;
         // Halves pulled apart at 1 m/s on top of the rigid motion.
         for (v, s) in body.particles.velocity.iter_mut().zip(&body.particles.site) {
             v.x += if s[0] < xc { -0.5 } else { 0.5 };
@@ -1293,10 +1274,9 @@ pub fn split_conservation(size: Size) -> CaseResult {
             (n, mass, p, ang, scale_p, scale_l)
         };
         let mut scene =
-            acme_core::Scene::new(Dim::Three, (Vector::splat(-1.0), Vector::splat(1.0)))
-                .map_err(|e| e.to_string())?;
+            acme_core::Scene::new(Dim::Three, (Vector::splat(-1.0), Vector::splat(1.0)))?;
         scene.bodies.insert(body);
-        let mut sim = Simulation::new(scene, SimConfig::modern()).map_err(|e| e.to_string())?;
+        let mut sim = Simulation::new(scene, SimConfig::modern())?;
         let (n0, m0, p0, l0, sp, sl) = totals(&sim);
         for _ in 0..5000 {
             let parents: HashMap<_, Body> = sim
@@ -1305,7 +1285,7 @@ pub fn split_conservation(size: Size) -> CaseResult {
                 .iter()
                 .map(|(h, b)| (h, b.clone()))
                 .collect();
-            sim.step().map_err(|e| e.to_string())?;
+            sim.step()?;
             let events = sim.drain_events();
             let Some((parent, pieces)) = events.iter().find_map(|e| match e {
                 Event::Split { parent, pieces, .. } => Some((*parent, pieces.clone())),
@@ -1323,9 +1303,7 @@ pub fn split_conservation(size: Size) -> CaseResult {
                 })
                 .collect();
             let mut oracle_body = before.clone();
-            oracle_body
-                .remove_springs(&broken)
-                .map_err(|e| e.to_string())?;
+            oracle_body.remove_springs(&broken)?;
             let label = naive_components(oracle_body.particle_count(), &oracle_body.springs.ends);
             let mut oracle: HashMap<u32, Vec<[i32; 3]>> = HashMap::new();
             for (p, &c) in label.iter().enumerate() {

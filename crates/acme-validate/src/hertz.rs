@@ -9,138 +9,49 @@
 //! site ([`Align::Site`]), an even number on a cell corner ([`Align::Corner`]).
 //!
 //! # What is measured
-//! - contact time t_c: from the first step with a contact force to the first step without one
-//!   after which the bodies stay apart;
-//! - peak force F_max: the largest total normal contact force of a step;
-//! - largest approach δ_max: the largest approach of the two centres of mass, counted from the
-//!   first touch of the exact surfaces (it includes the bodies' vibration, VALIDATION.md §1.3);
-//! - restitution e: the relative speed of the centres of mass after separation over that before;
-//! - energy drift: (E_end − E_0)/E_0 of the kinetic plus spring energy, the bodies apart at both
-//!   ends (meaningful with damping off).
+//! t_c, F_max, δ_max and e as [`acme_sim::analysis::ImpactMeter`] measures them (the run ends a
+//! quarter of Hertz's contact time after the last contact, so a vibrating surface that touches
+//! again is seen), and the energy drift (E_end − E_0)/E_0 of the kinetic plus spring energy,
+//! the bodies apart at both ends (meaningful with damping off). The Hertz reference is
+//! [`acme_sim::analysis::HertzReference`], with the lattice's ν = 1/4 ([`lattice_reference`]).
 //!
 //! ```no_run
-//! use acme_validate::hertz::{Align, ImpactSetup, HertzReference, run_impact, RUBBER};
+//! use acme_validate::hertz::{Align, ImpactSetup, lattice_reference, run_impact, RUBBER};
 //! use acme_core::Mode;
 //!
 //! let run = run_impact(&ImpactSetup::rubber(8, Align::Site, Mode::Modern))?;
-//! let hertz = HertzReference::new(&RUBBER, 1.0)?;
-//! println!("t_c error {:+.1} %", 100.0 * (run.contact_time / hertz.contact_time - 1.0));
-//! # Ok::<(), acme_validate::hertz::HertzError>(())
+//! let hertz = lattice_reference(&RUBBER, 1.0)?;
+//! println!("t_c error {:+.1} %", 100.0 * (run.contact_time / hertz.contact_duration - 1.0));
+//! # Ok::<(), acme_validate::ValidateError>(())
 //! ```
 
-use std::fmt;
 use std::time::Instant;
 
-use acme_core::{Body, CoreError, LatticeOptions, Material, Mode, Scene};
-use acme_shape::{Dim, RasterOptions, Real, ShapeError, Solid, Sphere, Vector};
-use acme_sim::{ContactDamping, ContactModel, Integrator, SimConfig, SimError, Simulation};
+use acme_core::{Body, LatticeOptions, Material, Mode, Scene};
+use acme_shape::{Dim, RasterOptions, Real, Solid, Sphere, Vector};
+use acme_sim::analysis::ImpactMeter;
+pub use acme_sim::analysis::hertz::{ElasticSphere, HERTZ_TIME_CONSTANT, HertzReference};
+use acme_sim::{ContactDamping, ContactModel, Integrator, SimConfig, Simulation};
 
-use crate::{CaseResult, Check, Size};
-
-/// `C` of `t_c = C·δ_max/v`: `2·(2/5)·B(2/5, 1/2)` (VALIDATION.md §1.1, checked there).
-pub const HERTZ_TIME_CONSTANT: Real = 2.94328;
+use crate::{CaseResult, Check, Fallible, Size, ValidateError};
 
 /// Poisson's ratio of the isotropic 6+12 lattice (VALIDATION.md §2): the references of the
 /// lattice cases use it whatever ν the material has.
 pub const LATTICE_POISSON: Real = 0.25;
 
-/// Everything that can stop a Hertz run.
-#[derive(Debug)]
-pub enum HertzError {
-    /// A setup value is invalid.
-    InvalidParameter {
-        /// The field.
-        field: &'static str,
-        /// Why.
-        reason: String,
-    },
-    /// The shape could not be built or rasterised.
-    Shape(ShapeError),
-    /// The body could not be built.
-    Core(CoreError),
-    /// The simulation stopped.
-    Sim(SimError),
-    /// The bodies never touched, or never separated, before the time limit.
-    NoContact {
-        /// Simulated time reached (s).
-        time: Real,
-        /// Steps done.
-        steps: u64,
-    },
-}
-
-impl fmt::Display for HertzError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            HertzError::InvalidParameter { field, reason } => {
-                write!(f, "invalid `{field}`: {reason}")
-            }
-            HertzError::Shape(e) => write!(f, "shape: {e}"),
-            HertzError::Core(e) => write!(f, "body: {e}"),
-            HertzError::Sim(e) => write!(f, "simulation: {e}"),
-            HertzError::NoContact { time, steps } => write!(
-                f,
-                "no complete contact by t = {time:e} s ({steps} steps): never touched or never separated"
-            ),
-        }
-    }
-}
-
-impl std::error::Error for HertzError {
-    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
-        match self {
-            HertzError::Shape(e) => Some(e),
-            HertzError::Core(e) => Some(e),
-            HertzError::Sim(e) => Some(e),
-            _ => None,
-        }
-    }
-}
-
-impl From<ShapeError> for HertzError {
-    fn from(e: ShapeError) -> Self {
-        HertzError::Shape(e)
-    }
-}
-
-impl From<CoreError> for HertzError {
-    fn from(e: CoreError) -> Self {
-        HertzError::Core(e)
-    }
-}
-
-impl From<SimError> for HertzError {
-    fn from(e: SimError) -> Self {
-        HertzError::Sim(e)
-    }
-}
-
-fn positive(field: &'static str, x: Real) -> Result<(), HertzError> {
+fn positive(field: &'static str, x: Real) -> Fallible<()> {
     if x.is_finite() && x > 0.0 {
         Ok(())
     } else {
-        Err(HertzError::InvalidParameter {
+        Err(ValidateError::InvalidParameter {
             field,
             reason: format!("must be positive and finite, got {x}"),
         })
     }
 }
 
-/// A sphere's size and material.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct SphereMaterial {
-    /// Radius R (m).
-    pub radius: Real,
-    /// Young's modulus E (Pa).
-    pub young_modulus: Real,
-    /// Poisson's ratio ν of the real material (the lattice has [`LATTICE_POISSON`]).
-    pub poisson: Real,
-    /// Density ρ (kg/m³).
-    pub density: Real,
-}
-
 /// The rubber-like case of VALIDATION.md §1.2: R = 5 cm, E = 10 MPa, ν = 0.25, ρ = 1100 kg/m³.
-pub const RUBBER: SphereMaterial = SphereMaterial {
+pub const RUBBER: ElasticSphere = ElasticSphere {
     radius: 0.05,
     young_modulus: 10e6,
     poisson: 0.25,
@@ -149,71 +60,26 @@ pub const RUBBER: SphereMaterial = SphereMaterial {
 
 /// The stiff case of VALIDATION.md §1.2: steel, R = 12.5 mm, E = 210 GPa, ν = 0.3,
 /// ρ = 7850 kg/m³.
-pub const STEEL: SphereMaterial = SphereMaterial {
+pub const STEEL: ElasticSphere = ElasticSphere {
     radius: 0.0125,
     young_modulus: 210e9,
     poisson: 0.3,
     density: 7850.0,
 };
 
-/// Hertz's values for two identical spheres meeting head-on (VALIDATION.md §1.1).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct HertzReference {
-    /// Contact time t_c (s).
-    pub contact_time: Real,
-    /// Peak force F_max (N).
-    pub peak_force: Real,
-    /// Largest approach δ_max (m).
-    pub approach: Real,
-    /// Largest contact radius a_max (m).
-    pub contact_radius: Real,
-}
-
-impl HertzReference {
-    /// Hertz for two spheres of `material` (its own ν) at relative speed `speed` (m/s).
-    ///
-    /// # Errors
-    /// [`HertzError::InvalidParameter`] for a non-positive radius, modulus, density or speed,
-    /// or ν outside (−1, 0.5].
-    pub fn new(material: &SphereMaterial, speed: Real) -> Result<Self, HertzError> {
-        positive("radius", material.radius)?;
-        positive("young_modulus", material.young_modulus)?;
-        positive("density", material.density)?;
-        positive("speed", speed)?;
-        let nu = material.poisson;
-        if !(nu > -1.0 && nu <= 0.5) {
-            return Err(HertzError::InvalidParameter {
-                field: "poisson",
-                reason: format!("must be in (-1, 0.5], got {nu}"),
-            });
-        }
-        let r = material.radius;
-        let m = 4.0 / 3.0 * std::f64::consts::PI * r.powi(3) * material.density;
-        let m_star = 0.5 * m;
-        let r_star = 0.5 * r;
-        let e_star = material.young_modulus / (2.0 * (1.0 - nu * nu));
-        let approach = (15.0 * m_star * speed * speed / (16.0 * e_star * r_star.sqrt())).powf(0.4);
-        Ok(Self {
-            contact_time: HERTZ_TIME_CONSTANT * approach / speed,
-            peak_force: 4.0 / 3.0 * e_star * r_star.sqrt() * approach.powf(1.5),
-            approach,
-            contact_radius: (r_star * approach).sqrt(),
-        })
-    }
-
-    /// Hertz with the lattice's ν = 1/4 in place of the material's.
-    ///
-    /// # Errors
-    /// As [`new`](Self::new).
-    pub fn for_lattice(material: &SphereMaterial, speed: Real) -> Result<Self, HertzError> {
-        Self::new(
-            &SphereMaterial {
-                poisson: LATTICE_POISSON,
-                ..*material
-            },
-            speed,
-        )
-    }
+/// Hertz for two spheres of `material` at relative speed `speed` (m/s), with the lattice's
+/// ν = 1/4 in place of the material's.
+///
+/// # Errors
+/// As [`HertzReference::identical_spheres`].
+pub fn lattice_reference(material: &ElasticSphere, speed: Real) -> Fallible<HertzReference> {
+    Ok(HertzReference::identical_spheres(
+        &ElasticSphere {
+            poisson: LATTICE_POISSON,
+            ..*material
+        },
+        speed,
+    )?)
 }
 
 /// Where each sphere's centre sits on its lattice.
@@ -260,7 +126,7 @@ pub struct ImpactSetup {
     /// Sphere centres on a lattice site or a cell corner.
     pub align: Align,
     /// Size and material of both spheres.
-    pub material: SphereMaterial,
+    pub material: ElasticSphere,
     /// Relative approach speed (m/s). Default 1.
     pub speed: Real,
     /// The material's coefficient of restitution. Default 1.
@@ -315,22 +181,22 @@ impl ImpactSetup {
         self
     }
 
-    fn validate(&self) -> Result<(), HertzError> {
+    fn validate(&self) -> Fallible<()> {
         if self.cells_per_radius < 2 {
-            return Err(HertzError::InvalidParameter {
+            return Err(ValidateError::InvalidParameter {
                 field: "cells_per_radius",
                 reason: format!("must be at least 2, got {}", self.cells_per_radius),
             });
         }
         positive("speed", self.speed)?;
         if !(self.restitution > 0.0 && self.restitution <= 1.0) {
-            return Err(HertzError::InvalidParameter {
+            return Err(ValidateError::InvalidParameter {
                 field: "restitution",
                 reason: format!("must be in (0, 1], got {}", self.restitution),
             });
         }
         if !self.offset.is_finite() {
-            return Err(HertzError::InvalidParameter {
+            return Err(ValidateError::InvalidParameter {
                 field: "offset",
                 reason: "must be finite".into(),
             });
@@ -367,7 +233,7 @@ pub struct ImpactResult {
 }
 
 /// A rasterised sphere body, with its surface embedded in modern mode.
-fn sphere_body(setup: &ImpactSetup, centre: Vector, name: &str) -> Result<Body, HertzError> {
+fn sphere_body(setup: &ImpactSetup, centre: Vector, name: &str) -> Fallible<Body> {
     let m = &setup.material;
     let solid = Solid::from_shell(Sphere::new(centre, m.radius)?);
     let grid = solid.rasterize(&RasterOptions {
@@ -398,12 +264,12 @@ fn round_f32(v: Vector) -> Vector {
 /// Runs one impact and measures it (see the module docs).
 ///
 /// # Errors
-/// [`HertzError::InvalidParameter`] for a bad setup; the shape, body and simulation errors;
-/// [`HertzError::NoContact`] when the bodies have not touched and separated by five Hertz
+/// [`ValidateError::InvalidParameter`] for a bad setup; the shape, body and simulation errors;
+/// [`ValidateError::NoContact`] when the bodies have not touched and separated by five Hertz
 /// contact times after the start.
-pub fn run_impact(setup: &ImpactSetup) -> Result<ImpactResult, HertzError> {
+pub fn run_impact(setup: &ImpactSetup) -> Fallible<ImpactResult> {
     setup.validate()?;
-    let hertz = HertzReference::for_lattice(&setup.material, setup.speed)?;
+    let hertz = lattice_reference(&setup.material, setup.speed)?;
     let r = setup.material.radius;
     let cells = setup.align.cells_across(setup.cells_per_radius);
     let l = 2.0 * r / cells as Real;
@@ -423,44 +289,27 @@ pub fn run_impact(setup: &ImpactSetup) -> Result<ImpactResult, HertzError> {
     let hb = scene.bodies.insert(b);
     let mut sim = Simulation::new(scene, setup.config.clone())?;
 
-    // (x_a, x_b, v_a, v_b) of the centres of mass along x.
-    let com = |sim: &Simulation| -> (Real, Real, Real, Real) {
+    // Velocities of the centres of mass along x, for the energy left in vibration.
+    let com_velocity = |sim: &Simulation| -> Fallible<(Real, Real)> {
         let s = sim.scene();
-        let (a, b) = (
-            s.bodies.get(ha).expect("body a"),
-            s.bodies.get(hb).expect("body b"),
-        );
-        (
-            a.centre_of_mass().x,
-            b.centre_of_mass().x,
+        let a = s.bodies.get(ha).ok_or("body a vanished")?;
+        let b = s.bodies.get(hb).ok_or("body b vanished")?;
+        Ok((
             a.momentum().x / a.total_mass(),
             b.momentum().x / b.total_mass(),
-        )
+        ))
     };
-    let (xa0, xb0, va0, vb0) = com(&sim);
-    let d0 = xb0 - xa0;
-    let v_before = va0 - vb0;
+    let mut meter = ImpactMeter::new(&sim, ha, hb, gap)?;
     let e0 = sim.energy().total();
     // Long enough for a classic contact several times Hertz's; the bodies must stay apart for
     // a quarter of Hertz's time after the last contact, so a vibrating surface that touches
     // again is seen.
-    let limit = 5.0 * hertz.contact_time + gap / v;
-    let settle = 0.25 * hertz.contact_time;
+    let limit = 5.0 * hertz.contact_duration + gap / v;
+    let settle = 0.25 * hertz.contact_duration;
     let started = Instant::now();
-    let (mut t_on, mut t_off): (Option<Real>, Option<Real>) = (None, None);
-    let mut peak: Real = 0.0;
-    let mut approach: Real = 0.0;
     loop {
         let rep = sim.step()?;
-        if rep.contact_force > 0.0 {
-            t_on.get_or_insert(rep.time);
-            t_off = None;
-            peak = peak.max(rep.contact_force);
-        } else if t_on.is_some() && t_off.is_none() {
-            t_off = Some(rep.time);
-        }
-        let (xa, xb, _, _) = com(&sim);
-        approach = approach.max(d0 - (xb - xa));
+        meter.observe(&sim, &rep)?;
         if setup.precision == StatePrecision::F32Storage {
             for (_, body) in sim.scene_mut().bodies.iter_mut() {
                 let p = &mut body.particles;
@@ -468,36 +317,36 @@ pub fn run_impact(setup: &ImpactSetup) -> Result<ImpactResult, HertzError> {
                 p.velocity.iter_mut().for_each(|x| *x = round_f32(*x));
             }
         }
-        if let Some(off) = t_off
+        if let Some(off) = meter.contact_end()
             && rep.time - off >= settle
         {
             break;
         }
         if rep.time >= limit {
-            return Err(HertzError::NoContact {
+            return Err(ValidateError::NoContact {
                 time: rep.time,
                 steps: rep.step,
             });
         }
     }
     let wall_seconds = started.elapsed().as_secs_f64();
-    let (_, _, va1, vb1) = com(&sim);
+    let m = meter.finish(&sim)?;
+    let (va1, vb1) = com_velocity(&sim)?;
     let energy = sim.energy();
     let e1 = energy.total();
     let (ma, mb) = {
         let s = sim.scene();
         (
-            s.bodies.get(ha).expect("body a").total_mass(),
-            s.bodies.get(hb).expect("body b").total_mass(),
+            s.bodies.get(ha).ok_or("body a vanished")?.total_mass(),
+            s.bodies.get(hb).ok_or("body b vanished")?.total_mass(),
         )
     };
     let ke_com = 0.5 * (ma * va1 * va1 + mb * vb1 * vb1);
-    let (on, off) = (t_on.unwrap_or(Real::NAN), t_off.unwrap_or(Real::NAN));
     Ok(ImpactResult {
-        contact_time: off - on,
-        peak_force: peak,
-        approach: approach - gap,
-        restitution: (vb1 - va1) / v_before,
+        contact_time: m.contact_duration.unwrap_or(Real::NAN),
+        peak_force: m.peak_force,
+        approach: m.largest_approach,
+        restitution: m.restitution,
         energy_drift: (e1 - e0) / e0,
         vibration_share: (e1 - ke_com) / e0,
         mass_ratio,
@@ -549,10 +398,10 @@ fn hertz_lines(
     size: Size,
     cpr: usize,
     align: Align,
-    run: &Result<ImpactResult, HertzError>,
+    run: &Fallible<ImpactResult>,
 ) -> Vec<CaseResult> {
     let (tol_t, tol_f, tol_d) = hertz_tolerances(size);
-    let hertz = HertzReference::for_lattice(&RUBBER, 1.0).expect("the rubber case is valid");
+    let hertz = lattice_reference(&RUBBER, 1.0).expect("the rubber case is valid");
     let where_ = format!(
         "{cpr} cells/radius, centre on a {} ({} across)",
         if align == Align::Site {
@@ -563,9 +412,9 @@ fn hertz_lines(
         align.cells_across(cpr)
     );
     let rows = [
-        ("hertz-tc", hertz.contact_time, tol_t),
+        ("hertz-tc", hertz.contact_duration, tol_t),
         ("hertz-fmax", hertz.peak_force, tol_f),
-        ("hertz-delta", hertz.approach, tol_d),
+        ("hertz-delta", hertz.largest_approach, tol_d),
     ];
     match run {
         Ok(run) => {
@@ -615,7 +464,7 @@ pub fn hertz_cases(size: Size) -> Vec<CaseResult> {
 pub fn classic_cases(size: Size) -> Vec<CaseResult> {
     let cpr = cells_per_radius(size);
     let (tol_t, _, _) = hertz_tolerances(size);
-    let hertz = HertzReference::for_lattice(&RUBBER, 1.0).expect("the rubber case is valid");
+    let hertz = lattice_reference(&RUBBER, 1.0).expect("the rubber case is valid");
     let check = Check::Relative(tol_t);
     [Align::Site, Align::Corner]
         .into_iter()
@@ -627,13 +476,13 @@ pub fn classic_cases(size: Size) -> Vec<CaseResult> {
                     "hertz-tc",
                     Mode::Classic,
                     run.contact_time,
-                    hertz.contact_time,
+                    hertz.contact_duration,
                     check,
                 )
                 .with_note(format!(
                     "{where_}: bumper springs on the staircase (Verlet, stable step), \
                      t_c/t_Hertz = {:.3}, e = {:.3}{}",
-                    run.contact_time / hertz.contact_time,
+                    run.contact_time / hertz.contact_duration,
                     run.restitution,
                     if run.restitution < 0.0 {
                         " (e < 0: the spheres pushed into each other)"
@@ -645,7 +494,7 @@ pub fn classic_cases(size: Size) -> Vec<CaseResult> {
                     "hertz-tc",
                     Mode::Classic,
                     Real::NAN,
-                    hertz.contact_time,
+                    hertz.contact_duration,
                     check,
                 )
                 .with_note(format!("{where_}: {err}")),
@@ -733,7 +582,7 @@ fn pct(m: Real, r: Real) -> String {
     }
 }
 
-type ConvergenceRun = (usize, Align, Result<ImpactResult, HertzError>);
+type ConvergenceRun = (usize, Align, Fallible<ImpactResult>);
 
 /// Cells per radius of the convergence table: 10, 20, 40 in the runner, 4, 6, 8 in the fast
 /// version.
@@ -759,7 +608,7 @@ fn convergence_runs(size: Size) -> Vec<ConvergenceRun> {
 }
 
 fn convergence_markdown(runs: &[ConvergenceRun]) -> String {
-    let hertz = HertzReference::for_lattice(&RUBBER, 1.0).expect("the rubber case is valid");
+    let hertz = lattice_reference(&RUBBER, 1.0).expect("the rubber case is valid");
     let beta = match SimConfig::modern().contact {
         ContactModel::Surface { beta } => format!("β = {beta}"),
         ContactModel::Bumper { .. } => "bumper springs".into(),
@@ -770,9 +619,9 @@ fn convergence_markdown(runs: &[ConvergenceRun]) -> String {
          machine that wrote this page.\n\n\
          | cells/radius | centre on | particles | mass/exact | steps | t_c | F_max | δ_max | e (damping off) | energy drift | wall (s) |\n\
          |---|---|---|---|---|---|---|---|---|---|---|\n",
-        hertz.contact_time * 1e3,
+        hertz.contact_duration * 1e3,
         hertz.peak_force,
-        hertz.approach * 1e3
+        hertz.largest_approach * 1e3
     );
     for (cpr, align, run) in runs {
         match run {
@@ -782,9 +631,9 @@ fn convergence_markdown(runs: &[ConvergenceRun]) -> String {
                 r.particles,
                 r.mass_ratio,
                 r.steps,
-                pct(r.contact_time, hertz.contact_time),
+                pct(r.contact_time, hertz.contact_duration),
                 pct(r.peak_force, hertz.peak_force),
-                pct(r.approach, hertz.approach),
+                pct(r.approach, hertz.largest_approach),
                 r.restitution,
                 r.energy_drift,
                 r.wall_seconds
@@ -811,7 +660,7 @@ pub fn convergence_table(size: Size) -> String {
 #[must_use]
 pub fn surface_correction_table(size: Size) -> String {
     let cpr = cells_per_radius(size);
-    let hertz = HertzReference::for_lattice(&RUBBER, 1.0).expect("the rubber case is valid");
+    let hertz = lattice_reference(&RUBBER, 1.0).expect("the rubber case is valid");
     let mut s = String::from(
         "| surface correction | centre on | t_c | F_max | δ_max | e (damping off) |\n|---|---|---|---|---|---|\n",
     );
@@ -824,9 +673,9 @@ pub fn surface_correction_table(size: Size) -> String {
                 Ok(r) => s.push_str(&format!(
                     "| {word} | {} | {} | {} | {} | {:.4} |\n",
                     align.word(),
-                    pct(r.contact_time, hertz.contact_time),
+                    pct(r.contact_time, hertz.contact_duration),
                     pct(r.peak_force, hertz.peak_force),
-                    pct(r.approach, hertz.approach),
+                    pct(r.approach, hertz.largest_approach),
                     r.restitution
                 )),
                 Err(e) => s.push_str(&format!("| {word} | {} | {e} | | | |\n", align.word())),
@@ -842,7 +691,7 @@ pub fn surface_correction_table(size: Size) -> String {
 #[must_use]
 pub fn beta_table(size: Size) -> String {
     let cpr = cells_per_radius(size);
-    let hertz = HertzReference::for_lattice(&RUBBER, 1.0).expect("the rubber case is valid");
+    let hertz = lattice_reference(&RUBBER, 1.0).expect("the rubber case is valid");
     let mut s = String::from(
         "| β | centre on | t_c | F_max | δ_max | e (damping off) | steps |\n|---|---|---|---|---|---|---|\n",
     );
@@ -854,9 +703,9 @@ pub fn beta_table(size: Size) -> String {
                 Ok(r) => s.push_str(&format!(
                     "| {beta} | {} | {} | {} | {} | {:.4} | {} |\n",
                     align.word(),
-                    pct(r.contact_time, hertz.contact_time),
+                    pct(r.contact_time, hertz.contact_duration),
                     pct(r.peak_force, hertz.peak_force),
-                    pct(r.approach, hertz.approach),
+                    pct(r.approach, hertz.largest_approach),
                     r.restitution,
                     r.steps
                 )),
@@ -872,7 +721,7 @@ pub fn beta_table(size: Size) -> String {
 #[must_use]
 pub fn restitution_table(size: Size) -> String {
     let cpr = cells_per_radius(size);
-    let hertz = HertzReference::for_lattice(&RUBBER, 1.0).expect("the rubber case is valid");
+    let hertz = lattice_reference(&RUBBER, 1.0).expect("the rubber case is valid");
     let mut s = format!(
         "{cpr} cells per radius, rubber case, v = 1 m/s.\n\n\
          | damping | centre on | target e | measured e | error | t_c/t_Hertz | F_max/F_Hertz |\n\
@@ -889,7 +738,7 @@ pub fn restitution_table(size: Size) -> String {
                 align.word(),
                 r.restitution,
                 pct(r.restitution, target),
-                r.contact_time / hertz.contact_time,
+                r.contact_time / hertz.contact_duration,
                 r.peak_force / hertz.peak_force
             )),
             Err(e) => s.push_str(&format!(
@@ -934,14 +783,14 @@ fn slope(pts: &[(Real, Real)]) -> Real {
 /// at that speed. Returns the fit and the runs.
 ///
 /// # Errors
-/// As [`run_impact`]; [`HertzError::InvalidParameter`] for fewer than two distinct speeds.
+/// As [`run_impact`]; [`ValidateError::InvalidParameter`] for fewer than two distinct speeds.
 pub fn scaling_fit(
     base: &ImpactSetup,
     speeds: &[Real],
-) -> Result<(ScalingFit, Vec<ImpactResult>), HertzError> {
+) -> Fallible<(ScalingFit, Vec<ImpactResult>)> {
     let distinct = speeds.iter().any(|v| *v != speeds[0]);
     if speeds.len() < 2 || !distinct {
-        return Err(HertzError::InvalidParameter {
+        return Err(ValidateError::InvalidParameter {
             field: "speeds",
             reason: format!("need at least two distinct speeds, got {speeds:?}"),
         });
@@ -991,13 +840,13 @@ pub fn scaling_table(size: Size) -> String {
         match scaling_fit(&ImpactSetup::rubber(cpr, align, Mode::Modern), speeds) {
             Ok((fit, runs)) => {
                 for (v, r) in speeds.iter().zip(&runs) {
-                    let h = HertzReference::for_lattice(&RUBBER, *v).expect("valid speed");
+                    let h = lattice_reference(&RUBBER, *v).expect("valid speed");
                     s.push_str(&format!(
                         "| {} | {v} | {} | {} | {} | {:.4} |\n",
                         align.word(),
-                        pct(r.contact_time, h.contact_time),
+                        pct(r.contact_time, h.contact_duration),
                         pct(r.peak_force, h.peak_force),
-                        pct(r.approach, h.approach),
+                        pct(r.approach, h.largest_approach),
                         r.restitution
                     ));
                 }
@@ -1147,15 +996,15 @@ lattice_kernel!(kernel_f32, f32, glam::Vec3);
 /// uses rayon above 4096 particles).
 ///
 /// # Errors
-/// As the body build; [`HertzError::InvalidParameter`] for zero steps.
+/// As the body build; [`ValidateError::InvalidParameter`] for zero steps.
 pub fn lattice_kernel_study(
-    material: &SphereMaterial,
+    material: &ElasticSphere,
     cells_per_radius: usize,
     centre: Vector,
     steps: usize,
-) -> Result<KernelStudy, HertzError> {
+) -> Fallible<KernelStudy> {
     if steps == 0 {
-        return Err(HertzError::InvalidParameter {
+        return Err(ValidateError::InvalidParameter {
             field: "steps",
             reason: "must be at least 1".into(),
         });
@@ -1226,7 +1075,7 @@ pub fn precision_table(size: Size) -> String {
          | scene | state | t_c | F_max | δ_max | e | steps | wall (s) |\n|---|---|---|---|---|---|---|---|\n"
     );
     for (name, material, offset) in scenes {
-        let hertz = HertzReference::for_lattice(&material, 1.0).expect("valid material");
+        let hertz = lattice_reference(&material, 1.0).expect("valid material");
         for precision in [StatePrecision::F64, StatePrecision::F32Storage] {
             let setup = ImpactSetup {
                 material,
@@ -1242,9 +1091,9 @@ pub fn precision_table(size: Size) -> String {
             match run_impact(&setup) {
                 Ok(r) => s.push_str(&format!(
                     "| {name} | {word} | {} | {} | {} | {:.4} | {} | {:.1} |\n",
-                    pct(r.contact_time, hertz.contact_time),
+                    pct(r.contact_time, hertz.contact_duration),
                     pct(r.peak_force, hertz.peak_force),
-                    pct(r.approach, hertz.approach),
+                    pct(r.approach, hertz.largest_approach),
                     r.restitution,
                     r.steps,
                     r.wall_seconds
@@ -1295,14 +1144,14 @@ mod tests {
         let mut s = ImpactSetup::rubber(8, Align::Site, Mode::Modern);
         s.speed = -1.0;
         match run_impact(&s) {
-            Err(HertzError::InvalidParameter { field, .. }) => assert_eq!(field, "speed"),
+            Err(ValidateError::InvalidParameter { field, .. }) => assert_eq!(field, "speed"),
             other => panic!("{other:?}"),
         }
         s.speed = 1.0;
         s.cells_per_radius = 1;
         assert!(matches!(
             run_impact(&s),
-            Err(HertzError::InvalidParameter {
+            Err(ValidateError::InvalidParameter {
                 field: "cells_per_radius",
                 ..
             })

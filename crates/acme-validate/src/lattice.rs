@@ -12,8 +12,8 @@ use acme_core::statics::{
 use acme_core::{Body, CoreError, LatticeOptions, Mode, Real, Stencil, Vector};
 use glam::DMat3;
 
-use crate::dynamics::{Fallible, YOUNG, block, guard, rubber};
-use crate::{CaseResult, Check, Size};
+use crate::dynamics::{YOUNG, block, guard, rubber};
+use crate::{CaseResult, Check, Fallible, Size};
 
 /// Every case of this group, and the cantilever's convergence table (markdown).
 #[must_use]

@@ -25,9 +25,12 @@ use acme_core::Mode;
 
 pub mod damping;
 pub mod dynamics;
+mod error;
 pub mod fracture;
 pub mod hertz;
 pub mod lattice;
+
+pub use error::{Fallible, ValidateError};
 
 /// How large a case runs.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

@@ -8,7 +8,7 @@ use acme_core::Mode;
 use acme_sim::ContactDamping;
 use acme_validate::hertz::{
     Align, HertzReference, ImpactSetup, RUBBER, SCALING_SPEEDS, STEEL, classic_cases, hertz_cases,
-    restitution_cases, run_impact, scaling_fit,
+    lattice_reference, restitution_cases, run_impact, scaling_fit,
 };
 use acme_validate::{Size, Status};
 
@@ -23,13 +23,17 @@ fn hertz_formulas_reproduce_validation_tables() {
         (1.0, 7.430e-3, 2.524e-3, 142.6, 7.94e-3),
         (2.0, 6.47e-3, 4.395e-3, 327.6, 10.48e-3),
     ] {
-        let h = HertzReference::new(&RUBBER, v).unwrap();
+        let h = HertzReference::identical_spheres(&RUBBER, v).unwrap();
         assert!(
-            close(h.contact_time, tc, 2e-3),
+            close(h.contact_duration, tc, 2e-3),
             "t_c at {v}: {}",
-            h.contact_time
+            h.contact_duration
         );
-        assert!(close(h.approach, d, 2e-3), "δ at {v}: {}", h.approach);
+        assert!(
+            close(h.largest_approach, d, 2e-3),
+            "δ at {v}: {}",
+            h.largest_approach
+        );
         assert!(close(h.peak_force, f, 6e-3), "F at {v}: {}", h.peak_force);
         assert!(
             close(h.contact_radius, a, 2e-3),
@@ -38,15 +42,15 @@ fn hertz_formulas_reproduce_validation_tables() {
         );
     }
     // Steel with its own ν = 0.3: 75.2 µs, 25.6 µm, 1571 N.
-    let s = HertzReference::new(&STEEL, 1.0).unwrap();
-    assert!(close(s.contact_time, 75.2e-6, 1e-3));
-    assert!(close(s.approach, 25.6e-6, 2e-3));
+    let s = HertzReference::identical_spheres(&STEEL, 1.0).unwrap();
+    assert!(close(s.contact_duration, 75.2e-6, 1e-3));
+    assert!(close(s.largest_approach, 25.6e-6, 2e-3));
     assert!(close(s.peak_force, 1571.0, 1e-3));
     // The lattice's ν = 1/4 makes E* smaller by (1 − 0.25²)/(1 − 0.3²): t_c longer by that
     // ratio to the power 2/5 (t_c ∝ E*^(−2/5)).
-    let l = HertzReference::for_lattice(&STEEL, 1.0).unwrap();
+    let l = lattice_reference(&STEEL, 1.0).unwrap();
     let ratio = ((1.0 - 0.0625) / (1.0 - 0.09_f64)).powf(0.4);
-    assert!(close(l.contact_time / s.contact_time, ratio, 1e-12));
+    assert!(close(l.contact_duration / s.contact_duration, ratio, 1e-12));
 }
 
 /// Modern contact at 8 cells per radius, both alignments: t_c within 12 %, F_max within 15 %
@@ -177,15 +181,15 @@ fn probe() {
         println!("PROBE cpr={cpr} {align:?} speeds={list} {fit:?}");
         return;
     }
-    let h = HertzReference::for_lattice(&s.material, s.speed).unwrap();
+    let h = lattice_reference(&s.material, s.speed).unwrap();
     let r = run_impact(&s).unwrap();
     println!(
         "PROBE cpr={cpr} {align:?} n={} steps={} tc={:+.2}% F={:+.2}% d={:+.2}% e={:.4} drift={:.2e} vib={:.4} mass={:.4} wall={:.1}s",
         r.particles,
         r.steps,
-        100.0 * (r.contact_time / h.contact_time - 1.0),
+        100.0 * (r.contact_time / h.contact_duration - 1.0),
         100.0 * (r.peak_force / h.peak_force - 1.0),
-        100.0 * (r.approach / h.approach - 1.0),
+        100.0 * (r.approach / h.largest_approach - 1.0),
         r.restitution,
         r.energy_drift,
         r.vibration_share,
