@@ -2,8 +2,9 @@
 //!
 //! The validation cases of acme: each runs a scene or a lattice computation and compares one
 //! measured number with an analytic or published reference value (VALIDATION.md), with the
-//! tolerance stated in the case. The runner `cargo run --release --example validate` runs every
-//! case at [`Size::Full`] and prints one line per case:
+//! tolerance stated in the case. The [`runner`] (`cargo run --release -p acme-validate`, or
+//! `cargo run --release --example validate`) runs every case at [`Size::Full`] and prints one
+//! line per case:
 //!
 //! ```text
 //! VALIDATE <case> <classic|modern> measured=<x> reference=<y> tol=<t> <PASS|FAIL|EXPECTED-FAIL>
@@ -29,6 +30,7 @@ mod error;
 pub mod fracture;
 pub mod hertz;
 pub mod lattice;
+pub mod runner;
 
 pub use error::{Fallible, ValidateError};
 
