@@ -12,8 +12,8 @@
 //! - [`Body`]: particles ([`Particles`]) and springs ([`Springs`]) in struct-of-arrays form,
 //!   the particle → spring table ([`SpringTable`]) and the [`EmbeddedSurface`].
 //! - [`Scene`], [`BodySet`], [`BodyHandle`].
-//! - [`statics`]: a linear static solver for spring networks and the elastic measurements of
-//!   docs/lattice.md.
+//! - [`statics`]: a linear static solver for spring networks (the static response of a body
+//!   to prescribed displacements and loads), and [`statics::block_grid`], a filled box of cells.
 //! - [`Mode`]: classic or modern, shared by every crate.
 //!
 //! ```

@@ -1,27 +1,44 @@
-//! Linear statics of a body's spring network: a matrix-free conjugate-gradient solver and the
-//! measurements built on it (uniaxial stress on a block, cantilever tip deflection), used by
-//! the tests, the validation runner and the cantilever case.
+//! Linear statics of a body's spring network: a matrix-free conjugate-gradient solver, for a
+//! user who wants a body's static response (a load it holds, its strain energy, the stress at a
+//! particle) without stepping it in time.
 //!
 //! The stiffness is `K = Σ_s k_s n_s n_sᵀ` over the springs, linearised about the current
 //! positions with the springs unstressed (no geometric stiffness), so `(K u)_p = Σ_{s∋p}
 //! k_s n_s (n_s · (u_p − u_q))`: the external force that holds the displacement u. It is
 //! applied per particle through the spring table (no assembled matrix; a parallel product
 //! writes no shared memory and is identical to the serial one). Constraints prescribe single
-//! displacement components; the rest is solved by Jacobi-preconditioned conjugate gradients.
-//! In 2D only x and y are unknowns.
+//! displacement components ([`LoadCase`], [`Prescribed`]); the rest is solved by
+//! Jacobi-preconditioned conjugate gradients ([`solve`], [`CgOptions`]). In 2D only x and y are
+//! unknowns. [`block_grid`] builds the filled box such problems are usually posed on.
 //!
-//! # Conventions of the measurements
-//! - Uniaxial stress ([`uniaxial_stress`]): the particle planes at the lowest and highest x
-//!   site are displaced in x only (0 and ε·L), everything else is free (two particles are
-//!   pinned against rigid motion without adding stress). L is the distance between those two
-//!   particle planes, `(n_x − 1)·l`; the cross-section is `n_y·n_z` cells of area l² (2D:
-//!   `n_y` cells of a plate l thick). E = (reaction / area) / ε. ν is minus the lateral strain
-//!   over ε, the lateral strain taken between the two lateral faces on their centre line at
-//!   mid-length (the central particles; the mean of the two central planes for an even count).
-//!   With these conventions the uncorrected 6 + 12 block gives VALIDATION.md §2's 0.941·Y,
-//!   ν = 0.254 (10³) and 0.971·Y, ν = 0.252 (20³).
-//! - Cantilever ([`cantilever`]): the lowest-x particle plane is clamped, the load is spread
-//!   evenly over the highest-x plane along −z (−y in 2D); length, height and width as above.
+//! The validation's measurements on top of it (uniaxial stress on a block, a cantilever's tip
+//! deflection) live in acme-validate (`acme_validate::statics`).
+//!
+//! ```
+//! use acme_core::statics::{CgOptions, LoadCase, Prescribed, block_grid, solve};
+//! use acme_core::{Body, LatticeOptions, Material};
+//! use acme_shape::{Dim, Vector};
+//!
+//! // A 3 × 3 × 3 block of cells (a particle at each centre): clamp the first particle plane,
+//! // pull each particle of the last one by 1 mN along x.
+//! let m = Material::builder("m").density(1000.0).young_modulus(1e7).build()?;
+//! let body = Body::from_grid(&block_grid(Dim::Three, [3, 3, 3], 0.01), &m, &LatticeOptions::modern())?;
+//! let mut case = LoadCase::default();
+//! for (p, x) in body.particles.position.iter().enumerate() {
+//!     let p = p as u32;
+//!     if x.x < 0.01 {
+//!         for axis in 0..3 {
+//!             case.prescribed.push(Prescribed { particle: p, axis, displacement: 0.0 });
+//!         }
+//!     } else if x.x > 0.02 {
+//!         case.loads.push((p, Vector::new(1e-3, 0.0, 0.0)));
+//!     }
+//! }
+//! let solution = solve(&body, &case, &CgOptions::default())?;
+//! assert!(solution.displacement.iter().all(|u| u.x >= 0.0));
+//! assert!(solution.displacement.iter().any(|u| u.x > 0.0));
+//! # Ok::<(), acme_core::CoreError>(())
+//! ```
 
 use acme_shape::{CellGrid, CellState, Dim, Real, Vector};
 use glam::DMat3;
@@ -373,254 +390,6 @@ pub fn block_grid(dim: Dim, cells: [usize; 3], cell_size: Real) -> CellGrid {
     g
 }
 
-/// Site range of the body per axis.
-fn site_bounds(body: &Body) -> ([i32; 3], [i32; 3]) {
-    let mut lo = [i32::MAX; 3];
-    let mut hi = [i32::MIN; 3];
-    for s in &body.particles.site {
-        for a in 0..3 {
-            lo[a] = lo[a].min(s[a]);
-            hi[a] = hi[a].max(s[a]);
-        }
-    }
-    (lo, hi)
-}
-
-fn plane(body: &Body, axis: usize, site: i32) -> Vec<u32> {
-    body.particles
-        .site
-        .iter()
-        .enumerate()
-        .filter(|(_, s)| s[axis] == site)
-        .map(|(p, _)| p as u32)
-        .collect()
-}
-
-fn mean_component(u: &[Vector], particles: &[u32], axis: usize) -> Real {
-    particles.iter().map(|&p| u[p as usize][axis]).sum::<Real>() / particles.len() as Real
-}
-
-/// Result of [`uniaxial_stress`].
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct UniaxialMeasurement {
-    /// Effective Young's modulus (Pa).
-    pub young_modulus: Real,
-    /// Poisson's ratio from the y faces.
-    pub poisson_y: Real,
-    /// Poisson's ratio from the z faces (3D only).
-    pub poisson_z: Option<Real>,
-    /// Reaction on the displaced plane (N).
-    pub force: Real,
-    /// Cross-section (m²): `n_y·n_z·l²`.
-    pub area: Real,
-    /// Distance between the loaded particle planes (m).
-    pub length: Real,
-    /// Conjugate-gradient iterations.
-    pub iterations: usize,
-}
-
-/// Uniaxial stress along x on a block-shaped body: see the module docs for the convention.
-///
-/// # Errors
-/// [`CoreError::InvalidLoadCase`] for a body less than two particle planes long in x or wide
-/// in a lateral axis, or a non-finite or zero strain; the errors of [`solve`].
-pub fn uniaxial_stress(
-    body: &Body,
-    strain: Real,
-    options: &CgOptions,
-) -> Result<UniaxialMeasurement, CoreError> {
-    if !(strain.is_finite() && strain != 0.0) {
-        return Err(CoreError::InvalidLoadCase {
-            reason: format!("strain must be finite and non-zero, got {strain}"),
-        });
-    }
-    let (lo, hi) = site_bounds(body);
-    let axes = body.dim.count();
-    if (0..axes).any(|a| hi[a] <= lo[a]) {
-        return Err(CoreError::InvalidLoadCase {
-            reason: "a block needs at least two particle planes along every axis".into(),
-        });
-    }
-    let l = body.cell_size;
-    let length = (hi[0] - lo[0]) as Real * l;
-    let start = plane(body, 0, lo[0]);
-    let end = plane(body, 0, hi[0]);
-    let mut case = LoadCase::default();
-    for &p in &start {
-        case.prescribed.push(Prescribed {
-            particle: p,
-            axis: 0,
-            displacement: 0.0,
-        });
-    }
-    for &p in &end {
-        case.prescribed.push(Prescribed {
-            particle: p,
-            axis: 0,
-            displacement: strain * length,
-        });
-    }
-    // Against rigid motion: pin one start particle laterally, and (3D) a second one at the same
-    // z against spin about x. The uniform-strain solution meets both pins, so they carry no load.
-    let a = start[0];
-    let sa = body.particles.site[a as usize];
-    for axis in 1..axes {
-        case.prescribed.push(Prescribed {
-            particle: a,
-            axis,
-            displacement: 0.0,
-        });
-    }
-    if axes == 3
-        && let Some(&b) = start.iter().rev().find(|&&p| {
-            let s = body.particles.site[p as usize];
-            s[2] == sa[2] && s[1] != sa[1]
-        })
-    {
-        case.prescribed.push(Prescribed {
-            particle: b,
-            axis: 2,
-            displacement: 0.0,
-        });
-    }
-    let sol = solve(body, &case, options)?;
-    let force: Real = end.iter().map(|&p| sol.internal_force[p as usize].x).sum();
-    let cells = |a: usize| (hi[a] - lo[a] + 1) as Real;
-    let area = match body.dim {
-        Dim::Two => cells(1) * l * l,
-        Dim::Three => cells(1) * cells(2) * l * l,
-    };
-    // Lateral strain on the centre line at mid-length: the particles of the two lateral faces
-    // whose other coordinates are central (the two central planes when a count is even).
-    let central = |a: usize, s: i32| {
-        let twice = s * 2 - (lo[a] + hi[a]);
-        (-1..=1).contains(&twice)
-    };
-    let lateral = |axis: usize| {
-        let face = |site: i32| -> Vec<u32> {
-            plane(body, axis, site)
-                .into_iter()
-                .filter(|&p| {
-                    let s = body.particles.site[p as usize];
-                    (0..axes).all(|a| a == axis || central(a, s[a]))
-                })
-                .collect()
-        };
-        let du = mean_component(&sol.displacement, &face(hi[axis]), axis)
-            - mean_component(&sol.displacement, &face(lo[axis]), axis);
-        -du / ((hi[axis] - lo[axis]) as Real * l) / strain
-    };
-    Ok(UniaxialMeasurement {
-        young_modulus: force / area / strain,
-        poisson_y: lateral(1),
-        poisson_z: (axes == 3).then(|| lateral(2)),
-        force,
-        area,
-        length,
-        iterations: sol.iterations,
-    })
-}
-
-/// Result of [`cantilever`].
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct CantileverMeasurement {
-    /// Mean deflection of the loaded plane along the load (m).
-    pub tip_deflection: Real,
-    /// [`cantilever_reference`] for the same beam.
-    pub reference_deflection: Real,
-    /// Clamped plane to loaded plane (m).
-    pub length: Real,
-    /// Section width (m): `n_y·l` in 3D, l in 2D.
-    pub width: Real,
-    /// Section height along the load (m): `n_z·l` in 3D, `n_y·l` in 2D.
-    pub height: Real,
-    /// Conjugate-gradient iterations.
-    pub iterations: usize,
-}
-
-/// Euler–Bernoulli tip deflection with the Timoshenko shear term (κ = 5/6), VALIDATION.md §7A:
-/// `F L³/(3 E I) + F L/(κ G A)` with `I = b h³/12`, `A = b h`, `G = E/(2(1 + ν))`.
-#[must_use]
-pub fn cantilever_reference(
-    young: Real,
-    poisson: Real,
-    length: Real,
-    width: Real,
-    height: Real,
-    load: Real,
-) -> Real {
-    let i = width * height.powi(3) / 12.0;
-    let g = young / (2.0 * (1.0 + poisson));
-    load * length.powi(3) / (3.0 * young * i) + load * length / (5.0 / 6.0 * g * width * height)
-}
-
-/// A cantilever along x: the lowest-x particle plane clamped, a total `load` (N) spread evenly
-/// over the highest-x plane along −z (3D) or −y (2D). The reference uses the material's Young's
-/// modulus and the stencil's Poisson's ratio.
-///
-/// # Errors
-/// [`CoreError::InvalidLoadCase`] for a body one plane long or a non-finite load; the errors of
-/// [`solve`] ([`CoreError::Mechanism`] for the axis-only stencil, which cannot bend).
-pub fn cantilever(
-    body: &Body,
-    load: Real,
-    options: &CgOptions,
-) -> Result<CantileverMeasurement, CoreError> {
-    if !load.is_finite() {
-        return Err(CoreError::InvalidLoadCase {
-            reason: format!("load must be finite, got {load}"),
-        });
-    }
-    let (lo, hi) = site_bounds(body);
-    if hi[0] <= lo[0] {
-        return Err(CoreError::InvalidLoadCase {
-            reason: "a cantilever needs at least two particle planes along x".into(),
-        });
-    }
-    let axes = body.dim.count();
-    let bend = axes - 1;
-    let l = body.cell_size;
-    let clamped = plane(body, 0, lo[0]);
-    let tip = plane(body, 0, hi[0]);
-    let mut case = LoadCase::default();
-    for &p in &clamped {
-        for axis in 0..axes {
-            case.prescribed.push(Prescribed {
-                particle: p,
-                axis,
-                displacement: 0.0,
-            });
-        }
-    }
-    let mut f = Vector::ZERO;
-    f[bend] = -load / tip.len() as Real;
-    case.loads = tip.iter().map(|&p| (p, f)).collect();
-    let sol = solve(body, &case, options)?;
-    let tip_deflection = -mean_component(&sol.displacement, &tip, bend);
-    let length = (hi[0] - lo[0]) as Real * l;
-    let height = (hi[bend] - lo[bend] + 1) as Real * l;
-    let width = match body.dim {
-        Dim::Two => l,
-        Dim::Three => (hi[1] - lo[1] + 1) as Real * l,
-    };
-    let nu = body.options.stencil.poisson_ratio(body.dim)?;
-    Ok(CantileverMeasurement {
-        tip_deflection,
-        reference_deflection: cantilever_reference(
-            body.material.young_modulus(),
-            nu,
-            length,
-            width,
-            height,
-            load,
-        ),
-        length,
-        width,
-        height,
-        iterations: sol.iterations,
-    })
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -653,13 +422,5 @@ mod tests {
             v.iter().map(|x| x.to_array().map(Real::to_bits)).collect()
         };
         assert_eq!(bits(&serial), bits(&parallel));
-    }
-
-    #[test]
-    fn cantilever_reference_matches_validation() {
-        // VALIDATION.md §7A: L = 0.2, b = h = 0.02, E = 10 MPa, ν = 0.25, F = 0.1 N gives
-        // 2.000 mm bending plus 0.015 mm shear.
-        let d = cantilever_reference(1e7, 0.25, 0.2, 0.02, 0.02, 0.1);
-        assert!((d - 2.015e-3).abs() < 0.0005e-3, "{d}");
     }
 }

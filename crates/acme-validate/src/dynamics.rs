@@ -8,11 +8,12 @@
 
 use std::f64::consts::PI;
 
-use acme_core::statics::{CgOptions, uniaxial_stress};
+use acme_core::statics::CgOptions;
 use acme_core::{Body, Dim, LatticeOptions, Material, Mode, Real, Scene, Vector};
 use acme_shape::{CellGrid, CellState, RasterOptions, Solid, Sphere};
 use acme_sim::{ContactModel, Event, Integrator, SimConfig, SimError, Simulation, TimestepRule};
 
+use crate::statics::uniaxial_stress;
 use crate::{CaseResult, Check, Fallible, Size};
 
 /// Young's modulus of the cases (Pa), VALIDATION.md §1.2.

@@ -1,18 +1,18 @@
 //! Static lattice cases (VALIDATION.md §2, §7A): elastic constants of the thesis's 6-stencil
 //! and of the 6 + 12 stencil, the shear mechanism, and the cantilever's tip deflection with its
 //! convergence over h/l. Everything is a linear static computation with
-//! [`acme_core::statics`]: the cases are exact linear algebra up to the solver's tolerance.
+//! [`acme_core::statics`] and the measurements of [`crate::statics`]: the cases are exact linear
+//! algebra up to the solver's tolerance.
 //!
 //! The 6-stencil lines are classic (the thesis's lattice, k = E·l), the 6 + 12 lines modern
 //! (k = 2El/5 on all 18 springs, surface correction on where a finite body is measured).
 
-use acme_core::statics::{
-    CgOptions, LoadCase, Prescribed, cantilever, particle_stress, solve, uniaxial_stress,
-};
+use acme_core::statics::{CgOptions, LoadCase, Prescribed, particle_stress, solve};
 use acme_core::{Body, CoreError, LatticeOptions, Mode, Real, Stencil, Vector};
 use glam::DMat3;
 
 use crate::dynamics::{YOUNG, block, guard, rubber};
+use crate::statics::{cantilever, uniaxial_stress};
 use crate::{CaseResult, Check, Fallible, Size};
 
 /// Every case of this group, and the cantilever's convergence table (markdown).

@@ -31,6 +31,7 @@ pub mod fracture;
 pub mod hertz;
 pub mod lattice;
 pub mod runner;
+pub mod statics;
 
 pub use error::{Fallible, ValidateError};
 

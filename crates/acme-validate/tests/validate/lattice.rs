@@ -2,13 +2,9 @@
 //! The full cases run in `cargo run --release --example validate`.
 
 use acme_core::Mode;
-use acme_validate::{CaseResult, Size, Status, lattice};
+use acme_validate::{Size, Status, lattice};
 
-fn show(results: &[CaseResult]) {
-    for r in results {
-        println!("{} | {}", r.line(), r.note);
-    }
-}
+use super::show;
 
 #[test]
 fn lattice_moduli_match_the_closed_forms() {

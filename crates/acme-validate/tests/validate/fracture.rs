@@ -1,7 +1,7 @@
 //! Fast versions of the dent and fracture cases (acme_validate::fracture, VALIDATION.md §5).
 //!
 //! The full cases run in the validation runner at `Size::Full`; `full_cases` below prints them
-//! (`cargo test --release -p acme-validate --test fracture -- --ignored --nocapture full_cases`).
+//! (`cargo test --release -p acme-validate --test validate -- --ignored --nocapture full_cases`).
 
 use acme_validate::fracture;
 use acme_validate::{CaseResult, Size, Status};
@@ -121,7 +121,7 @@ fn full_cases() {
 }
 
 /// The stress–strain curves of the two bars (docs/fracture.md), in units of the dent strain
-/// and of Y times it: `cargo test --release -p acme-validate --test fracture -- --ignored
+/// and of Y times it: `cargo test --release -p acme-validate --test validate -- --ignored
 /// --nocapture bar_curves`.
 #[test]
 #[ignore = "prints the curves of docs/fracture.md"]
@@ -139,7 +139,7 @@ fn bar_curves() {
 }
 
 /// The full Griffith plates alone, with timing:
-/// `cargo test --release -p acme-validate --test fracture -- --ignored --nocapture griffith_full`.
+/// `cargo test --release -p acme-validate --test validate -- --ignored --nocapture griffith_full`.
 #[test]
 #[ignore = "full size: run in release"]
 fn griffith_full() {
@@ -152,7 +152,7 @@ fn griffith_full() {
 
 /// Griffith plates of other sizes and shapes (docs/fracture.md), `GRIFFITH_STUDY="a/l:W:H:d[:t] ..."`
 /// (W, H in units of a; d = 1 for displacement control; t > 0: a 6 + 12 slab t particles thick): `cargo test --release -p acme-validate
-/// --test fracture -- --ignored --nocapture griffith_study`. Stresses in units of the reference.
+/// --test validate -- --ignored --nocapture griffith_study`. Stresses in units of the reference.
 #[test]
 #[ignore = "study: run in release"]
 fn griffith_study() {

@@ -1,6 +1,6 @@
 //! The study behind `bars-contact-time` (VALIDATION.md §3 test 2): joint stiffness, chain vs
-//! 3D bar, resolution. Slow: `cargo test --release -p acme-validate --test bars_study --
-//! --ignored --nocapture`.
+//! 3D bar, resolution. Slow: `cargo test --release -p acme-validate --test validate --
+//! --ignored --nocapture bars_study::`.
 
 use acme_core::LatticeOptions;
 use acme_validate::dynamics::{BarsJoint, BarsSetup, bars_run_with};

@@ -2,7 +2,7 @@
 //!
 //! The full cases run in `cargo run --release --example validate`; the studies behind
 //! docs/contact.md and docs/precision.md are the ignored tests at the end:
-//! `cargo test --release -p acme-validate --test hertz -- --ignored --nocapture <name>`.
+//! `cargo test --release -p acme-validate --test validate -- --ignored --nocapture hertz::<name>`.
 
 use acme_core::Mode;
 use acme_sim::ContactDamping;
@@ -199,7 +199,7 @@ fn probe() {
 }
 
 // The studies behind docs/contact.md and docs/precision.md (full size, release build: minutes
-// each). `cargo test --release -p acme-validate --test hertz -- --ignored --nocapture study_`
+// each). `cargo test --release -p acme-validate --test validate -- --ignored --nocapture hertz::study_`
 
 /// The group's lines at full size, as the runner prints them (without the convergence table).
 #[test]

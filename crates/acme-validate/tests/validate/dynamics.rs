@@ -5,11 +5,7 @@ use acme_core::Mode;
 use acme_validate::dynamics::{self, BarsSetup};
 use acme_validate::{CaseResult, Size, Status};
 
-fn show(results: &[CaseResult]) {
-    for r in results {
-        println!("{} | {}", r.line(), r.note);
-    }
-}
+use super::show;
 
 fn find<'a>(results: &'a [CaseResult], case: &str, mode: Mode) -> &'a CaseResult {
     results

@@ -1,13 +1,9 @@
 //! Fast versions of the damping cases (acme_validate::damping, VALIDATION.md §4).
 //! The full cases run in `cargo run --release --example validate`.
 
-use acme_validate::{CaseResult, Size, Status, damping};
+use acme_validate::{Size, Status, damping};
 
-fn show(results: &[CaseResult]) {
-    for r in results {
-        println!("{} | {}", r.line(), r.note);
-    }
-}
+use super::show;
 
 #[test]
 fn classic_rule_rebounds_elastically_whatever_e_is_set() {
