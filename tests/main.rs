@@ -1,0 +1,12 @@
+//! acme's cross-crate integration tests, one binary registered by the facade
+//! (crates/acme/Cargo.toml, `cargo test -p acme --test acme`): what only shows when the
+//! workspace's crates work together.
+//!
+//! - `two_spheres`: a whole impact through the facade's paths (shape → body → scene →
+//!   simulation → analysis), checked for momentum conservation and against Hertz.
+//! - `glam_parry`: the workspace's glam is the one parry3d re-exports.
+//!
+//! Each crate's own integration tests stay with it (`crates/*/tests`).
+
+mod glam_parry;
+mod two_spheres;
