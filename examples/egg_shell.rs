@@ -23,6 +23,7 @@ use std::time::Instant;
 use acme::collide::Obstacle;
 use acme::core::{Body, FractureThreshold, LatticeOptions, Material, Scene};
 use acme::shape::{Dim, NurbsSurface, PolyMesh, RasterOptions, Shell, Solid, Vector};
+use acme::sim::analysis::pieces;
 use acme::sim::frames::View;
 use acme::sim::{SimConfig, Simulation};
 
@@ -148,8 +149,8 @@ fn main() -> Result<(), Box<dyn Error>> {
     let started = Instant::now();
     let tally = common::run(&mut sim, end, &mut writer, args.verbose, |_, _| {})?;
     let wall_s = started.elapsed().as_secs_f64();
-    let pieces = common::pieces(&sim, &[hs]);
-    let total: f64 = pieces.iter().map(|p| p.1).sum();
+    let pieces = pieces(&sim, &[hs]);
+    let total: f64 = pieces.iter().map(|p| p.mass).sum();
     println!(
         "egg_shell: hollow NURBS egg (r = 2 cm, wall 3 mm, E = 5 GPa, G_c = 15 J/m², s0 = {:.2e}) \
          dropped from {} m ({v:.2} m/s) onto the ground",

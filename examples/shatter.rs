@@ -22,6 +22,7 @@ use std::time::Instant;
 use acme::collide::Obstacle;
 use acme::core::{Body, FractureThreshold, LatticeOptions, Material, Scene};
 use acme::shape::{Dim, PolyMesh, RasterOptions, Solid, Sphere, Vector};
+use acme::sim::analysis::pieces;
 use acme::sim::frames::View;
 use acme::sim::{SimConfig, Simulation};
 
@@ -138,8 +139,8 @@ fn main() -> Result<(), Box<dyn Error>> {
     let tally = common::run(&mut sim, end, &mut writer, args.verbose, |_, _| {})?;
     let wall = started.elapsed().as_secs_f64();
     // The pieces: every body but the ball (the plate's handle is gone once it split).
-    let pieces = common::pieces(&sim, &[hb]);
-    let total: f64 = pieces.iter().map(|p| p.1).sum();
+    let pieces = pieces(&sim, &[hb]);
+    let total: f64 = pieces.iter().map(|p| p.mass).sum();
     println!(
         "shatter: ball r = 1.5 cm (E = 5 GPa) at {} m/s onto a brittle plate 10 × 10 × {:.2} cm \
          (E = 2 GPa, G_c = 2 J/m², s0 = {:.2e}) on two bars",

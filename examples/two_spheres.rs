@@ -21,6 +21,7 @@ use std::time::Instant;
 
 use acme::core::{Body, LatticeOptions, Material, Mode, Scene};
 use acme::shape::{RasterOptions, Solid, Sphere, Vector};
+use acme::sim::analysis::ImpactMeter;
 use acme::sim::frames::{
     FrameFormats, FrameOptions, FrameSchedule, PngOptions, Progress, ProgressOptions, View,
 };
@@ -183,37 +184,15 @@ fn main() -> Result<(), Box<dyn Error>> {
         .clock()?;
     let mut progress = Progress::new(end, ProgressOptions::default())?;
 
-    let com = |sim: &Simulation| {
-        let s = sim.scene();
-        let (a, b) = (s.bodies.get(ha).unwrap(), s.bodies.get(hb).unwrap());
-        (
-            a.centre_of_mass(),
-            b.centre_of_mass(),
-            a.momentum() / a.total_mass(),
-            b.momentum() / b.total_mass(),
-        )
-    };
-    let (a0, b0, va0, vb0) = com(&sim);
-    let v_before = (vb0 - va0).x;
-    let d0 = (b0 - a0).x;
+    // t_c, F_max, δ_max (from first touch of the exact surfaces, `gap` away now) and e.
+    let mut meter = ImpactMeter::new(&sim, ha, hb, gap)?;
     let started = Instant::now();
-    let (mut t_on, mut t_off) = (None, None);
-    let mut f_max: f64 = 0.0;
-    let mut approach_max: f64 = 0.0;
     if let (Some(w), Some(k)) = (writer.as_mut(), clock.poll(0, 0.0)) {
         w.write(&sim.frame(k))?;
     }
     while sim.time() < end {
         let rep = sim.step()?;
-        if rep.contact_force > 0.0 {
-            t_on.get_or_insert(rep.time);
-            t_off = None;
-            f_max = f_max.max(rep.contact_force);
-        } else if t_on.is_some() && t_off.is_none() {
-            t_off = Some(rep.time);
-        }
-        let (pa, pb, _, _) = com(&sim);
-        approach_max = approach_max.max(d0 - (pb - pa).x);
+        meter.observe(&sim, &rep)?;
         if let (Some(w), Some(k)) = (writer.as_mut(), clock.poll(rep.step, rep.time)) {
             w.write(&sim.frame(k))?;
             progress.set_frames_written(w.frames_written());
@@ -222,14 +201,8 @@ fn main() -> Result<(), Box<dyn Error>> {
     }
     progress.finish();
     let wall = started.elapsed().as_secs_f64();
-    let (_, _, va1, vb1) = com(&sim);
-    let e = -(vb1 - va1).x / v_before;
-    // The approach of the centres counts from first touch of the exact surfaces.
-    let delta = approach_max - gap;
-    let tc = match (t_on, t_off) {
-        (Some(a), Some(b)) => b - a,
-        _ => f64::NAN,
-    };
+    let impact = meter.finish(&sim)?;
+    let tc = impact.contact_duration.unwrap_or(f64::NAN);
     println!(
         "two_spheres: R = 5 cm, E = 10 MPa, rho = 1100 kg/m3, v = 1 m/s, {:?} mode",
         args.mode
@@ -261,11 +234,17 @@ fn main() -> Result<(), Box<dyn Error>> {
         );
     };
     row("contact duration", tc, HERTZ_TC, "ms", 1e3);
-    row("peak force", f_max, HERTZ_FMAX, "N", 1.0);
-    row("largest approach", delta, HERTZ_DELTA, "mm", 1e3);
+    row("peak force", impact.peak_force, HERTZ_FMAX, "N", 1.0);
+    row(
+        "largest approach",
+        impact.largest_approach,
+        HERTZ_DELTA,
+        "mm",
+        1e3,
+    );
     println!(
         "  {:<22} {:>12.4} {:>12} (set {})",
-        "restitution e", e, "-", args.restitution
+        "restitution e", impact.restitution, "-", args.restitution
     );
     if let Some(w) = writer {
         let png = args.out.join("collision.png");

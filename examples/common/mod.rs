@@ -1,5 +1,6 @@
 //! What the impact examples (`dent`, `shatter`, `egg_shell`) share: the frame writer, the run
-//! loop that writes frames and counts damage events, and the printed summary lines. Each
+//! loop that writes frames and counts damage events (`acme::sim::analysis::Tally`), and the
+//! printed summary lines. Each
 //! example includes it with `#[path = "common/mod.rs"] mod common;`.
 
 #![allow(dead_code)]
@@ -7,24 +8,9 @@
 use std::error::Error;
 use std::path::Path;
 
-use acme::core::BodyHandle;
+use acme::sim::analysis::{Piece, Tally};
 use acme::sim::frames::{FrameFormats, FrameOptions, FrameSchedule};
-use acme::sim::{Event, FrameWriter, Simulation, StepReport};
-
-/// The damage events of a run.
-#[derive(Clone, Copy, Debug, Default)]
-pub struct Tally {
-    /// Springs broken.
-    pub broken: usize,
-    /// Bodies split into pieces.
-    pub splits: usize,
-    /// Dent events (one per body and step) and the springs they dented.
-    pub dent_events: usize,
-    /// Springs dented, summed over the dent events.
-    pub dented_springs: usize,
-    /// Simulated time of the first break, s.
-    pub first_break: Option<f64>,
-}
+use acme::sim::{FrameWriter, Simulation, StepReport};
 
 /// Plain-text and VTK frames under `out` (an earlier run's frames there are replaced), or none.
 pub fn frame_writer(out: &Path, enabled: bool) -> Result<Option<FrameWriter>, Box<dyn Error>> {
@@ -64,20 +50,7 @@ pub fn run(
     }
     while sim.time() < end {
         let rep = sim.step()?;
-        for e in sim.drain_events() {
-            match e {
-                Event::Fractured { .. } => {
-                    tally.broken += 1;
-                    tally.first_break.get_or_insert(rep.time);
-                }
-                Event::Split { .. } => tally.splits += 1,
-                Event::Dented { springs, .. } => {
-                    tally.dent_events += 1;
-                    tally.dented_springs += springs;
-                }
-                _ => {}
-            }
-        }
+        tally.record(rep.time, &sim.drain_events());
         each(sim, &rep);
         if let (Some(w), Some(k)) = (writer.as_mut(), clock.poll(rep.step, rep.time)) {
             w.write(&sim.frame(k))?;
@@ -111,26 +84,18 @@ pub fn print_energy(start: f64, end: f64) {
     }
 }
 
-/// Every body but `skip`, as (name, mass, particles), heaviest first.
-pub fn pieces(sim: &Simulation, skip: &[BodyHandle]) -> Vec<(String, f64, usize)> {
-    let mut pieces: Vec<(String, f64, usize)> = sim
-        .scene()
-        .bodies
-        .iter()
-        .filter(|(h, _)| !skip.contains(h))
-        .map(|(_, b)| (b.name.clone(), b.total_mass(), b.particle_count()))
-        .collect();
-    pieces.sort_by(|a, b| b.1.total_cmp(&a.1));
-    pieces
-}
-
 /// The heaviest eight pieces, one line each, and a count of the rest.
-pub fn print_pieces(pieces: &[(String, f64, usize)]) {
-    for (name, m, n) in pieces.iter().take(8) {
-        println!("    {name:<24} {:>8.3} g  {n:>5} particles", 1e3 * m);
+pub fn print_pieces(pieces: &[Piece]) {
+    for p in pieces.iter().take(8) {
+        println!(
+            "    {:<24} {:>8.3} g  {:>5} particles",
+            p.name,
+            1e3 * p.mass,
+            p.particles
+        );
     }
     if pieces.len() > 8 {
-        let singles = pieces.iter().filter(|p| p.2 == 1).count();
+        let singles = pieces.iter().filter(|p| p.particles == 1).count();
         println!(
             "    ... {} more ({singles} of them single particles)",
             pieces.len() - 8
