@@ -5,7 +5,7 @@
 //!   elastic spheres or a sphere on a rigid half-space, and the force–time curve F(t).
 //! - [`impact`]: [`ImpactMeter`] measures the same quantities, and the coefficient of
 //!   restitution, for two bodies of a [`Simulation`](crate::Simulation), step by step.
-//! - [`pieces`] and [`tally`]: what a fracturing run leaves (the bodies, heaviest first, with
+//! - [`pieces()`] and [`Tally`]: what a fracturing run leaves (the bodies, heaviest first, with
 //!   their share of the mass) and the damage events it saw.
 //!
 //! ```
