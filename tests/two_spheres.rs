@@ -14,12 +14,7 @@ const CELLS: usize = 17;
 /// A modern rubber sphere at `x` moving at `v` along x, `CELLS` across.
 fn sphere(x: Real, v: Real) -> Body {
     let solid = Solid::from_shell(Sphere::new(Vector::new(x, 0.0, 0.0), RADIUS).unwrap());
-    let grid = solid
-        .rasterize(&RasterOptions {
-            cells: CELLS,
-            ..Default::default()
-        })
-        .unwrap();
+    let grid = solid.rasterize(&RasterOptions::with_cells(CELLS)).unwrap();
     let rubber = Material::builder("rubber")
         .density(1100.0)
         .young_modulus(10e6)

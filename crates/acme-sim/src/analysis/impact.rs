@@ -24,7 +24,7 @@
 //! // Two rubber spheres, 5 cells across, 2 mm apart, meeting at 1 m/s.
 //! let ball = |x: f64, v: f64| -> Result<Body, Box<dyn std::error::Error>> {
 //!     let solid = Solid::from_shell(Sphere::new(Vector::new(x, 0.0, 0.0), 0.05)?);
-//!     let grid = solid.rasterize(&RasterOptions { cells: 5, ..Default::default() })?;
+//!     let grid = solid.rasterize(&RasterOptions::with_cells(5))?;
 //!     let rubber = Material::builder("rubber").density(1100.0).young_modulus(10e6).build()?;
 //!     let mut body = Body::from_grid(&grid, &rubber, &LatticeOptions::for_mode(Mode::Modern))?;
 //!     body.embed_surface(&solid.surface_patches(0.5 * grid.cell_size)?)?;
@@ -268,12 +268,7 @@ mod tests {
         let gap = 0.5 * 2.0 * r / cells as Real;
         let ball = |x: Real, v: Real| {
             let solid = Solid::from_shell(Sphere::new(Vector::new(x, 0.0, 0.0), r).unwrap());
-            let grid = solid
-                .rasterize(&RasterOptions {
-                    cells,
-                    ..Default::default()
-                })
-                .unwrap();
+            let grid = solid.rasterize(&RasterOptions::with_cells(cells)).unwrap();
             let m = Material::builder("rubber")
                 .density(1100.0)
                 .young_modulus(10e6)
