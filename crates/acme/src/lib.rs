@@ -35,7 +35,36 @@ pub use acme_sim as sim;
 #[cfg(feature = "io")]
 pub use acme_io as io;
 
-/// The names most programs need, in one `use acme::prelude::*;`.
+/// glam, the vector library of every acme type (`Vector` is `glam::DVec3`), at the version
+/// parry3d uses: depend on it through here rather than pinning glam yourself.
+pub use glam;
+
+/// The names a program needs to build a scene, run it and measure it, in one
+/// `use acme::prelude::*;`: shapes, materials, bodies and their builder, the scene, obstacles,
+/// the simulation and its configuration, events, the analysis types, glam's vectors, and with
+/// the `io` feature the recorder.
 pub mod prelude {
-    pub use acme_shape::{CellGrid, CellState, Dim, Real, Vector};
+    pub use acme_collide::Obstacle;
+    pub use acme_core::{
+        Body, BodyBuilder, BodyHandle, CoreError, DentThreshold, FractureThreshold,
+        LatticeOptions, Material, MaterialBuilder, Mode, Resolution, Scene, Stencil,
+    };
+    pub use acme_shape::{
+        CellGrid, CellState, Circle, Dim, FillMethod, NurbsCurve, NurbsSurface, PolyMesh,
+        Polygon, RasterOptions, Real, ShapeError, Shell, Solid, Sphere, Vector,
+    };
+    pub use acme_sim::analysis::{
+        ElasticSphere, HertzReference, ImpactMeasurement, ImpactMeter, Piece, Tally, pieces,
+    };
+    pub use acme_sim::{
+        ContactDamping, ContactModel, Energy, Event, Integrator, Partner, SimConfig, SimError,
+        Simulation, StepReport, TimestepRule,
+    };
+    pub use glam::{DMat3, DQuat, DVec2, DVec3};
+
+    #[cfg(feature = "io")]
+    pub use acme_io::{
+        Frame, FrameError, FrameFormats, FrameSchedule, PngOptions, ProgressOptions, Recorder,
+        RecorderOptions, View,
+    };
 }
