@@ -1,0 +1,118 @@
+//! Two rubber spheres collide head-on, set up and measured through `acme::prelude` alone.
+//! Checks what a user would: momentum is conserved, an elastic pair lasts as long in contact
+//! as Hertz says, and a damped pair rebounds with the restitution it was given. Exits
+//! non-zero when a check fails.
+
+use acme::prelude::*;
+
+const RADIUS: f64 = 0.05;
+const SPEED: f64 = 1.0;
+/// Cells across: 10 per radius, the centre on a lattice site.
+const CELLS: usize = 21;
+
+struct Outcome {
+    drift: f64,
+    impact: ImpactMeasurement,
+    hertz: HertzReference,
+}
+
+fn collide(restitution: f64) -> Result<Outcome, Box<dyn std::error::Error>> {
+    let rubber = Material::builder("rubber")
+        .density(1100.0)
+        .young_modulus(10e6)
+        .restitution(restitution)
+        .build()?;
+    let gap = 0.5 * 2.0 * RADIUS / CELLS as f64;
+    let config = SimConfig::modern();
+    let mut scene = Scene::new(Dim::Three, (Vector::splat(-0.2), Vector::splat(0.2)))?;
+    let mut handles = Vec::new();
+    for side in [-1.0, 1.0] {
+        let centre = Vector::new(side * (RADIUS + 0.5 * gap), 0.0, 0.0);
+        let ball = Solid::from_shell(Sphere::new(centre, RADIUS)?);
+        let body = Body::builder(&ball, &rubber)
+            .cells(CELLS)
+            .velocity(Vector::new(-side * 0.5 * SPEED, 0.0, 0.0))
+            .build(config.mode)?;
+        handles.push(scene.insert(body)?);
+    }
+    let mut sim = Simulation::new(scene, config)?;
+    let momentum =
+        |sim: &Simulation| -> Vector { sim.scene().bodies.iter().map(|(_, b)| b.momentum()).sum() };
+    let p0 = momentum(&sim);
+    let scale = sim
+        .scene()
+        .bodies
+        .get(handles[0])
+        .map_or(0.0, |b| b.momentum().length());
+    let sphere = ElasticSphere {
+        radius: RADIUS,
+        young_modulus: 10e6,
+        poisson: 0.25,
+        density: 1100.0,
+    };
+    let hertz = HertzReference::identical_spheres(&sphere, SPEED)?;
+    let mut meter = ImpactMeter::new(&sim, handles[0], handles[1], gap)?;
+    while sim.time() < 2.5 * hertz.contact_duration {
+        let report = sim.step()?;
+        meter.observe(&sim, &report)?;
+    }
+    let impact = meter.finish(&sim)?;
+    let drift = (momentum(&sim) - p0).length() / scale;
+    Ok(Outcome {
+        drift,
+        impact,
+        hertz,
+    })
+}
+
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    let mut failed = Vec::new();
+    let (mut passed, mut checks) = (0, 0);
+    let mut check = |ok: bool, what: String| {
+        checks += 1;
+        if ok {
+            passed += 1;
+        } else {
+            failed.push(what);
+        }
+    };
+    for e_set in [1.0, 0.8] {
+        let o = collide(e_set)?;
+        let tc = o
+            .impact
+            .contact_duration
+            .ok_or("the spheres never separated")?;
+        println!(
+            "used-by: e set {e_set}: {} steps, momentum drift {:.2e}, e = {:.4}, t_c = {:.3} ms \
+             (Hertz {:.3} ms)",
+            o.impact.steps,
+            o.drift,
+            o.impact.restitution,
+            1e3 * tc,
+            1e3 * o.hertz.contact_duration
+        );
+        check(
+            o.drift <= 1e-10,
+            format!("momentum drifted by {:e}", o.drift),
+        );
+        // Walton–Braun returns e to 0.5 % on resolved spheres (docs/contact.md §7); 10 cells
+        // per radius is coarse, so 2 %.
+        check(
+            (o.impact.restitution / e_set - 1.0).abs() <= 0.02,
+            format!("e = {} against {e_set}", o.impact.restitution),
+        );
+        if e_set == 1.0 {
+            // At 10 cells per radius t_c is within 3 % of Hertz (docs/contact.md §4).
+            check(
+                (tc / o.hertz.contact_duration - 1.0).abs() <= 0.05,
+                format!("t_c = {tc} s against Hertz {}", o.hertz.contact_duration),
+            );
+        }
+    }
+    println!("used-by: {passed} passed, {} failed", checks - passed);
+    if failed.is_empty() {
+        Ok(())
+    } else {
+        Err(failed.join("; ").into())
+    }
+}
