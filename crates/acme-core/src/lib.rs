@@ -11,7 +11,8 @@
 //!   constants and Poisson's ratios.
 //! - [`Body`]: particles ([`Particles`]) and springs ([`Springs`]) in struct-of-arrays form,
 //!   the particle → spring table ([`SpringTable`]) and the [`EmbeddedSurface`].
-//! - [`Scene`], [`BodySet`], [`BodyHandle`].
+//! - [`Scene`], [`BodySet`], [`BodyHandle`], and [`Coarena`] for data kept beside the bodies
+//!   under the same handles.
 //! - [`statics`]: a linear static solver for spring networks and the elastic measurements of
 //!   docs/lattice.md.
 //! - [`Mode`]: classic or modern, shared by every crate.
@@ -41,6 +42,7 @@
 //!   its stiffness, with rayon; the results are bit-for-bit those of the serial path.
 
 mod body;
+mod coarena;
 mod error;
 mod lattice;
 mod material;
@@ -53,6 +55,7 @@ mod surface;
 
 pub use acme_shape::{Dim, Real, SurfacePatch, Vector};
 pub use body::Body;
+pub use coarena::Coarena;
 pub use error::CoreError;
 pub use material::{DentThreshold, FractureThreshold, MassSpec, Material, MaterialBuilder};
 pub use options::{LatticeOptions, Mode};
