@@ -1,7 +1,34 @@
 //! The simulation's error type.
 
+use std::fmt;
+
+use acme_core::BodyHandle;
 use acme_shape::Real;
 use thiserror::Error;
+
+/// The part of a body that an [`SimError::InvalidBody`] is about.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum BodyItem {
+    /// The body as a whole (a field of the body, or the lengths of its arrays).
+    Body,
+    /// A particle, by index.
+    Particle(usize),
+    /// A spring, by index.
+    Spring(usize),
+    /// A surface patch, by index.
+    Patch(usize),
+}
+
+impl fmt::Display for BodyItem {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Self::Body => Ok(()),
+            Self::Particle(i) => write!(f, ", particle {i}"),
+            Self::Spring(i) => write!(f, ", spring {i}"),
+            Self::Patch(i) => write!(f, ", patch {i}"),
+        }
+    }
+}
 
 /// Everything that can go wrong in acme-sim, naming the field or the body, particle and step.
 #[derive(Debug, Error)]
@@ -38,6 +65,26 @@ pub enum SimError {
         /// Simulated time.
         time: Real,
         /// What was seen (NaN, energy blow-up).
+        reason: String,
+    },
+    /// A body breaks an invariant the step relies on (checked at
+    /// [`Simulation::new`](crate::Simulation::new) and at the first step after
+    /// [`Simulation::scene_mut`](crate::Simulation::scene_mut)).
+    #[error(
+        "body `{body}` (slot {}, generation {}){item}: `{field}` {reason}",
+        .handle.index,
+        .handle.generation
+    )]
+    InvalidBody {
+        /// The body's name.
+        body: String,
+        /// Its handle.
+        handle: BodyHandle,
+        /// The particle, spring or patch concerned, or the body as a whole.
+        item: BodyItem,
+        /// The field, as a path in [`acme_core::Body`] (`particles.mass`, `springs.ends`, ...).
+        field: &'static str,
+        /// What is wrong with it.
         reason: String,
     },
     /// A contact-detection error.

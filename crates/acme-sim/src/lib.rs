@@ -1,34 +1,75 @@
 //! # acme-sim
 //!
-//! Time for acme: timestep rules, forces, integrators, damping, denting, fracture, and what a
-//! run writes out. Implemented so far:
-//!
-//! - [`frames`]: frame schedules, the frame writer (plain text, VTK with a ParaView `.pvd`
-//!   index, PNG, animated GIF; every file written atomically), a PNG renderer and the run's
-//!   progress bar.
+//! Time for acme: a [`Simulation`] steps a scene of bodies (and static obstacles) through
+//! timestep rules, spring and contact forces, integrators, contact damping, denting and
+//! fracture, and reports what each step did (its [`StepReport`], the [`Event`]s, the
+//! per-contact [`ContactForce`]s and the [`Energy`] account). The [`frames`] module writes
+//! runs out (plain text, VTK, PNG, GIF).
 //!
 //! ```
-//! use acme_sim::frames::{Frame, FrameBody, FrameSchedule, PngOptions, render_png};
-//! use acme_shape::{Dim, Vector};
+//! use acme_core::{Body, LatticeOptions, Material, Scene};
+//! use acme_shape::{Dim, RasterOptions, Solid, Sphere, Vector};
+//! use acme_sim::{Partner, SimConfig, Simulation};
 //!
-//! // A frame every 1 ms of simulated time, at most 100 frames.
-//! let mut clock = FrameSchedule::every_time(1e-3).with_max_frames(100).clock()?;
-//! assert_eq!(clock.poll(0, 0.0), Some(0));
-//! assert_eq!(clock.poll(1, 4e-4), None);
-//! assert_eq!(clock.poll(3, 1.2e-3), Some(1));
+//! let rubber = Material::builder("rubber")
+//!     .density(1100.0)
+//!     .young_modulus(1e7)
+//!     .restitution(0.8)
+//!     .build()?;
+//! let raster = RasterOptions { cells: 6, ..Default::default() };
+//! let ball = |x: f64| Solid::from_shell(Sphere::new(Vector::new(x, 0.0, 0.0), 0.05).unwrap());
+//! let mut scene = Scene::new(Dim::Three, (Vector::splat(-0.2), Vector::splat(0.2)))?;
+//! let mut left = Body::from_solid(&ball(-0.051), &raster, &rubber, &LatticeOptions::modern())?;
+//! left.set_velocity(Vector::new(2.0, 0.0, 0.0), Vector::ZERO)?;
+//! let right = Body::from_solid(&ball(0.051), &raster, &rubber, &LatticeOptions::modern())?;
+//! let a = scene.insert(left)?;
+//! let b = scene.insert(right)?;
 //!
-//! let frame = Frame {
-//!     index: 1,
-//!     step: 3,
-//!     time: 1.2e-3,
-//!     dim: Dim::Two,
-//!     extents: (Vector::new(-1.0, -1.0, 0.0), Vector::new(1.0, 1.0, 0.0)),
-//!     bodies: vec![FrameBody::new("disc", [200, 40, 40], vec![Vector::ZERO])],
-//! };
-//! let image = render_png(&frame, &PngOptions { width: 64, height: 64, ..Default::default() })?;
-//! assert_eq!(image.get_pixel(32, 32).0, [200, 40, 40]);
-//! # Ok::<(), acme_sim::frames::FrameError>(())
+//! let mut sim = Simulation::new(scene, SimConfig::modern())?;
+//! let (mut peak, mut impulse) = (0.0_f64, Vector::ZERO);
+//! while sim.time() < 4e-3 {
+//!     peak = peak.max(sim.step()?.contact_force);
+//!     // One record per touching pair, on the lower handle, with this step's impulse.
+//!     for c in sim.contact_forces() {
+//!         assert_eq!((c.body, c.partner), (a, Partner::Body(b)));
+//!         impulse += c.impulse;
+//!     }
+//! }
+//! assert!(peak > 0.0, "the balls met");
+//! // The impulses on the left ball are the momentum it lost.
+//! let p = sim.scene().bodies.get(a).unwrap().momentum();
+//! let p0 = 2.0 * sim.scene().bodies.get(a).unwrap().total_mass();
+//! assert!((p.x - p0 - impulse.x).abs() < 1e-9 * p0);
+//! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
+//!
+//! ## The step
+//! [`Simulation::step`] runs these stages in order (pipeline/ in the sources; each is a
+//! function of exactly the state it reads and writes). Per-body state and contact histories
+//! are keyed by generational [`BodyHandle`](acme_core::BodyHandle)s.
+//!
+//! | # | stage | reads | writes |
+//! |---|---|---|---|
+//! | 0 | **start** (first step, and the first after [`Simulation::scene_mut`]): check the invariants ([`Simulation::validate`]), bring the states in line with the bodies (forget removed ones), then stages 2 and 3–7 with `dt = 0` and reset the watchdog | bodies | states, contact histories, forces, accelerations |
+//! | 1 | **timestep**: the configured rule against 2/ω_max of the lattices and the last pass's contacts | config, bodies (velocities, masses), states (ω², contact stiffness, spring extremes) | — |
+//! | 2 | **drift**: `x += v·dt + ½·a·dt²`, the accelerations kept as the step's start | velocities, accelerations | positions, `accel_old` |
+//! | 2a | **affected front** (classic `skip_unaffected`): neighbours of affected particles join | springs | affected masks |
+//! | 3 | **springs**: internal forces (spring dashpot on the half-step velocity) | positions, velocities, springs, masks | forces, spring extremes; clears contact stiffness and patches |
+//! | 4 | **body contacts**: bumper springs between peripheral particles, then the embedded-surface traction with pair damping | positions, velocities, `accel_old`, surfaces | forces, contact stiffness, bumper histories and offsets, patch offsets, pair histories, contact ledger |
+//! | 5 | **obstacle contacts**: every body against every obstacle (patches or bumpers) | as 4, obstacles | as 4 (obstacle histories) |
+//! | 6 | **touching**: contact began/ended events; the ledger closes the pass (impulses) | contacts of the pass | events, touching set, pair histories, [`Simulation::contact_forces`] |
+//! | 7 | **accelerations**: `a = f/m + g` | forces, masses | accelerations |
+//! | 8 | **kick**: `v += ½(a_start + a)·dt` (velocity Verlet) or `a_start·dt` (classic) | accelerations | velocities |
+//! | 9 | **damage**: dents, fractures, splits into pieces (see [`damage`]) | positions, springs, masks | springs, rest lengths, classes, surfaces, bodies, states, events |
+//! | 10 | **watchdog**: non-finite values; every 16 steps, energy blow-up | bodies | the energy peak |
+//!
+//! A body's fields are public: an edit through [`Simulation::scene_mut`] that breaks what the
+//! stages index or divide by (a popped position, a spring end out of range, a zero or NaN
+//! mass, a stale spring table…) makes the next step fail with
+//! [`SimError::InvalidBody`], naming the body, the particle, spring or patch, and the field;
+//! the step never panics on it. In classic mode, particles outside the scene extents are
+//! sorted into the voxel broadphase's border voxels (no pair is missed, see
+//! [`acme_collide::VoxelBroadphase`]).
 
 mod config;
 mod contact;
@@ -39,13 +80,18 @@ mod events;
 mod forces;
 pub mod frames;
 pub mod integrate;
+mod pipeline;
+mod report;
+mod state;
 pub mod timestep;
+mod validate;
 mod world;
 
 pub use config::{ContactModel, SimConfig, TimestepRule};
 pub use dissipation::ContactDamping;
-pub use error::SimError;
+pub use error::{BodyItem, SimError};
 pub use events::{Event, Partner};
 pub use frames::{Frame, FrameBody, FrameError, FrameSchedule, FrameWriter};
 pub use integrate::Integrator;
-pub use world::{Energy, Simulation, StepReport};
+pub use report::{ContactForce, Energy, StepReport};
+pub use world::Simulation;

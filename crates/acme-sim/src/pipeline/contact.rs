@@ -1,0 +1,495 @@
+//! Stage: contacts between bodies — bumper springs between peripheral particles, and the
+//! embedded-surface traction between bodies that carry patches (the laws are in
+//! `contact.rs`).
+
+use std::collections::{BTreeMap, BTreeSet, HashMap};
+
+use acme_collide::{Broadphase, GridBroadphase, PointCloud, VoxelBroadphase, classic_tolerance};
+use acme_core::{Body, BodyHandle, BodySet, Mode};
+use acme_shape::{Real, Vector};
+
+use crate::SimError;
+use crate::config::{ContactModel, SimConfig};
+use crate::contact::{
+    PairHistory, bumper_force, grown_offset, linearised_weights, solve, step_allowance,
+};
+use crate::dissipation::WaltonBraun;
+use crate::events::Partner;
+use crate::state::{BodyState, BodyStates, BumperKey, BumperMaps, ContactLedger, PatchKey};
+
+/// The broadphases' scratch memory, kept between passes.
+pub(crate) struct Broadphases {
+    /// Particle pairs (modern, and classic without a voxel grid).
+    pub(crate) grid: GridBroadphase,
+    /// Patch pairs of the surface model.
+    pub(crate) patch_grid: GridBroadphase,
+    /// The thesis's voxel broadphase over the scene extents (classic mode).
+    pub(crate) voxel: Option<VoxelBroadphase>,
+}
+
+/// Contacts found by a pass: which body touches what (for the began/ended events).
+pub(crate) type Touching = BTreeSet<(BodyHandle, Partner)>;
+
+/// The contact tolerance d_t of the bumper model.
+pub(crate) fn tolerance(config: &SimConfig, bodies: &BodySet) -> Result<Real, SimError> {
+    match config.contact {
+        ContactModel::Bumper { tolerance: Some(t) } => Ok(t),
+        _ => {
+            let sizes: Vec<Real> = bodies.iter().map(|(_, b)| b.cell_size).collect();
+            if sizes.is_empty() {
+                return Ok(1.0);
+            }
+            Ok(classic_tolerance(&sizes)?)
+        }
+    }
+}
+
+/// Whether a body meets others through its surface patches.
+pub(crate) fn uses_surface(config: &SimConfig, body: &Body) -> bool {
+    matches!(config.contact, ContactModel::Surface { .. }) && !body.surface.is_empty()
+}
+
+/// The thesis's spring constant of a body for its bumper springs: k = Y·l.
+pub(crate) fn bumper_stiffness(body: &Body) -> Real {
+    body.material.young_modulus() * body.cell_size
+}
+
+/// Stage: the contacts between bodies at the current positions. Reads the bodies; adds
+/// contact forces and stiffnesses to their states (and marks bumper particles affected);
+/// updates the bumper histories and offsets, the patch offsets and the pair histories;
+/// records each touching pair in `touching` and its force in `ledger`.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn body_contacts(
+    bodies: &BodySet,
+    states: &mut BodyStates,
+    bumpers: &mut BumperMaps<BumperKey>,
+    patch_offsets: &mut HashMap<PatchKey, (Real, Real)>,
+    pair_history: &mut BTreeMap<(BodyHandle, Partner), PairHistory>,
+    ledger: &mut ContactLedger,
+    broadphase: &mut Broadphases,
+    config: &SimConfig,
+    dt: Real,
+    touching: &mut Touching,
+) -> Result<(), SimError> {
+    if bodies.len() < 2 {
+        return Ok(());
+    }
+    bumper_contacts(
+        bodies, states, bumpers, ledger, broadphase, config, dt, touching,
+    )?;
+    if let ContactModel::Surface { beta } = config.contact {
+        surface_contacts(
+            bodies,
+            states,
+            patch_offsets,
+            pair_history,
+            ledger,
+            &mut broadphase.patch_grid,
+            config,
+            beta,
+            dt,
+            touching,
+        )?;
+    }
+    Ok(())
+}
+
+/// Bumper springs between peripheral particles (all bodies in the bumper model; in the
+/// surface model, bodies without patches).
+#[allow(clippy::too_many_arguments)]
+fn bumper_contacts(
+    bodies: &BodySet,
+    states: &mut BodyStates,
+    bumpers: &mut BumperMaps<BumperKey>,
+    ledger: &mut ContactLedger,
+    broadphase: &mut Broadphases,
+    config: &SimConfig,
+    dt: Real,
+    touching: &mut Touching,
+) -> Result<(), SimError> {
+    let d_t = tolerance(config, bodies)?;
+    let handles: Vec<BodyHandle> = bodies
+        .iter()
+        .filter(|(_, b)| !uses_surface(config, b))
+        .map(|(h, _)| h)
+        .collect();
+    if handles.len() < 2 {
+        return Ok(());
+    }
+    let list = {
+        let clouds: Vec<PointCloud<'_>> = handles
+            .iter()
+            .map(|h| {
+                let body = bodies.get(*h).expect("a live body");
+                let st = states.get(*h).expect("state of a live body");
+                PointCloud::new(h.index, &body.particles.position, &st.peripheral)
+            })
+            .collect();
+        match broadphase.voxel.as_mut() {
+            Some(v) => v.find_contacts(&clouds, d_t)?,
+            None => broadphase.grid.find_contacts(&clouds, d_t)?,
+        }
+    };
+    let damping = config.damping;
+    let offsets_on = config.mode == Mode::Modern;
+    let by_index: HashMap<u32, BodyHandle> = handles.iter().map(|h| (h.index, *h)).collect();
+    let mut live: HashMap<BumperKey, WaltonBraun> = HashMap::new();
+    let mut offsets_now: HashMap<BumperKey, (Real, Real)> = HashMap::new();
+    for bc in &list.contacts {
+        let (ha, hb) = (by_index[&bc.a], by_index[&bc.b]);
+        let ba = bodies.get(ha).expect("a live body");
+        let bb = bodies.get(hb).expect("a live body");
+        let (ka, kb) = (bumper_stiffness(ba), bumper_stiffness(bb));
+        let k = ka * kb / (ka + kb);
+        let e = ba.material.restitution().min(bb.material.restitution());
+        let (sa, sb) = states.get2_mut(ha, hb).expect("states of two live bodies");
+        // The pair's total force on A and its normal magnitudes, for the ledger.
+        let (mut on_a, mut normal) = (Vector::ZERO, 0.0);
+        for pair in &bc.pairs {
+            let (i, j) = (pair.a as usize, pair.b as usize);
+            let (mi, mj) = (ba.particles.mass[i], bb.particles.mass[j]);
+            // The velocity at the new positions to first order (v + a·dt): the half-step
+            // velocity lags them by dt/2 and biases a dashpot's e by O(ω·dt).
+            let vi = ba.particles.velocity[i] + sa.accel_old[i] * dt;
+            let vj = bb.particles.velocity[j] + sb.accel_old[j] * dt;
+            let rate = -(vj - vi).dot(pair.normal);
+            let key = (ha, pair.a, hb, pair.b);
+            let mut hist = bumpers.history.get(&key).copied().unwrap_or_default();
+            let mut overlap = d_t - pair.distance;
+            if offsets_on {
+                // Particles that fracture leaves inside each other's tolerance (a crushed
+                // zone splitting into fragments) start from an offset, as patches do
+                // (collect_pushes): the overlap may grow by the step's approach only.
+                let (last_offset, last_overlap) =
+                    bumpers.offsets.get(&key).copied().unwrap_or((0.0, 0.0));
+                let a_rel = sb.accel_old[j] - sa.accel_old[i];
+                let v_rel = bb.particles.velocity[j] - ba.particles.velocity[i];
+                let allowed = step_allowance(v_rel, a_rel, pair.normal, dt, d_t);
+                let offset = grown_offset(last_offset, last_overlap, overlap, allowed);
+                offsets_now.insert(key, (offset, overlap));
+                overlap -= offset;
+            }
+            let mag = bumper_force(damping, &mut hist, k, e, mi * mj / (mi + mj), overlap, rate);
+            live.insert(key, hist);
+            let f = pair.normal * mag;
+            sa.force[i] -= f;
+            sb.force[j] += f;
+            sa.contact_k[i] += k;
+            sb.contact_k[j] += k;
+            sa.affected[i] = true;
+            sb.affected[j] = true;
+            ledger.body_total += mag;
+            on_a -= f;
+            normal += mag;
+        }
+        touching.insert((ha, Partner::Body(hb)));
+        ledger.record(ha, Partner::Body(hb), on_a, normal);
+    }
+    // Histories of pairs that separated are dropped.
+    bumpers.history = live;
+    bumpers.offsets = offsets_now;
+    Ok(())
+}
+
+/// The modern embedded-surface contact between bodies that carry patches.
+#[allow(clippy::too_many_arguments)]
+fn surface_contacts(
+    bodies: &BodySet,
+    states: &mut BodyStates,
+    patch_offsets: &mut HashMap<PatchKey, (Real, Real)>,
+    pair_history: &mut BTreeMap<(BodyHandle, Partner), PairHistory>,
+    ledger: &mut ContactLedger,
+    patch_grid: &mut GridBroadphase,
+    config: &SimConfig,
+    beta: Real,
+    dt: Real,
+    touching: &mut Touching,
+) -> Result<(), SimError> {
+    let handles: Vec<BodyHandle> = bodies
+        .iter()
+        .filter(|(_, b)| uses_surface(config, b))
+        .map(|(h, _)| h)
+        .collect();
+    if handles.len() < 2 {
+        return Ok(());
+    }
+    let mut search: Real = 0.0;
+    for h in &handles {
+        let body = bodies.get(*h).expect("a live body");
+        let st = states.get_mut(*h).expect("state of a live body");
+        st.patches = body.surface.current_patches(&body.particles);
+        st.patch_pos = st.patches.iter().map(|p| p.centroid).collect();
+        st.patch_ids = (0..st.patches.len() as u32).collect();
+        search = search.max(body.cell_size);
+    }
+    let list = {
+        let clouds: Vec<PointCloud<'_>> = handles
+            .iter()
+            .map(|h| {
+                let st = states.get(*h).expect("state of a live body");
+                PointCloud::new(h.index, &st.patch_pos, &st.patch_ids)
+            })
+            .collect();
+        patch_grid.find_contacts(&clouds, search)?
+    };
+    let by_index: HashMap<u32, BodyHandle> = handles.iter().map(|h| (h.index, *h)).collect();
+    let mut offsets_now: HashMap<PatchKey, (Real, Real)> = HashMap::new();
+    for bc in &list.contacts {
+        let (ha, hb) = (by_index[&bc.a], by_index[&bc.b]);
+        // Nearest partner of each patch on either side.
+        let mut near_a: BTreeMap<u32, (u32, Real)> = BTreeMap::new();
+        let mut near_b: BTreeMap<u32, (u32, Real)> = BTreeMap::new();
+        for p in &bc.pairs {
+            let ea = near_a.entry(p.a).or_insert((p.b, Real::INFINITY));
+            if p.distance < ea.1 {
+                *ea = (p.b, p.distance);
+            }
+            let eb = near_b.entry(p.b).or_insert((p.a, Real::INFINITY));
+            if p.distance < eb.1 {
+                *eb = (p.a, p.distance);
+            }
+        }
+        let ba = bodies.get(ha).expect("a live body");
+        let bb = bodies.get(hb).expect("a live body");
+        let ka = beta * ba.material.young_modulus() / ba.cell_size;
+        let kb = beta * bb.material.young_modulus() / bb.cell_size;
+        let kappa = ka * kb / (ka + kb);
+        let (sa, sb) = states.get2_mut(ha, hb).expect("states of two live bodies");
+        // Elastic patch forces first; the pair's damping then scales them.
+        let mut pushes: Vec<Push> = Vec::new();
+        let offsets = &*patch_offsets;
+        let mut live_a = |p: u32| offsets.get(&(ha, hb, p)).copied();
+        collect_pushes(
+            ba,
+            sa,
+            bb,
+            sb,
+            &near_a,
+            kappa,
+            dt,
+            Side::A,
+            &mut live_a,
+            &mut pushes,
+        );
+        let mut live_b = |p: u32| offsets.get(&(hb, ha, p)).copied();
+        collect_pushes(
+            bb,
+            sb,
+            ba,
+            sa,
+            &near_b,
+            kappa,
+            dt,
+            Side::B,
+            &mut live_b,
+            &mut pushes,
+        );
+        for push in &pushes {
+            let key = match push.side {
+                Side::A => (ha, hb, push.patch),
+                Side::B => (hb, ha, push.patch),
+            };
+            offsets_now.insert(key, (push.offset, push.overlap));
+        }
+        if pushes.is_empty() {
+            continue;
+        }
+        let key = (ha, Partner::Body(hb));
+        touching.insert(key);
+        let ((ma, ca, pa), (mb, cb, pb)) = (motion(ba), motion(bb));
+        let hist = pair_history.entry(key).or_insert_with(|| {
+            let d = cb - ca;
+            let n = d.normalize_or_zero();
+            PairHistory::new(n, d.dot(n))
+        });
+        let delta = hist.touch - (cb - ca).dot(hist.normal);
+        let rate = -(pb / mb - pa / ma).dot(hist.normal);
+        let f_el: Real = pushes.iter().map(|p| p.force.dot(hist.normal).abs()).sum();
+        let e = ba.material.restitution().min(bb.material.restitution());
+        let lambda = hist.scale(config.damping, e, ma * mb / (ma + mb), delta, rate, f_el);
+        let mut on_a = Vector::ZERO;
+        for push in &pushes {
+            let f = push.force * lambda;
+            let (on, other) = match push.side {
+                Side::A => {
+                    on_a += f;
+                    (&mut *sa, &mut *sb)
+                }
+                Side::B => {
+                    on_a -= f;
+                    (&mut *sb, &mut *sa)
+                }
+            };
+            for (c, w) in push.own.iter() {
+                on.force[*c as usize] += *w * f;
+                on.contact_k[*c as usize] += w.abs() * push.stiffness;
+            }
+            for (c, w) in push.other.iter() {
+                other.force[*c as usize] -= *w * f;
+                other.contact_k[*c as usize] += w.abs() * push.stiffness;
+            }
+        }
+        ledger.body_total += f_el * lambda;
+        ledger.record(ha, Partner::Body(hb), on_a, f_el * lambda);
+    }
+    // Offsets of patches that left contact are forgotten.
+    *patch_offsets = offsets_now;
+    Ok(())
+}
+
+/// Which body of a pair a push acts on.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Side {
+    A,
+    B,
+}
+
+/// One patch's elastic contact force: on its own body through its weights, and the reaction on
+/// the other body at the same point.
+struct Push {
+    side: Side,
+    /// The own patch.
+    patch: u32,
+    /// Its overlap offset (see [`collect_pushes`]).
+    offset: Real,
+    /// Its overlap.
+    overlap: Real,
+    force: Vector,
+    stiffness: Real,
+    own: Vec<(u32, Real)>,
+    other: Vec<(u32, Real)>,
+}
+
+/// The pushes of `own`'s patches against `other`'s surface.
+///
+/// A patch's overlap can grow in one step only by what the two surfaces approached in that
+/// step. Where it grows more, the overlap did not come from motion: fracture opened the
+/// surface (a fragment's patches dropped, a patch tied to a new cell) and the patch now finds
+/// a partner it is already behind. Pushing it out at once would turn the penalty energy
+/// `½·k·g²` of that overlap into kinetic energy from nowhere (measured: a brittle plate struck
+/// at 15 m/s ended with 14× the impact energy, its fragments at 400 m/s). So the excess goes
+/// into an offset `g₀`: the penalty acts on `g − g₀`; `g₀` only shrinks (to the current
+/// overlap) as the patches separate, and is forgotten once they do, so it never does work.
+/// The allowance `2·|approach rate|·dt + 10⁻⁶·l` is never reached by a contact of intact
+/// bodies (their overlap grows by `approach·dt` at most), which therefore get no offset.
+#[allow(clippy::too_many_arguments)]
+fn collect_pushes(
+    own: &Body,
+    own_state: &BodyState,
+    other: &Body,
+    other_state: &BodyState,
+    nearest: &BTreeMap<u32, (u32, Real)>,
+    kappa: Real,
+    dt: Real,
+    side: Side,
+    offset_of: &mut dyn FnMut(u32) -> Option<(Real, Real)>,
+    out: &mut Vec<Push>,
+) {
+    for (&p, &(q, _)) in nearest {
+        let (p, q) = (p as usize, q as usize);
+        let pp = &own_state.patches[p];
+        let pq = &other_state.patches[q];
+        // Only surfaces that face each other touch (not the far wall of a thin shell).
+        if pp.normal.dot(pq.normal) > -0.2 {
+            continue;
+        }
+        let gap = (pp.centroid - pq.centroid).dot(pq.normal);
+        if gap >= 0.0 {
+            continue;
+        }
+        let overlap = -gap;
+        let (last_offset, last_overlap) = offset_of(p as u32).unwrap_or((0.0, 0.0));
+        let (v_own, a_own) = patch_motion(own, own_state, p);
+        let (v_other, a_other) = patch_motion(other, other_state, q);
+        let allowed = step_allowance(
+            v_own - v_other,
+            a_own - a_other,
+            pq.normal,
+            dt,
+            own.cell_size,
+        );
+        let offset = grown_offset(last_offset, last_overlap, overlap, allowed);
+        let stiffness = 0.5 * kappa * contact_area(own, pp.area);
+        let force = pq.normal * (stiffness * (overlap - offset));
+        let own_w: Vec<(u32, Real)> = own.surface.corners[p]
+            .iter()
+            .zip(&own.surface.weights[p])
+            .filter(|(_, w)| **w != 0.0)
+            .map(|(c, w)| (*c, *w))
+            .collect();
+        // The reaction acts at x_p: q's weights linearised to x_p's reference point.
+        let f = other.surface.deformation_gradient(q, &other.particles);
+        let dx = solve(f, pp.centroid - pq.centroid);
+        let mut w = linearised_weights(&other.surface.weights[q], &other.surface.gradients[q], dx);
+        // A crushed cell (fracture) has a near-singular F, and weights linearised through it
+        // grow without bound (measured: 249 on one particle, an impulse far past the stable
+        // step). There the reaction falls back to q's own weights: the pair then carries a
+        // moment (x_p − x_q) × f, at most a cell's lever, instead of an unstable kick.
+        let own_sum: Real = other.surface.weights[q].iter().map(|w| w.abs()).sum();
+        if w.iter().map(|w| w.abs()).sum::<Real>() > 2.0 * own_sum + 1.0 {
+            w = other.surface.weights[q];
+        }
+        let other_w: Vec<(u32, Real)> = other.surface.corners[q]
+            .iter()
+            .zip(&w)
+            .zip(&other.surface.weights[q])
+            .zip(&other.surface.gradients[q])
+            .filter(|(((_, _), w0), g)| **w0 != 0.0 || **g != Vector::ZERO)
+            .map(|(((c, w), _), _)| (*c, *w))
+            .collect();
+        out.push(Push {
+            side,
+            patch: p as u32,
+            offset,
+            overlap,
+            force,
+            stiffness,
+            own: own_w,
+            other: other_w,
+        });
+    }
+}
+
+/// The area a patch of `body` presses with: its area in 3D; in 2D its length times the
+/// lattice's thickness l, for a 2D lattice is a plate one cell thick (its masses are ρ·l³ and
+/// its springs Y·l), so the traction must act on the same plate (a length alone made 2D
+/// contact 1/l times too stiff).
+pub(super) fn contact_area(body: &Body, area: Real) -> Real {
+    match body.dim {
+        acme_shape::Dim::Two => area * body.cell_size,
+        acme_shape::Dim::Three => area,
+    }
+}
+
+/// A body's mass, centre of mass and linear momentum in one pass over its particles (the pair
+/// damping needs all three every step; separate calls walked the particles ten times a pair).
+pub(super) fn motion(body: &Body) -> (Real, Vector, Vector) {
+    let p = &body.particles;
+    let (mut m, mut moment, mut momentum) = (0.0, Vector::ZERO, Vector::ZERO);
+    for ((&x, &v), &mi) in p.position.iter().zip(&p.velocity).zip(&p.mass) {
+        m += mi;
+        moment += mi * x;
+        momentum += mi * v;
+    }
+    (m, moment / m, momentum)
+}
+
+/// Velocity and acceleration of patch `p` of `body` at the start of the step: its weights
+/// applied to the particle velocities and to the accelerations that moved them.
+fn patch_motion(body: &Body, state: &BodyState, p: usize) -> (Vector, Vector) {
+    let s = &body.surface;
+    let mut v = Vector::ZERO;
+    let mut a = Vector::ZERO;
+    for (c, w) in s.corners[p].iter().zip(&s.weights[p]) {
+        if *w != 0.0 {
+            v += *w * body.particles.velocity[*c as usize];
+            a += *w
+                * state
+                    .accel_old
+                    .get(*c as usize)
+                    .copied()
+                    .unwrap_or(Vector::ZERO);
+        }
+    }
+    (v, a)
+}

@@ -1,0 +1,51 @@
+//! The stages of a step, each a function of exactly what it reads and writes.
+//!
+//! The stages depend on the state types ([`crate::state`]) and the physics modules (forces,
+//! contact laws, damage rules, integrators), never on [`Simulation`](crate::Simulation), which
+//! calls them in order (see the crate docs for the order). [`Pipeline`] holds the scratch
+//! memory that only speeds the stages up (the broadphases), as rapier's `PhysicsPipeline`
+//! does; the state that carries from step to step is passed in.
+
+pub(crate) mod affected;
+pub(crate) mod contact;
+pub(crate) mod damage;
+pub(crate) mod events;
+pub(crate) mod motion;
+pub(crate) mod obstacles;
+pub(crate) mod prepare;
+pub(crate) mod springs;
+pub(crate) mod timestep;
+pub(crate) mod watchdog;
+
+use acme_collide::{GridBroadphase, SceneExtents, VoxelBroadphase};
+use acme_shape::Dim;
+
+use crate::SimError;
+use contact::Broadphases;
+
+/// Scratch memory of the stages, kept between steps so that they allocate little.
+pub(crate) struct Pipeline {
+    /// The broadphases of the contact stages.
+    pub(crate) broadphase: Broadphases,
+}
+
+impl Pipeline {
+    /// The pipeline of a `dim` scene; `voxels` is the classic voxel grid's (extents, voxels per
+    /// axis), `None` for the modern broadphase alone.
+    ///
+    /// # Errors
+    /// [`SimError::Collide`] for bad extents or voxel counts.
+    pub(crate) fn new(dim: Dim, voxels: Option<(SceneExtents, usize)>) -> Result<Self, SimError> {
+        let voxel = match voxels {
+            Some((extents, n)) => Some(VoxelBroadphase::new(dim, extents, n)?),
+            None => None,
+        };
+        Ok(Self {
+            broadphase: Broadphases {
+                grid: GridBroadphase::new(dim),
+                patch_grid: GridBroadphase::new(dim),
+                voxel,
+            },
+        })
+    }
+}

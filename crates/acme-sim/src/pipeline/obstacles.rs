@@ -1,0 +1,155 @@
+//! Stage: contacts between bodies and static obstacles — patches in the surface model,
+//! peripheral particles with their bumpers otherwise.
+
+use std::collections::{BTreeMap, HashMap, HashSet};
+
+use acme_collide::{Obstacle, PointCloud, obstacle_contacts as find_obstacle_contacts};
+use acme_core::{BodyHandle, BodySet, Mode};
+use acme_shape::{Real, Vector};
+
+use super::contact::{Touching, bumper_stiffness, contact_area, motion, tolerance};
+use crate::SimError;
+use crate::config::{ContactModel, SimConfig};
+use crate::contact::{PairHistory, bumper_force, grown_offset, step_allowance};
+use crate::events::Partner;
+use crate::state::{BodyStates, BumperMaps, ContactLedger, ObstacleKey};
+
+/// Stage: every body against every obstacle at the current positions. Reads the bodies and
+/// obstacles; adds contact forces and stiffnesses to the body states (and refreshes the
+/// patches of a body the body-pair stage did not); updates the obstacle bumper histories and
+/// offsets and the pair histories; records each contact in `touching` and its force in
+/// `ledger`.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn obstacle_contacts(
+    bodies: &BodySet,
+    obstacles: &[Obstacle],
+    states: &mut BodyStates,
+    bumpers: &mut BumperMaps<ObstacleKey>,
+    pair_history: &mut BTreeMap<(BodyHandle, Partner), PairHistory>,
+    ledger: &mut ContactLedger,
+    config: &SimConfig,
+    dt: Real,
+    touching: &mut Touching,
+) -> Result<(), SimError> {
+    if obstacles.is_empty() {
+        return Ok(());
+    }
+    let d_t = tolerance(config, bodies)?;
+    let damping = config.damping;
+    let beta = match config.contact {
+        ContactModel::Surface { beta } => Some(beta),
+        ContactModel::Bumper { .. } => None,
+    };
+    let mut live: HashSet<ObstacleKey> = HashSet::new();
+    let offsets_on = config.mode == Mode::Modern;
+    let mut offsets_now: HashMap<ObstacleKey, (Real, Real)> = HashMap::new();
+    for (h, body) in bodies.iter() {
+        let surface = beta.is_some() && !body.surface.is_empty();
+        let st = states.get_mut(h).expect("state of a live body");
+        let e = body.material.restitution();
+        for (oi, obstacle) in obstacles.iter().enumerate() {
+            let key = (h, Partner::Obstacle(oi));
+            if surface {
+                let kappa = beta.unwrap_or(1.0) * body.material.young_modulus() / body.cell_size;
+                if st.patches.len() != body.surface.len() || st.patch_pos.is_empty() {
+                    st.patches = body.surface.current_patches(&body.particles);
+                    st.patch_pos = st.patches.iter().map(|p| p.centroid).collect();
+                    st.patch_ids = (0..st.patches.len() as u32).collect();
+                }
+                let mut pushes: Vec<(usize, Vector, Real)> = Vec::new();
+                let mut f_el = 0.0;
+                let mut normal_sum = Vector::ZERO;
+                for (pi, patch) in st.patches.iter().enumerate() {
+                    let (d, n) = obstacle.signed_distance(patch.centroid)?;
+                    if d < 0.0 {
+                        // No overlap offset here: obstacle patches are the surface of a
+                        // body with a whole cell, and offsets on them were measured to add
+                        // energy (shatter: +2.1 % against −0.5 % without).
+                        let overlap = -d;
+                        let area = contact_area(body, patch.area);
+                        let mag = kappa * area * overlap;
+                        pushes.push((pi, n * mag, kappa * area));
+                        f_el += mag;
+                        normal_sum += n * mag;
+                    }
+                }
+                if pushes.is_empty() {
+                    continue;
+                }
+                touching.insert(key);
+                let (mass, com, momentum) = motion(body);
+                let hist = pair_history.entry(key).or_insert_with(|| {
+                    let n = normal_sum.normalize_or_zero();
+                    PairHistory::new(n, com.dot(n))
+                });
+                let delta = hist.touch - com.dot(hist.normal);
+                let rate = -(momentum / mass).dot(hist.normal);
+                let lambda = hist.scale(damping, e, mass, delta, rate, f_el);
+                let mut total = Vector::ZERO;
+                for (pi, f, k) in pushes {
+                    total += f * lambda;
+                    body.surface.spread(pi, f * lambda, &mut st.force);
+                    for (c, w) in body.surface.corners[pi]
+                        .iter()
+                        .zip(&body.surface.weights[pi])
+                    {
+                        st.contact_k[*c as usize] += w.abs() * k;
+                    }
+                }
+                ledger.obstacle_total += f_el * lambda;
+                ledger.record(h, Partner::Obstacle(oi), total, f_el * lambda);
+            } else {
+                let cloud = PointCloud::new(h.index, &body.particles.position, &st.peripheral);
+                let contacts = find_obstacle_contacts(obstacle, &cloud, 0.5 * d_t)?;
+                if contacts.is_empty() {
+                    continue;
+                }
+                let k = bumper_stiffness(body);
+                let mut any = false;
+                let (mut total, mut normal) = (Vector::ZERO, 0.0);
+                for c in contacts {
+                    let i = c.point as usize;
+                    let overlap = 0.5 * d_t - c.distance;
+                    // At the new positions, as for body pairs.
+                    let v = body.particles.velocity[i] + st.accel_old[i] * dt;
+                    let rate = -v.dot(c.normal);
+                    let hkey = (h, c.point, oi);
+                    live.insert(hkey);
+                    let hist = bumpers.history.entry(hkey).or_default();
+                    let m = body.particles.mass[i];
+                    let mut overlap = overlap;
+                    if offsets_on && overlap > 0.0 {
+                        let (last_offset, last_overlap) =
+                            bumpers.offsets.get(&hkey).copied().unwrap_or((0.0, 0.0));
+                        let allowed =
+                            step_allowance(v, st.accel_old[i], c.normal, dt, body.cell_size);
+                        let offset = grown_offset(last_offset, last_overlap, overlap, allowed);
+                        offsets_now.insert(hkey, (offset, overlap));
+                        overlap -= offset;
+                    }
+                    let mag = bumper_force(damping, hist, k, e, m, overlap, rate);
+                    if overlap <= 0.0 {
+                        continue;
+                    }
+                    any = true;
+                    st.force[i] += c.normal * mag;
+                    st.contact_k[i] += k;
+                    if config.skip_unaffected {
+                        st.affected[i] = true;
+                    }
+                    total += c.normal * mag;
+                    normal += mag;
+                }
+                if any {
+                    touching.insert(key);
+                    ledger.obstacle_total += normal;
+                    ledger.record(h, Partner::Obstacle(oi), total, normal);
+                }
+            }
+        }
+    }
+    // A particle that left the obstacle starts its next contact afresh.
+    bumpers.history.retain(|k, _| live.contains(k));
+    bumpers.offsets = offsets_now;
+    Ok(())
+}

@@ -1,0 +1,64 @@
+//! Stages of the force pass that act on each body alone: the internal springs, and the
+//! accelerations from the summed forces.
+
+use acme_core::BodySet;
+use acme_shape::{Real, Vector};
+
+use crate::config::SimConfig;
+use crate::dissipation::ContactDamping;
+use crate::forces::{SpringLaw, spring_forces};
+use crate::state::BodyStates;
+
+/// Stage: every body's spring forces at the current positions (overwriting the states'
+/// forces), with the spring dashpot on the half-step velocity `v + ½·a·dt` when `dt` > 0.
+/// Clears the contact stiffnesses and the patches of the last pass. Reads the bodies and
+/// the configuration; writes the states (forces, spring extremes, scratch).
+pub(crate) fn spring_pass(bodies: &BodySet, states: &mut BodyStates, config: &SimConfig, dt: Real) {
+    let classic = config.damping == ContactDamping::ClassicSpring;
+    let zeta = config.internal_damping;
+    let skip = config.skip_unaffected;
+    for (h, body) in bodies.iter() {
+        let st = states.get_mut(h).expect("state of a live body");
+        let law = SpringLaw {
+            classic_extension: classic.then(|| body.material.restitution()),
+            dashpot: zeta,
+        };
+        let half_v: Vec<Vector>;
+        let velocity: &[Vector] = if zeta.is_some() && dt > 0.0 {
+            half_v = body
+                .particles
+                .velocity
+                .iter()
+                .zip(&st.accel_old)
+                .map(|(v, a)| *v + *a * (0.5 * dt))
+                .collect();
+            &half_v
+        } else {
+            &body.particles.velocity
+        };
+        let affected = skip.then_some(st.affected.as_slice());
+        st.extremes = Some(spring_forces(
+            body,
+            velocity,
+            law,
+            affected,
+            &mut st.spring_scratch,
+            &mut st.force,
+        ));
+        st.contact_k.iter_mut().for_each(|k| *k = 0.0);
+        // The patches of the last pass are stale: the body-pair stage or the obstacle stage
+        // (for a body that meets no other) computes them afresh (tests/single_body_wall.rs).
+        st.patch_pos.clear();
+    }
+}
+
+/// Stage: `a = f/m + g` for every particle. Reads the masses and the states' forces; writes
+/// the states' accelerations.
+pub(crate) fn accelerations(bodies: &BodySet, states: &mut BodyStates, gravity: Vector) {
+    for (h, body) in bodies.iter() {
+        let st = states.get_mut(h).expect("state of a live body");
+        for ((a, f), m) in st.accel.iter_mut().zip(&st.force).zip(&body.particles.mass) {
+            *a = *f / *m + gravity;
+        }
+    }
+}

@@ -1,0 +1,152 @@
+//! Stage: the step length — the configured rule against the stability bound 2/ω_max of the
+//! lattices and the contacts of the last force pass.
+
+use acme_core::{Body, BodySet};
+use acme_shape::{Real, Vector};
+
+use super::contact::bumper_stiffness;
+use crate::SimError;
+use crate::config::{SimConfig, TimestepRule};
+use crate::state::BodyStates;
+use crate::timestep::{DisplacementBound, VelocityBox, add_outer, omega_sq};
+
+/// Where the lattice part of ω² comes from.
+#[derive(Clone, Copy, Debug)]
+pub(crate) enum Lattice {
+    /// The value each state computed when the run started (or was restarted).
+    Stored,
+    /// Computed now from the bodies, with the thesis's extension rule when `classic` (a run
+    /// not started yet, whose states may be missing or stale).
+    Fresh {
+        /// The classic extension rule is on.
+        classic: bool,
+    },
+}
+
+/// Largest ω² over all particles: lattice plus the contact stiffness of the last pass. Reads
+/// the bodies and their states.
+pub(crate) fn omega_max_sq(bodies: &BodySet, states: &BodyStates, lattice: Lattice) -> Real {
+    let mut w2: Real = 0.0;
+    for (h, body) in bodies.iter() {
+        let st = states.get(h);
+        let lattice_w2 = match (lattice, st) {
+            (Lattice::Fresh { classic }, _) => {
+                lattice_omega_sq(body, classic.then(|| body.material.restitution()))
+            }
+            (Lattice::Stored, Some(st)) => st.lattice_omega_sq,
+            (Lattice::Stored, None) => continue,
+        };
+        let mut contact: Real = 0.0;
+        // A state sized for other particles is reset before the next pass: no contact then.
+        if let Some(st) = st.filter(|s| s.accel.len() == body.particle_count()) {
+            for (k, m) in st.contact_k.iter().zip(&body.particles.mass) {
+                if *k > 0.0 {
+                    contact = contact.max(2.0 * k / m);
+                }
+            }
+        }
+        w2 = w2.max(lattice_w2 + contact);
+    }
+    w2
+}
+
+/// Stage: the step length for the next step. Reads the configuration, the bodies and their
+/// states (contact stiffness, spring extremes); `obstacles` says whether any obstacle exists.
+///
+/// # Errors
+/// [`SimError::UnstableTimestep`] for a fixed step above the bound;
+/// [`SimError::InvalidParameter`] when no rule gives a step.
+pub(crate) fn choose_dt(
+    config: &SimConfig,
+    bodies: &BodySet,
+    states: &BodyStates,
+    obstacles: bool,
+) -> Result<Real, SimError> {
+    let w2 = omega_max_sq(bodies, states, Lattice::Stored);
+    let bound = if w2 > 0.0 {
+        2.0 / w2.sqrt()
+    } else {
+        Real::INFINITY
+    };
+    match config.timestep {
+        TimestepRule::Fixed(dt) => {
+            if dt > bound {
+                return Err(SimError::UnstableTimestep { dt, bound });
+            }
+            Ok(dt)
+        }
+        TimestepRule::FixedUnchecked(dt) => Ok(dt),
+        TimestepRule::Displacement { trial, rho } => {
+            displacement_bound(bodies, states, obstacles).classic_step(trial, rho)
+        }
+        TimestepRule::Stable { rho, safety } => {
+            let trial = safety * bound;
+            if !trial.is_finite() {
+                return Err(SimError::InvalidParameter {
+                    field: "timestep",
+                    reason: "no spring and no contact bounds the step: use a fixed step".into(),
+                });
+            }
+            displacement_bound(bodies, states, obstacles).classic_step(trial, rho)
+        }
+    }
+}
+
+/// The inputs of the thesis's rule over the whole scene.
+fn displacement_bound(bodies: &BodySet, states: &BodyStates, obstacles: bool) -> DisplacementBound {
+    let mut k_max: Real = 0.0;
+    let mut d_min = Real::INFINITY;
+    let mut d_max: Real = 0.0;
+    let mut m_min = Real::INFINITY;
+    let mut velocities = VelocityBox::EMPTY;
+    for (h, body) in bodies.iter() {
+        velocities.extend(&body.particles.velocity);
+        m_min = body.particles.mass.iter().fold(m_min, |a, &b| a.min(b));
+        match states.get(h).and_then(|s| s.extremes) {
+            Some(x) if x.d_max > 0.0 => {
+                d_min = d_min.min(x.d_min);
+                d_max = d_max.max(x.d_max);
+                k_max = k_max.max(x.k_max);
+            }
+            // A body without springs: its cell size stands for its separations.
+            _ => {
+                d_min = d_min.min(body.cell_size);
+                d_max = d_max.max(body.cell_size);
+                k_max = k_max.max(bumper_stiffness(body));
+            }
+        }
+    }
+    // Obstacles do not move: a lone body's speed relative to them counts too.
+    if obstacles {
+        velocities.add(Vector::ZERO);
+    }
+    DisplacementBound {
+        s_max: velocities.max_relative_speed(),
+        k_max,
+        d_max,
+        d_min,
+        m_min,
+    }
+}
+
+/// Largest ω² of a body's lattice, `2·λ_max(Σ k n nᵀ)/m` per particle.
+pub(crate) fn lattice_omega_sq(body: &Body, classic_extension: Option<Real>) -> Real {
+    let p = &body.particles;
+    let s = &body.springs;
+    let mut w2: Real = 0.0;
+    for i in 0..p.len() {
+        let mut m = [0.0; 6];
+        for &sp in body.spring_table.of(i as u32) {
+            let sp = sp as usize;
+            let [a, b] = s.ends[sp];
+            let d = p.position[b as usize] - p.position[a as usize];
+            let mut k = s.stiffness[sp];
+            if let Some(e) = classic_extension {
+                k /= e * e;
+            }
+            add_outer(&mut m, k, d.normalize_or_zero());
+        }
+        w2 = w2.max(omega_sq(m, p.mass[i]));
+    }
+    w2
+}
