@@ -289,4 +289,29 @@ mod tests {
         assert!((r[0].impulse - 0.1 * (-2.0 * Vector::X)).length() < 1e-15);
         assert!((r[1].impulse - 0.1 * Vector::Y).length() < 1e-15);
     }
+
+    #[test]
+    fn a_warm_ledger_reuses_its_buffers() {
+        let mut l = ContactLedger::default();
+        let pass = |l: &mut ContactLedger, n: u32| {
+            l.begin();
+            for i in 0..n {
+                l.record(h(i), Partner::Obstacle(0), Vector::Z, 1.0);
+            }
+            l.close(1e-3, Integrator::VelocityVerlet);
+        };
+        // Two passes warm all three buffers (they rotate between `now` and `start`).
+        pass(&mut l, 8);
+        pass(&mut l, 8);
+        let buffers = |l: &ContactLedger| {
+            let mut b = [l.now.as_ptr(), l.start.as_ptr(), l.records.as_ptr()];
+            b[..2].sort();
+            b
+        };
+        let warm = buffers(&l);
+        for n in [8, 3, 0, 8] {
+            pass(&mut l, n);
+            assert_eq!(buffers(&l), warm, "a pass of {n} contacts allocated");
+        }
+    }
 }
