@@ -115,7 +115,10 @@ fn check_particles(body: &Body, bad: &Bad<'_>) -> Result<(), SimError> {
                 format!("must be positive and finite, got {m}"),
             );
         }
-        if p.site[i].iter().any(|c| c.abs() > SITE_LIMIT) {
+        if p.site[i]
+            .iter()
+            .any(|c| !(-SITE_LIMIT..=SITE_LIMIT).contains(c))
+        {
             let reason = format!("lies outside ±2³⁰: {:?}", p.site[i]);
             return bad(item, "particles.site", reason);
         }
