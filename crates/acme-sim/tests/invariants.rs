@@ -175,19 +175,35 @@ fn apply(sim: &mut Simulation, edit: &Edit, mode: Mode) {
     let valid = sim.validate().is_ok();
     let pick = |b: usize| handles.get(b % handles.len().max(1)).copied();
     let scene = sim.scene_mut();
-    fn body_of<'a>(scene: &'a mut Scene, h: Option<BodyHandle>) -> Option<&'a mut Body> {
+    fn body_of(scene: &mut Scene, h: Option<BodyHandle>) -> Option<&mut Body> {
         h.and_then(|h| scene.bodies.get_mut(h))
     }
     match edit.clone() {
-        Edit::PopPosition(b) => drop(body_of(scene, pick(b)).map(|x| x.particles.position.pop())),
+        Edit::PopPosition(b) => {
+            if let Some(x) = body_of(scene, pick(b)) {
+                x.particles.position.pop();
+            }
+        }
         Edit::PushVelocity(b, v) => {
-            body_of(scene, pick(b)).map(|x| x.particles.velocity.push(v));
+            if let Some(x) = body_of(scene, pick(b)) {
+                x.particles.velocity.push(v);
+            }
         }
-        Edit::PopMass(b) => drop(body_of(scene, pick(b)).map(|x| x.particles.mass.pop())),
+        Edit::PopMass(b) => {
+            if let Some(x) = body_of(scene, pick(b)) {
+                x.particles.mass.pop();
+            }
+        }
         Edit::PushSite(b) => {
-            body_of(scene, pick(b)).map(|x| x.particles.site.push([0, 0, 0]));
+            if let Some(x) = body_of(scene, pick(b)) {
+                x.particles.site.push([0, 0, 0]);
+            }
         }
-        Edit::PopClass(b) => drop(body_of(scene, pick(b)).map(|x| x.particles.class.pop())),
+        Edit::PopClass(b) => {
+            if let Some(x) = body_of(scene, pick(b)) {
+                x.particles.class.pop();
+            }
+        }
         Edit::SetPosition(b, i, v) => {
             if let Some(x) = body_of(scene, pick(b)).and_then(|x| at(&mut x.particles.position, i))
             {
@@ -240,7 +256,9 @@ fn apply(sim: &mut Simulation, edit: &Edit, mode: Mode) {
             }
         }
         Edit::PopRestLength(b) => {
-            drop(body_of(scene, pick(b)).map(|x| x.springs.rest_length.pop()))
+            if let Some(x) = body_of(scene, pick(b)) {
+                x.springs.rest_length.pop();
+            }
         }
         Edit::PushSpring(b, p, q) => {
             if let Some(x) = body_of(scene, pick(b)) {
@@ -267,7 +285,11 @@ fn apply(sim: &mut Simulation, edit: &Edit, mode: Mode) {
                 x[0] = w;
             }
         }
-        Edit::PopPatchWeights(b) => drop(body_of(scene, pick(b)).map(|x| x.surface.weights.pop())),
+        Edit::PopPatchWeights(b) => {
+            if let Some(x) = body_of(scene, pick(b)) {
+                x.surface.weights.pop();
+            }
+        }
         Edit::SetCellSize(b, l) => {
             if let Some(x) = body_of(scene, pick(b)) {
                 x.cell_size = l;
