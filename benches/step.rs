@@ -146,7 +146,7 @@ fn step(c: &mut Criterion) {
     // What a step pays besides the spring loop: the watchdog's energy account (every 16th
     // step) and the stability bound, each measured alone on the 6 + 12 sphere.
     let mut group = c.benchmark_group("sphere60_parts");
-    let (mut sim, _) = simulation(Stencil::FaceDiagonal);
+    let (sim, _) = simulation(Stencil::FaceDiagonal);
     for threads in [1usize, 2] {
         let pool = rayon::ThreadPoolBuilder::new()
             .num_threads(threads)
