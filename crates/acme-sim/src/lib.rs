@@ -50,7 +50,7 @@
 //!
 //! | # | stage | reads | writes |
 //! |---|---|---|---|
-//! | 0 | **start** (first step, and the first after [`Simulation::scene_mut`]): check the invariants ([`Simulation::validate`]), bring the states in line with the bodies (forget removed ones), then stages 2 and 3–7 with `dt = 0` and reset the watchdog | bodies | states, contact histories, forces, accelerations |
+//! | 0 | **start** (first step, and the first after [`Simulation::scene_mut`]): check the invariants ([`Simulation::validate`]), bring the states in line with the bodies (forget removed ones), run stages 2a–7 with `dt = 0`, reset the watchdog | bodies | states, contact histories, forces, accelerations |
 //! | 1 | **timestep**: the configured rule against 2/ω_max of the lattices and the last pass's contacts | config, bodies (velocities, masses), states (ω², contact stiffness, spring extremes) | — |
 //! | 2 | **drift**: `x += v·dt + ½·a·dt²`, the accelerations kept as the step's start | velocities, accelerations | positions, `accel_old` |
 //! | 2a | **affected front** (classic `skip_unaffected`): neighbours of affected particles join | springs | affected masks |
