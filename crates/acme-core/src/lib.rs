@@ -11,7 +11,9 @@
 //!   constants and Poisson's ratios.
 //! - [`Body`]: particles ([`Particles`]) and springs ([`Springs`]) in struct-of-arrays form,
 //!   the particle → spring table ([`SpringTable`]) and the [`EmbeddedSurface`].
-//! - [`Scene`], [`BodySet`], [`BodyHandle`].
+//! - [`Body::builder`] ([`BodyBuilder`]): the one way to cut a body from a solid for a run mode.
+//! - [`Scene`], [`BodySet`], [`BodyHandle`], and [`Coarena`] for data kept beside the bodies
+//!   under the same handles.
 //! - [`statics`]: a linear static solver for spring networks (the static response of a body
 //!   to prescribed displacements and loads), and [`statics::block_grid`], a filled box of cells.
 //! - [`Mode`]: classic or modern, shared by every crate.
@@ -42,6 +44,7 @@
 
 mod body;
 mod builder;
+mod coarena;
 mod error;
 mod lattice;
 mod material;
@@ -55,6 +58,7 @@ mod surface;
 pub use acme_shape::{Dim, Real, SurfacePatch, Vector};
 pub use body::Body;
 pub use builder::{BodyBuilder, PATCH_SPACING, Resolution};
+pub use coarena::Coarena;
 pub use error::CoreError;
 pub use material::{DentThreshold, FractureThreshold, MassSpec, Material, MaterialBuilder};
 pub use options::{LatticeOptions, Mode};

@@ -1032,7 +1032,7 @@ pub fn lattice_kernel_study(
         ),
     )?;
     scene.bodies.insert(body);
-    let mut sim = Simulation::new(scene, SimConfig::modern())?;
+    let sim = Simulation::new(scene, SimConfig::modern())?;
     let dt = 0.5 * sim.stability_bound();
     let (x64, t64) = kernel_f64(&lattice, &x0, &v0, dt, steps);
     let (x32, t32) = kernel_f32(&lattice, &x0, &v0, dt, steps);
