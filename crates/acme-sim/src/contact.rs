@@ -256,6 +256,38 @@ pub(crate) fn step_allowance(v: Vector, a: Vector, normal: Vector, dt: Real, l: 
     2.0 * (v.dot(normal).abs() * dt + 0.5 * a.length() * dt * dt) + 1e-6 * l
 }
 
+/// The damping force of a pair along the line of its centres, on the body whose elastic
+/// contact force along that line is `f_line`: `(λ − 1)·f_line`, the part of the contact force
+/// the pair model takes away. It acts on the body's centre of mass (every particle in
+/// proportion to its mass, [`spread_by_mass`]), and only while the pair separates (`rate` < 0,
+/// the approach rate of the centres); zero in the first force pass (`dt` = 0).
+///
+/// Why on the centres and not on the patches: the pair model's λ follows the approach of the
+/// centres, but the surfaces in contact do not move with them. At the start of every rebound
+/// the bulk behind the contact still compresses it, and a body resting on a support vibrates
+/// against it while its centre stands still. A factor λ < 1 on the patch forces while the
+/// surfaces close in brakes them less than the elastic force would, and pumps energy into the
+/// vibration (issue 11: a disc dropped on the floor climbed back above its drop energy while
+/// resting, a pile of 25 discs to +1405 %). On the centres the damping force sees exactly the
+/// motion it opposes, so its power `(λ − 1)·f_line·rate` is never positive, and the centres
+/// move as under the scaled force, so the pair's restitution is what the model sets. A
+/// uniform force (the same acceleration for every particle) excites no vibration.
+pub(crate) fn centre_damping(lambda: Real, f_line: Real, rate: Real, dt: Real) -> Real {
+    if lambda >= 1.0 || rate >= 0.0 || dt <= 0.0 {
+        return 0.0;
+    }
+    (lambda - 1.0) * f_line
+}
+
+/// Adds `force` to `body`'s particle forces in proportion to their masses (a uniform
+/// acceleration `force / M`).
+pub(crate) fn spread_by_mass(body: &acme_core::Body, force: Vector, into: &mut [Vector]) {
+    let m: Real = body.particles.mass.iter().sum();
+    for (f, mi) in into.iter_mut().zip(&body.particles.mass) {
+        *f += force * (*mi / m);
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

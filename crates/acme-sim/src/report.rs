@@ -16,13 +16,17 @@ pub struct Energy {
     pub spring: f64,
     /// −Σ m g·x.
     pub gravity: f64,
+    /// Elastic energy held in the contact layers (penalty patches and bumper springs) at the
+    /// last force pass: ½·k·g² per contact.
+    pub contact: f64,
 }
 
 impl Energy {
-    /// Kinetic + spring + gravity (contact layers hold a small extra amount while touching).
+    /// Kinetic + spring + gravity + contact: the mechanical energy, conserved by an elastic
+    /// run up to the integrator's error.
     #[must_use]
     pub fn total(&self) -> f64 {
-        self.kinetic + self.spring + self.gravity
+        self.kinetic + self.spring + self.gravity + self.contact
     }
 }
 
@@ -41,6 +45,10 @@ pub struct StepReport {
     /// Sum of the normal contact forces on obstacles this step (N): the sum of
     /// [`ContactForce::normal`] over the body–obstacle contacts.
     pub obstacle_force: Real,
+    /// Work of the contact damping in this step (J), never positive: the pair models' force
+    /// on the centres of mass times their approach over the step (see
+    /// [`ContactDamping`](crate::ContactDamping)).
+    pub damping_work: Real,
 }
 
 /// The contact force between one body and one partner (another body or an obstacle) in a

@@ -137,6 +137,10 @@ pub(crate) struct ContactLedger {
     pub(crate) body_total: Real,
     /// Σ normal over body–obstacle contacts (StepReport.obstacle_force).
     pub(crate) obstacle_total: Real,
+    /// Work of the contact damping this pass (StepReport.damping_work, ≤ 0).
+    pub(crate) damping_work: Real,
+    /// Elastic energy of the contact layers at this pass (Energy.contact).
+    pub(crate) contact_energy: Real,
 }
 
 impl ContactLedger {
@@ -145,6 +149,8 @@ impl ContactLedger {
         self.now.clear();
         self.body_total = 0.0;
         self.obstacle_total = 0.0;
+        self.damping_work = 0.0;
+        self.contact_energy = 0.0;
     }
 
     /// The force `force` (and normal magnitude `normal`) on `body` from `partner` this pass.

@@ -170,9 +170,13 @@ impl Simulation {
                 kinetic: Real::NAN,
                 spring: Real::NAN,
                 gravity: Real::NAN,
+                contact: Real::NAN,
             };
         }
-        scene_energy(&self.scene.bodies, &self.config)
+        Energy {
+            contact: self.contacts.ledger.contact_energy,
+            ..scene_energy(&self.scene.bodies, &self.config)
+        }
     }
 
     /// The stability bound 2/ω_max now, with the contacts of the last force evaluation (NaN
@@ -243,6 +247,7 @@ impl Simulation {
             step: self.step,
             contact_force: self.contacts.ledger.body_total,
             obstacle_force: self.contacts.ledger.obstacle_total,
+            damping_work: self.contacts.ledger.damping_work,
         })
     }
 

@@ -961,8 +961,7 @@ pub fn stability_bound(size: Size) -> Vec<CaseResult> {
             let l = 0.01;
             let body = block("block", [8, 8, 8], l, Vector::ZERO, options, &rubber(1.0)?)?;
             let ext = Vector::splat(0.2);
-            let sim =
-                Simulation::new(scene(-ext, ext, vec![body])?, SimConfig::for_mode(mode))?;
+            let sim = Simulation::new(scene(-ext, ext, vec![body])?, SimConfig::for_mode(mode))?;
             let reference = factor * l / bar_speed();
             Ok(vec![
                 CaseResult::new(

@@ -46,12 +46,12 @@ pub use glam;
 pub mod prelude {
     pub use acme_collide::Obstacle;
     pub use acme_core::{
-        Body, BodyBuilder, BodyHandle, CoreError, DentThreshold, FractureThreshold,
-        LatticeOptions, Material, MaterialBuilder, Mode, Resolution, Scene, Stencil,
+        Body, BodyBuilder, BodyHandle, CoreError, DentThreshold, FractureThreshold, LatticeOptions,
+        Material, MaterialBuilder, Mode, Resolution, Scene, Stencil,
     };
     pub use acme_shape::{
-        CellGrid, CellState, Circle, Dim, FillMethod, NurbsCurve, NurbsSurface, PolyMesh,
-        Polygon, RasterOptions, Real, ShapeError, Shell, Solid, Sphere, Vector,
+        CellGrid, CellState, Circle, Dim, FillMethod, NurbsCurve, NurbsSurface, PolyMesh, Polygon,
+        RasterOptions, Real, ShapeError, Shell, Solid, Sphere, Vector,
     };
     pub use acme_sim::analysis::{
         ElasticSphere, HertzReference, ImpactMeasurement, ImpactMeter, Piece, Tally, pieces,

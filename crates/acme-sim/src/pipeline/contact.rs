@@ -11,7 +11,8 @@ use acme_shape::{Real, Vector};
 use crate::SimError;
 use crate::config::{ContactModel, SimConfig};
 use crate::contact::{
-    PairHistory, bumper_force, grown_offset, linearised_weights, solve, step_allowance,
+    PairHistory, bumper_force, centre_damping, grown_offset, linearised_weights, solve,
+    spread_by_mass, step_allowance,
 };
 use crate::dissipation::WaltonBraun;
 use crate::events::Partner;
@@ -179,6 +180,9 @@ fn bumper_contacts(
             sa.affected[i] = true;
             sb.affected[j] = true;
             ledger.body_total += mag;
+            if overlap > 0.0 {
+                ledger.contact_energy += 0.5 * k * overlap * overlap;
+            }
             on_a -= f;
             normal += mag;
         }
@@ -307,9 +311,11 @@ fn surface_contacts(
         let f_el: Real = pushes.iter().map(|p| p.force.dot(hist.normal).abs()).sum();
         let e = ba.material.restitution().min(bb.material.restitution());
         let lambda = hist.scale(config.damping, e, ma * mb / (ma + mb), delta, rate, f_el);
+        // The patches feel the elastic force; the pair's damping acts on the centres of mass
+        // (contact.rs, `centre_damping`).
         let mut on_a = Vector::ZERO;
         for push in &pushes {
-            let f = push.force * lambda;
+            let f = push.force;
             let (on, other) = match push.side {
                 Side::A => {
                     on_a += f;
@@ -329,6 +335,18 @@ fn surface_contacts(
                 other.contact_k[*c as usize] += w.abs() * push.stiffness;
             }
         }
+        let line = (cb - ca).normalize_or_zero();
+        let c = centre_damping(lambda, on_a.dot(line), rate, dt);
+        if c != 0.0 {
+            spread_by_mass(ba, c * line, &mut sa.force);
+            spread_by_mass(bb, -c * line, &mut sb.force);
+            on_a += c * line;
+            ledger.damping_work += c * rate * dt;
+        }
+        ledger.contact_energy += pushes
+            .iter()
+            .map(|p| 0.5 * p.stiffness * (p.overlap - p.offset).powi(2))
+            .sum::<Real>();
         ledger.body_total += f_el * lambda;
         ledger.record(ha, Partner::Body(hb), on_a, f_el * lambda);
     }

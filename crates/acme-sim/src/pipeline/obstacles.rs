@@ -10,7 +10,9 @@ use acme_shape::{Real, Vector};
 use super::contact::{Touching, bumper_stiffness, contact_area, motion, tolerance};
 use crate::SimError;
 use crate::config::{ContactModel, SimConfig};
-use crate::contact::{PairHistory, bumper_force, grown_offset, step_allowance};
+use crate::contact::{
+    PairHistory, bumper_force, centre_damping, grown_offset, spread_by_mass, step_allowance,
+};
 use crate::events::Partner;
 use crate::state::{BodyStates, BumperMaps, ContactLedger, ObstacleKey};
 
@@ -68,6 +70,7 @@ pub(crate) fn obstacle_contacts(
                         let overlap = -d;
                         let area = contact_area(body, patch.area);
                         let mag = kappa * area * overlap;
+                        ledger.contact_energy += 0.5 * mag * overlap;
                         pushes.push((pi, n * mag, kappa * area));
                         f_el += mag;
                         normal_sum += n * mag;
@@ -85,16 +88,25 @@ pub(crate) fn obstacle_contacts(
                 let delta = hist.touch - com.dot(hist.normal);
                 let rate = -(momentum / mass).dot(hist.normal);
                 let lambda = hist.scale(damping, e, mass, delta, rate, f_el);
+                // Elastic on the patches, the damping on the centre of mass (contact.rs,
+                // `centre_damping`).
                 let mut total = Vector::ZERO;
                 for (pi, f, k) in pushes {
-                    total += f * lambda;
-                    body.surface.spread(pi, f * lambda, &mut st.force);
+                    total += f;
+                    body.surface.spread(pi, f, &mut st.force);
                     for (c, w) in body.surface.corners[pi]
                         .iter()
                         .zip(&body.surface.weights[pi])
                     {
                         st.contact_k[*c as usize] += w.abs() * k;
                     }
+                }
+                let n = hist.normal;
+                let c = centre_damping(lambda, normal_sum.dot(n), rate, dt);
+                if c != 0.0 {
+                    spread_by_mass(body, c * n, &mut st.force);
+                    total += c * n;
+                    ledger.damping_work += -c * rate * dt;
                 }
                 ledger.obstacle_total += f_el * lambda;
                 ledger.record(h, Partner::Obstacle(oi), total, f_el * lambda);
@@ -132,6 +144,7 @@ pub(crate) fn obstacle_contacts(
                         continue;
                     }
                     any = true;
+                    ledger.contact_energy += 0.5 * k * overlap * overlap;
                     st.force[i] += c.normal * mag;
                     st.contact_k[i] += k;
                     if config.skip_unaffected {

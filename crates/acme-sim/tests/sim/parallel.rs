@@ -1,7 +1,6 @@
 //! The parallel force loop gives bit for bit the serial result: a few steps of a body larger
 //! than one work chunk, in a 1-thread and a 2-thread rayon pool, must leave identical
 //! positions, velocities and energies.
-#![cfg(feature = "parallel")]
 
 use acme_core::statics::block_grid;
 use acme_core::{Body, LatticeOptions, Material, Mode, Scene, Stencil};

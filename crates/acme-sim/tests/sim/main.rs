@@ -1,0 +1,17 @@
+//! acme-sim's integration tests, one binary with a module per topic. proptest keeps the
+//! regressions of a binary with a `main.rs` in `tests/proptest-regressions/<module>.txt`.
+
+mod affected;
+mod contact_2d;
+mod contact_forces;
+mod fracture_energy;
+mod fracture_props;
+mod golden;
+mod internal_damping;
+mod invariants;
+mod overlap_offsets;
+#[cfg(feature = "parallel")]
+mod parallel;
+mod resting_energy;
+mod single_body_wall;
+mod slot_reuse;
