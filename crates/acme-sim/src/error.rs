@@ -87,6 +87,38 @@ pub enum SimError {
         /// What is wrong with it.
         reason: String,
     },
+    /// A body built for one run mode in a simulation of the other (the mode is chosen once, in
+    /// [`SimConfig::mode`](crate::SimConfig::mode); build bodies for it with
+    /// [`Simulation::add_body`](crate::Simulation::add_body) or
+    /// [`BodyBuilder::build`](acme_core::BodyBuilder::build)).
+    #[error(
+        "body `{body}` ({handle:?}) was built for {body_mode:?} mode, the simulation runs in \
+         {config_mode:?} mode"
+    )]
+    ModeMismatch {
+        /// The body's name.
+        body: String,
+        /// Its handle.
+        handle: BodyHandle,
+        /// The mode its lattice options say it was built for.
+        body_mode: acme_core::Mode,
+        /// The configuration's mode.
+        config_mode: acme_core::Mode,
+    },
+    /// A body without an embedded surface under the modern surface contact, which needs one
+    /// (build it with [`Body::builder`](acme_core::Body::builder), or embed one with
+    /// [`Body::embed_surface`](acme_core::Body::embed_surface); for bumper springs in modern
+    /// mode choose [`ContactModel::Bumper`](crate::ContactModel::Bumper)).
+    #[error(
+        "body `{body}` ({handle:?}) has no embedded surface, which the surface contact needs: \
+         embed one, or choose ContactModel::Bumper"
+    )]
+    MissingSurface {
+        /// The body's name.
+        body: String,
+        /// Its handle.
+        handle: BodyHandle,
+    },
     /// A contact-detection error.
     #[error(transparent)]
     Collide(#[from] acme_collide::CollideError),

@@ -5,10 +5,46 @@
 use acme_core::{Body, BodyHandle, Scene};
 use acme_shape::{Dim, Real};
 
+use crate::config::{ContactModel, SimConfig};
 use crate::error::{BodyItem, SimError};
 
 /// Lattice sites lie within ±2³⁰ per axis, so a neighbour's coordinate never overflows.
 const SITE_LIMIT: i32 = 1 << 30;
+
+/// Checks that every body was built for the configuration's mode and has what that mode's
+/// contact model needs: an embedded surface for the modern surface contact, whose bodies would
+/// otherwise meet through the thesis's bumper springs without a word (issue 9: t_c −35 %,
+/// F_max +30 % at 20 cells per radius). Only the bodies `is_new` says are new are checked:
+/// the pieces that fracture makes keep their parent's standing. A body without a complete
+/// cell (grit, a single particle) needs no surface: it has none to carry.
+pub(crate) fn check_modes(
+    scene: &Scene,
+    config: &SimConfig,
+    is_new: impl Fn(BodyHandle) -> bool,
+) -> Result<(), SimError> {
+    for (handle, body) in scene.bodies.iter().filter(|(h, _)| is_new(*h)) {
+        if body.options.mode != config.mode {
+            return Err(SimError::ModeMismatch {
+                body: body.name.clone(),
+                handle,
+                body_mode: body.options.mode,
+                config_mode: config.mode,
+            });
+        }
+        // A body without a complete cell (a single particle, a chain) cannot carry a surface:
+        // it meets others through bumpers, as fracture's grit does.
+        if matches!(config.contact, ContactModel::Surface { .. })
+            && body.surface.is_empty()
+            && crate::damage::has_complete_cell(body)
+        {
+            return Err(SimError::MissingSurface {
+                body: body.name.clone(),
+                handle,
+            });
+        }
+    }
+    Ok(())
+}
 
 /// Checks the scene's dimension against the simulation's (`dim`) and every body.
 pub(crate) fn check_scene(scene: &Scene, dim: Dim) -> Result<(), SimError> {

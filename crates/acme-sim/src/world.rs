@@ -3,7 +3,7 @@
 //! and writes); the state they carry from step to step lives in `state.rs`.
 
 use acme_collide::{Obstacle, SceneExtents, VoxelBroadphase};
-use acme_core::{Mode, Scene};
+use acme_core::{BodyBuilder, BodyHandle, Mode, Scene};
 use acme_shape::{Dim, Real};
 
 use crate::SimError;
@@ -48,12 +48,15 @@ impl Simulation {
     /// # Errors
     /// [`SimError::InvalidParameter`] for a bad configuration value (named),
     /// [`SimError::InvalidBody`] for a body that breaks an invariant of the step (see
-    /// [`validate`](Self::validate)), and [`SimError::Collide`] for bad scene extents with the
+    /// [`validate`](Self::validate)), [`SimError::ModeMismatch`] for a body built for the
+    /// other mode, [`SimError::MissingSurface`] for a body without the embedded surface that
+    /// the surface contact needs, and [`SimError::Collide`] for bad scene extents with the
     /// classic broadphase.
     pub fn new(scene: Scene, config: SimConfig) -> Result<Self, SimError> {
         validate_config(&config)?;
         let dim = scene.dim;
         validate::check_scene(&scene, dim)?;
+        validate::check_modes(&scene, &config, |_| true)?;
         let voxels = (config.mode == Mode::Classic).then(|| {
             let (min, max) = scene.extents;
             (SceneExtents { min, max }, config.voxels_per_axis)
@@ -115,9 +118,25 @@ impl Simulation {
     /// # Errors
     /// [`SimError::InvalidBody`] naming the body (name and handle), the particle, spring or
     /// patch, the field and the reason; [`SimError::InvalidParameter`] (`scene.dim`) when the
-    /// scene's dimension was changed.
+    /// scene's dimension was changed; [`SimError::ModeMismatch`] and
+    /// [`SimError::MissingSurface`] for a body inserted since the last step that was built
+    /// for the other mode or lacks the surface the contact model needs.
     pub fn validate(&self) -> Result<(), SimError> {
-        validate::check_scene(&self.scene, self.dim)
+        validate::check_scene(&self.scene, self.dim)?;
+        validate::check_modes(&self.scene, &self.config, |h| !self.states.contains(h))
+    }
+
+    /// Builds a body for this simulation's mode (see [`BodyBuilder::build`]) and inserts it:
+    /// the one way to add a body that is sure to have what the mode needs. It takes part from
+    /// the next step on, as an edit through [`scene_mut`](Self::scene_mut) does.
+    ///
+    /// # Errors
+    /// [`SimError::Core`] when the body cannot be built (the builder's errors) or its
+    /// dimension is not the scene's.
+    pub fn add_body(&mut self, builder: &BodyBuilder) -> Result<BodyHandle, SimError> {
+        let body = builder.build(self.config.mode)?;
+        let handle = self.scene_mut().insert(body)?;
+        Ok(handle)
     }
 
     /// The configuration.

@@ -229,7 +229,7 @@ pub fn chain_wave_speed(size: Size) -> Vec<CaseResult> {
             Dim::Two,
             [200, 1, 1],
             LatticeOptions::modern(),
-            SimConfig::modern(),
+            block_config(Mode::Modern),
             0.0,
         )?;
         Ok(vec![
@@ -260,7 +260,7 @@ pub fn chain_wave_speed_bar(size: Size) -> Vec<CaseResult> {
             Dim::Three,
             cells,
             LatticeOptions::modern(),
-            SimConfig::modern(),
+            block_config(Mode::Modern),
             0.0,
         )?;
         let e_eff = bar_modulus(cells)?;
@@ -450,7 +450,10 @@ impl BarsSetup {
         Self {
             cells,
             section: 1,
-            lattice: LatticeOptions::classic(),
+            lattice: LatticeOptions {
+                mode: Mode::Modern,
+                ..LatticeOptions::classic()
+            },
             joint,
             step: None,
         }
@@ -961,7 +964,7 @@ pub fn stability_bound(size: Size) -> Vec<CaseResult> {
             let l = 0.01;
             let body = block("block", [8, 8, 8], l, Vector::ZERO, options, &rubber(1.0)?)?;
             let ext = Vector::splat(0.2);
-            let sim = Simulation::new(scene(-ext, ext, vec![body])?, SimConfig::for_mode(mode))?;
+            let sim = Simulation::new(scene(-ext, ext, vec![body])?, block_config(mode))?;
             let reference = factor * l / bar_speed();
             Ok(vec![
                 CaseResult::new(
@@ -1007,7 +1010,7 @@ pub fn shaken_block(cells: [usize; 3]) -> Fallible<Scene> {
 }
 
 fn bound_runs(steps: u64) -> Fallible<Vec<CaseResult>> {
-    let mut config = SimConfig::modern();
+    let mut config = block_config(Mode::Modern);
     config.timestep = TimestepRule::FixedUnchecked(1.0);
     let bound = Simulation::new(shaken_bar()?, config.clone())?.stability_bound();
     let mut out = Vec::new();
@@ -1134,7 +1137,7 @@ pub fn energy_verlet(size: Size) -> Vec<CaseResult> {
                 );
         }
         let ext = Vector::splat(0.5);
-        let mut config = SimConfig::modern();
+        let mut config = block_config(Mode::Modern);
         config.timestep = TimestepRule::FixedUnchecked(1.0);
         let bound = Simulation::new(scene(-ext, ext, vec![body.clone()])?, config.clone())?
             .stability_bound();
@@ -1407,4 +1410,14 @@ fn impact_momenta(
             "max |ΔL|/(M v R) about the origin over {steps} steps, {what}; bound 1e-12 × steps"
         )),
     ])
+}
+
+/// The configuration of `mode` for blocks and chains made from grids: they carry no exact
+/// surface, so their particles meet through the thesis's bumper springs, said here (a
+/// simulation refuses a surface-less body under the surface contact).
+fn block_config(mode: Mode) -> SimConfig {
+    SimConfig {
+        contact: ContactModel::Bumper { tolerance: None },
+        ..SimConfig::for_mode(mode)
+    }
 }

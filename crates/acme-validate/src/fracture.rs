@@ -29,7 +29,7 @@ use acme_core::statics::{self, CgOptions, LoadCase, Prescribed, block_grid};
 use acme_core::{Body, DentThreshold, FractureThreshold, LatticeOptions, Material, Mode, Stencil};
 use acme_shape::{Dim, Real, Vector};
 use acme_sim::damage::{DamageReport, Thresholds, damage_body};
-use acme_sim::{Event, SimConfig, Simulation};
+use acme_sim::{ContactModel, Event, SimConfig, Simulation};
 
 use crate::{CaseResult, Check, Fallible, Size};
 
@@ -1276,7 +1276,13 @@ pub fn split_conservation(size: Size) -> CaseResult {
         let mut scene =
             acme_core::Scene::new(Dim::Three, (Vector::splat(-1.0), Vector::splat(1.0)))?;
         scene.bodies.insert(body);
-        let mut sim = Simulation::new(scene, SimConfig::modern())?;
+        let mut sim = Simulation::new(
+            scene,
+            SimConfig {
+                contact: ContactModel::Bumper { tolerance: None },
+                ..SimConfig::modern()
+            },
+        )?;
         let (n0, m0, p0, l0, sp, sl) = totals(&sim);
         for _ in 0..5000 {
             let parents: HashMap<_, Body> = sim

@@ -28,6 +28,7 @@
 mod fracture;
 mod plasticity;
 mod split;
+pub(crate) use split::has_complete_cell;
 
 pub use fracture::{DamageReport, Thresholds, damage_body};
 pub use plasticity::{DentRule, yield_strain_factor};

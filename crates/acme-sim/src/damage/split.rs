@@ -538,7 +538,7 @@ fn site_index(body: &Body) -> HashMap<[i32; 3], u32> {
 }
 
 /// Whether some particle of `body` is the lower corner of a complete dual cell.
-fn has_complete_cell(body: &Body) -> bool {
+pub(crate) fn has_complete_cell(body: &Body) -> bool {
     let sites: std::collections::HashSet<[i32; 3]> = body.particles.site.iter().copied().collect();
     body.particles.site.iter().any(|s| {
         corner_offsets(body.dim)

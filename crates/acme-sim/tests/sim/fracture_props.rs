@@ -16,7 +16,7 @@ use acme_core::{
     Vector,
 };
 use acme_sim::damage::components;
-use acme_sim::{Event, SimConfig, Simulation};
+use acme_sim::{ContactModel, Event, SimConfig, Simulation};
 use proptest::prelude::*;
 
 #[derive(Clone, Debug)]
@@ -81,7 +81,11 @@ fn build(s: &Setup) -> Simulation {
     }
     let mut scene = Scene::new(s.dim, (Vector::splat(-1.0), Vector::splat(1.0))).unwrap();
     scene.insert(body).unwrap();
+    // The mode is the body's (its damage rules); a block has no exact surface to embed, so
+    // its particles meet through bumper springs.
     let mut config = SimConfig::modern();
+    config.mode = options.mode;
+    config.contact = ContactModel::Bumper { tolerance: None };
     config.skip_unaffected = s.skip_unaffected;
     // Random velocities load the springs hard: a generous watchdog.
     config.energy_blowup = 1e6;

@@ -4,7 +4,7 @@
 //! the new positions, which a step does not have yet; how it is predicted biases δ by O(ω·dt).
 
 use acme_core::statics::block_grid;
-use acme_core::{Body, Dim, LatticeOptions, Material, Scene, Vector};
+use acme_core::{Body, Dim, LatticeOptions, Material, Mode, Scene, Vector};
 use acme_sim::{SimConfig, Simulation, TimestepRule};
 
 /// Measured ζ (from the mean log decrement over the first `periods` peaks) at ω0·dt = `wdt`.
@@ -16,7 +16,12 @@ fn measured_zeta(zeta: f64, wdt: f64, periods: usize) -> f64 {
         .young_modulus(1e6)
         .build()
         .unwrap();
-    let mut body = Body::from_grid(&grid, &m, &LatticeOptions::classic()).unwrap();
+    // One axis spring (the classic stencil), in a modern run.
+    let options = LatticeOptions {
+        mode: Mode::Modern,
+        ..LatticeOptions::classic()
+    };
+    let mut body = Body::from_grid(&grid, &m, &options).unwrap();
     assert_eq!((body.particle_count(), body.spring_count()), (2, 1));
     let k = body.springs.stiffness[0];
     let mu = 0.5 * body.particles.mass[0];

@@ -5,10 +5,10 @@
 use acme_core::statics::block_grid;
 use acme_core::{Body, LatticeOptions, Material, Mode, Scene, Stencil};
 use acme_shape::{Dim, Vector};
-use acme_sim::{SimConfig, Simulation, TimestepRule};
+use acme_sim::{ContactModel, SimConfig, Simulation, TimestepRule};
 
 /// A block of `cells` with a deterministic disturbance of positions and velocities.
-fn disturbed_block(dim: Dim, cells: [usize; 3], stencil: Stencil) -> Body {
+fn disturbed_block(dim: Dim, cells: [usize; 3], stencil: Stencil, mode: Mode) -> Body {
     let l = 0.01;
     let grid = block_grid(dim, cells, l);
     let material = Material::builder("block")
@@ -19,7 +19,7 @@ fn disturbed_block(dim: Dim, cells: [usize; 3], stencil: Stencil) -> Body {
         .unwrap();
     let options = LatticeOptions {
         stencil,
-        ..LatticeOptions::modern()
+        ..LatticeOptions::for_mode(mode)
     };
     let mut body = Body::from_grid(&grid, &material, &options).unwrap();
     let z = if dim == Dim::Two { 0.0 } else { 1.0 };
@@ -84,13 +84,20 @@ fn assert_same_with_one_and_two_threads(config: SimConfig, body: Body) {
 #[test]
 fn modern_3d_steps_are_bit_identical_at_one_and_two_threads() {
     // 17³ = 4913 particles and ~40k springs: more than one chunk of each.
-    let body = disturbed_block(Dim::Three, [17, 17, 17], Stencil::FaceDiagonal);
+    let body = disturbed_block(
+        Dim::Three,
+        [17, 17, 17],
+        Stencil::FaceDiagonal,
+        Mode::Modern,
+    );
     let config = SimConfig {
         timestep: TimestepRule::Stable {
             rho: 0.5,
             safety: 0.5,
         },
         internal_damping: Some(0.05),
+        // A block has no exact surface: its particles would meet through bumpers.
+        contact: ContactModel::Bumper { tolerance: None },
         ..SimConfig::modern()
     };
     assert_same_with_one_and_two_threads(config, body);
@@ -100,7 +107,7 @@ fn modern_3d_steps_are_bit_identical_at_one_and_two_threads() {
 fn classic_2d_steps_are_bit_identical_at_one_and_two_threads() {
     // The classic rules (k/e² in extension, the thesis's update) on a 2D body of 4900
     // particles; every particle affected from the start (it moves non-uniformly).
-    let body = disturbed_block(Dim::Two, [70, 70, 1], Stencil::Axis);
+    let body = disturbed_block(Dim::Two, [70, 70, 1], Stencil::Axis, Mode::Classic);
     let mut config = SimConfig::for_mode(Mode::Classic);
     config.timestep = TimestepRule::Fixed(1e-5);
     assert_same_with_one_and_two_threads(config, body);
