@@ -86,8 +86,8 @@ fn simulation(stencil: Stencil) -> (Simulation, usize) {
     let body = sphere60(stencil);
     let springs = body.spring_count();
     let extent = Vector::splat(100.0);
-    let mut scene = Scene::new(Dim::Three, (-extent, extent)).expect("scene");
-    scene.bodies.insert(body);
+    let mut scene = Scene::with_extents(Dim::Three, (-extent, extent)).expect("scene");
+    scene.insert(body).expect("a 3D body");
     let config = SimConfig {
         timestep: TimestepRule::Fixed(0.05),
         ..SimConfig::modern()

@@ -57,7 +57,7 @@ fn simulation(dim: Dim, stencil: Stencil) -> (Simulation, usize) {
         Dim::Two => (Vector::new(-1.0, -1.0, 0.0), Vector::new(4.0, 4.0, 0.0)),
         Dim::Three => (Vector::splat(-1.0), Vector::splat(4.0)),
     };
-    let mut scene = Scene::new(dim, (lo, hi)).expect("scene");
+    let mut scene = Scene::with_extents(dim, (lo, hi)).expect("scene");
     scene.insert(body).expect("body");
     let config = SimConfig {
         timestep: TimestepRule::Fixed(1e-6),

@@ -96,7 +96,7 @@ fn main() -> Result<(), Box<dyn Error>> {
     ball.set_velocity(Vector::new(0.0, 0.0, -args.speed), Vector::ZERO)?;
     let particles = plate.particle_count() + ball.particle_count();
     let ball_mass = ball.total_mass();
-    let mut scene = Scene::new(
+    let mut scene = Scene::with_extents(
         Dim::Three,
         (
             Vector::new(-0.06, -0.06, -0.01),
@@ -124,11 +124,11 @@ fn main() -> Result<(), Box<dyn Error>> {
     // Depth of the top face at the impact point below the top face's rim, and the plate's
     // top-centre particles (within one cell of the axis) and rim particles (beyond 3 cm).
     let top_site = {
-        let b = sim.scene().bodies.get(hp).ok_or("plate")?;
+        let b = sim.scene().get(hp).ok_or("plate")?;
         b.particles.site.iter().map(|s| s[2]).max().unwrap_or(0)
     };
     let depth = |sim: &Simulation| -> f64 {
-        let b = sim.scene().bodies.get(hp).expect("plate");
+        let b = sim.scene().get(hp).expect("plate");
         let (mut centre, mut nc, mut rim, mut nr) = (0.0, 0, 0.0, 0);
         for (i, (x, s)) in b
             .particles
@@ -165,8 +165,8 @@ fn main() -> Result<(), Box<dyn Error>> {
         }
     })?;
     let wall = started.elapsed().as_secs_f64();
-    let plate = sim.scene().bodies.get(hp).ok_or("plate")?;
-    let ball = sim.scene().bodies.get(hb).ok_or("ball")?;
+    let plate = sim.scene().get(hp).ok_or("plate")?;
+    let ball = sim.scene().get(hb).ok_or("ball")?;
     let plastic = plate
         .springs
         .rest_length

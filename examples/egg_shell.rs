@@ -103,7 +103,7 @@ fn main() -> Result<(), Box<dyn Error>> {
     let particles = egg.particle_count();
     let mass = egg.total_mass();
     let l = egg.cell_size;
-    let mut scene = Scene::new(
+    let mut scene = Scene::with_extents(
         Dim::Three,
         (
             Vector::new(-0.05, -0.05, -0.02),
@@ -183,14 +183,14 @@ fn main() -> Result<(), Box<dyn Error>> {
         tally.splits,
         pieces.len(),
         if pieces.len() == 1 { "piece" } else { "pieces" },
-        if sim.scene().bodies.contains(he) {
+        if sim.scene().contains(he) {
             "still"
         } else {
             "none is"
         }
     );
     let (mut momentum, mut lowest) = (Vector::ZERO, f64::INFINITY);
-    for (_, b) in sim.scene().bodies.iter().filter(|(h, _)| *h != hs) {
+    for (_, b) in sim.scene().iter().filter(|(h, _)| *h != hs) {
         momentum += b.momentum();
         for x in &b.particles.position {
             lowest = lowest.min(x.z);

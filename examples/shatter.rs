@@ -113,7 +113,7 @@ fn main() -> Result<(), Box<dyn Error>> {
     ball.set_velocity(Vector::new(0.0, 0.0, -args.speed), Vector::ZERO)?;
     let particles = plate.particle_count() + ball.particle_count();
     let plate_mass = plate.total_mass();
-    let mut scene = Scene::new(
+    let mut scene = Scene::with_extents(
         Dim::Three,
         (
             Vector::new(-0.07, -0.07, -0.03),
@@ -172,7 +172,7 @@ fn main() -> Result<(), Box<dyn Error>> {
         tally.splits,
         pieces.len(),
         if pieces.len() == 1 { "piece" } else { "pieces" },
-        if sim.scene().bodies.contains(hp) {
+        if sim.scene().contains(hp) {
             "intact"
         } else {
             "gone"

@@ -194,7 +194,7 @@ fn strain_png(
     let mut hi = Vector::splat(Real::NEG_INFINITY);
     let mut l: Real = 0.0;
     for (h, x) in handles.iter().zip(snapshot) {
-        let body = sim.scene().bodies.get(*h).ok_or("body")?;
+        let body = sim.scene().get(*h).ok_or("body")?;
         l = l.max(body.cell_size);
         let n = body.particle_count();
         for (p, s) in x.iter().zip(particle_strain(body, x)) {
@@ -284,7 +284,7 @@ fn run(args: &Args, run: &Run) -> Result<Outcome, Box<dyn Error>> {
     let particles = a.particle_count() + b.particle_count();
     let springs = a.spring_count() + b.spring_count();
     let extent = Vector::new(3.0 * RADIUS, 1.5 * RADIUS, 0.0);
-    let mut scene = Scene::new(Dim::Two, (-extent, extent))?;
+    let mut scene = Scene::with_extents(Dim::Two, (-extent, extent))?;
     let ha = scene.insert(a)?;
     let hb = scene.insert(b)?;
     let mut sim = Simulation::new(scene, SimConfig::modern())?;
@@ -306,7 +306,7 @@ fn run(args: &Args, run: &Run) -> Result<Outcome, Box<dyn Error>> {
 
     let com = |sim: &Simulation| {
         let s = sim.scene();
-        let (a, b) = (s.bodies.get(ha).unwrap(), s.bodies.get(hb).unwrap());
+        let (a, b) = (s.get(ha).unwrap(), s.get(hb).unwrap());
         (
             a.centre_of_mass(),
             b.centre_of_mass(),
@@ -316,7 +316,6 @@ fn run(args: &Args, run: &Run) -> Result<Outcome, Box<dyn Error>> {
     };
     let positions = |sim: &Simulation, h: BodyHandle| {
         sim.scene()
-            .bodies
             .get(h)
             .map(|b| b.particles.position.clone())
             .unwrap_or_default()
@@ -359,7 +358,7 @@ fn run(args: &Args, run: &Run) -> Result<Outcome, Box<dyn Error>> {
     // (the point of its circle facing the other, in its reference configuration).
     let mut prof: Profile = [(0, 0.0, 0, 0.0); 8];
     for (k, h) in [ha, hb].into_iter().enumerate() {
-        let body = sim.scene().bodies.get(h).ok_or("body")?;
+        let body = sim.scene().get(h).ok_or("body")?;
         let n = body.particle_count();
         let com_ref = (0..n).map(|i| body.reference_position(i)).sum::<Vector>() / n as Real;
         let toward = if k == 0 { 1.0 } else { -1.0 };

@@ -11,265 +11,184 @@
 //!
 //! The default, 20 cells per radius with the centre on a lattice site (41 cells across, 72 274
 //! particles), is the resolution of the validation cases (docs/contact.md): t_c, F_max and δ_max
-//! within 2.1 %, 0.4 % and 5.8 % of Hertz, in about 20 s (release, 2 cores, frames included).
-//! `--restitution 0.5` rebounds with e = 0.5000 (Walton–Braun, the default) or 0.5004
-//! (`--damping dashpot`).
+//! within 2.1 %, 0.4 % and 5.8 % of Hertz. `--restitution 0.5` rebounds with e = 0.5000
+//! (Walton–Braun, the default) or 0.5004 (`--damping dashpot`).
 
 use std::error::Error;
-use std::path::PathBuf;
 use std::time::Instant;
 
-use acme::core::{Body, LatticeOptions, Material, Mode, Scene};
-use acme::io::{
-    Frame, FrameSchedule, PngOptions, ProgressOptions, Recorder, RecorderOptions, View,
-};
-use acme::shape::{RasterOptions, Solid, Sphere, Vector};
-use acme::sim::{ContactDamping, SimConfig, Simulation};
-
-/// Hertz, VALIDATION.md §1.2 (ν = 0.25, v = 1 m/s).
-const HERTZ_TC: f64 = 7.430e-3;
-const HERTZ_FMAX: f64 = 142.6;
-const HERTZ_DELTA: f64 = 2.524e-3;
-
-struct Args {
-    cells_per_radius: usize,
-    corner: bool,
-    mode: Mode,
-    out: PathBuf,
-    frames: bool,
-    restitution: f64,
-    damping: Option<ContactDamping>,
-}
-
-fn parse_args() -> Result<Args, Box<dyn Error>> {
-    let mut a = Args {
-        cells_per_radius: 20,
-        corner: false,
-        mode: Mode::Modern,
-        out: PathBuf::from("out/two_spheres"),
-        frames: true,
-        restitution: 1.0,
-        damping: None,
-    };
-    let mut it = std::env::args().skip(1);
-    while let Some(arg) = it.next() {
-        match arg.as_str() {
-            "--cells-per-radius" => a.cells_per_radius = it.next().ok_or("missing N")?.parse()?,
-            "--align" => {
-                a.corner = match it.next().as_deref() {
-                    Some("corner") => true,
-                    Some("site") => false,
-                    other => return Err(format!("--align site|corner, got {other:?}").into()),
-                }
-            }
-            "--classic" => a.mode = Mode::Classic,
-            "--out" => a.out = PathBuf::from(it.next().ok_or("missing DIR")?),
-            "--no-frames" => a.frames = false,
-            "--restitution" => a.restitution = it.next().ok_or("missing E")?.parse()?,
-            "--damping" => {
-                a.damping = Some(match it.next().as_deref() {
-                    Some("wb") => ContactDamping::WaltonBraun,
-                    Some("dashpot") => ContactDamping::Dashpot,
-                    Some("none") => ContactDamping::None,
-                    other => {
-                        return Err(format!("--damping wb|dashpot|none, got {other:?}").into());
-                    }
-                })
-            }
-            "-h" | "--help" => {
-                println!(
-                    "two_spheres [--cells-per-radius N] [--align site|corner] [--classic] \
-                     [--out DIR] [--no-frames] [--restitution E] [--damping wb|dashpot|none]"
-                );
-                std::process::exit(0);
-            }
-            other => return Err(format!("unknown argument {other}").into()),
-        }
-    }
-    Ok(a)
-}
-
-/// A sphere body of radius `r` at `centre`: `cells` across (odd puts the centre on a lattice
-/// site, even on a cell corner).
-fn sphere(
-    name: &str,
-    color: [u8; 3],
-    centre: Vector,
-    r: f64,
-    cells: usize,
-    mode: Mode,
-    e: f64,
-) -> Result<Body, Box<dyn Error>> {
-    let solid = Solid::from_shell(Sphere::new(centre, r)?);
-    let grid = solid.rasterize(&RasterOptions {
-        cells,
-        ..Default::default()
-    })?;
-    let material = Material::builder(name)
-        .color(color)
-        .density(1100.0)
-        .young_modulus(10e6)
-        .restitution(e)
-        .build()?;
-    let mut body = Body::from_grid(&grid, &material, &LatticeOptions::for_mode(mode))?;
-    if mode == Mode::Modern {
-        body.embed_surface(&solid.surface_patches(grid.cell_size / 2.0)?)?;
-    }
-    Ok(body)
-}
+use acme::prelude::*;
 
 fn main() -> Result<(), Box<dyn Error>> {
-    let args = parse_args()?;
-    let r = 0.05;
-    let v = 1.0;
+    let args = Args::parse()?;
+    // Set-up: two spheres half a cell apart, closing at 1 m/s.
+    let (r, v) = (0.05, 1.0);
+    let ball = ElasticSphere {
+        radius: r,
+        young_modulus: 10e6,
+        poisson: 0.25,
+        density: 1100.0,
+    };
+    let hertz = HertzReference::identical_spheres(&ball, v)?;
     let cells = 2 * args.cells_per_radius + usize::from(!args.corner);
-    // A small gap so the run starts just before contact.
-    let l = 2.0 * r / cells as f64;
-    let gap = 0.5 * l;
-    let ca = Vector::new(-(r + 0.5 * gap), 0.0, 0.0);
-    let cb = Vector::new(r + 0.5 * gap, 0.0, 0.0);
-    let mut a = sphere(
-        "left",
-        [220, 60, 50],
-        ca,
-        r,
-        cells,
-        args.mode,
-        args.restitution,
-    )?;
-    let mut b = sphere(
-        "right",
-        [50, 110, 220],
-        cb,
-        r,
-        cells,
-        args.mode,
-        args.restitution,
-    )?;
-    a.set_velocity(Vector::new(0.5 * v, 0.0, 0.0), Vector::ZERO)?;
-    b.set_velocity(Vector::new(-0.5 * v, 0.0, 0.0), Vector::ZERO)?;
-    let particles = a.particle_count() + b.particle_count();
-    let extent = Vector::new(3.0 * r, 1.5 * r, 1.5 * r);
-    let mut scene = Scene::new(acme::shape::Dim::Three, (-extent, extent))?;
-    let ha = scene.bodies.insert(a);
-    let hb = scene.bodies.insert(b);
+    let gap = 0.5 * 2.0 * r / cells as f64;
     let mut config = SimConfig::for_mode(args.mode);
-    if let Some(d) = args.damping {
-        config.damping = d;
+    config.damping = args.damping.unwrap_or(config.damping);
+    let extent = Vector::new(3.0 * r, 1.5 * r, 1.5 * r);
+    let mut sim = Simulation::new(Scene::with_extents(Dim::Three, (-extent, extent))?, config)?;
+    let mut handles = Vec::new();
+    for (name, color, side) in [
+        ("left", [220, 60, 50], -1.0),
+        ("right", [50, 110, 220], 1.0),
+    ] {
+        let rubber = Material::builder(name)
+            .color(color)
+            .density(1100.0)
+            .young_modulus(10e6);
+        let sphere = Sphere::new(Vector::new(side * (r + 0.5 * gap), 0.0, 0.0), r)?;
+        let body = Body::builder(
+            &Solid::from_shell(sphere),
+            &rubber.restitution(args.restitution).build()?,
+        )
+        .cells(cells)
+        .velocity(Vector::new(-side * 0.5 * v, 0.0, 0.0));
+        handles.push(sim.add_body(&body)?);
     }
-    let mut sim = Simulation::new(scene, config)?;
 
-    let end = 2.0 * HERTZ_TC + gap / v;
-    // 41 evenly spaced frames (plain text and VTK, an earlier run's replaced) and a progress
-    // bar on a terminal.
+    // Run: through contact and rebound, 41 frames and a progress bar.
+    let end = 2.0 * hertz.contact_duration + gap / v;
     let mut options =
         RecorderOptions::new(FrameSchedule::every_time(end / 40.0).with_max_frames(41));
-    options.overwrite = true;
-    options.progress = Some(ProgressOptions::default());
-    options.end_time = Some(end);
-    let mut recorder = if args.frames {
-        Recorder::create(&args.out, options)?
-    } else {
-        Recorder::without_frames(options)?
+    (options.overwrite, options.progress, options.end_time) =
+        (true, Some(ProgressOptions::default()), Some(end));
+    let mut recorder = match args.out {
+        Some(ref dir) => Recorder::create(dir, options)?,
+        None => Recorder::without_frames(options)?,
     };
-
-    let com = |sim: &Simulation| {
-        let s = sim.scene();
-        let (a, b) = (s.bodies.get(ha).unwrap(), s.bodies.get(hb).unwrap());
-        (
-            a.centre_of_mass(),
-            b.centre_of_mass(),
-            a.momentum() / a.total_mass(),
-            b.momentum() / b.total_mass(),
-        )
-    };
-    let (a0, b0, va0, vb0) = com(&sim);
-    let v_before = (vb0 - va0).x;
-    let d0 = (b0 - a0).x;
+    let mut meter = ImpactMeter::new(&sim, handles[0], handles[1], gap)?;
     let started = Instant::now();
-    let (mut t_on, mut t_off) = (None, None);
-    let mut f_max: f64 = 0.0;
-    let mut approach_max: f64 = 0.0;
     recorder.record(&sim)?;
     while sim.time() < end {
-        let rep = sim.step()?;
-        if rep.contact_force > 0.0 {
-            t_on.get_or_insert(rep.time);
-            t_off = None;
-            f_max = f_max.max(rep.contact_force);
-        } else if t_on.is_some() && t_off.is_none() {
-            t_off = Some(rep.time);
-        }
-        let (pa, pb, _, _) = com(&sim);
-        approach_max = approach_max.max(d0 - (pb - pa).x);
+        let report = sim.step()?;
+        meter.observe(&sim, &report)?;
         recorder.record(&sim)?;
     }
     let wall = started.elapsed().as_secs_f64();
-    // The end state as a picture beside the frames (none with --no-frames); finishing the
-    // recorder closes the progress bar before the results are printed.
-    let png = recorder.write_png(
-        &Frame::from_simulation(&sim, 0),
-        "collision.png",
-        &PngOptions {
-            width: 900,
-            height: 600,
-            view: View::Oblique,
-            ..Default::default()
-        },
-    )?;
+    let view = PngOptions {
+        width: 900,
+        height: 600,
+        view: View::Oblique,
+        ..Default::default()
+    };
+    let png = recorder.write_png(&Frame::from_simulation(&sim, 0), "collision.png", &view)?;
     let summary = recorder.finish()?;
-    let (_, _, va1, vb1) = com(&sim);
-    let e = -(vb1 - va1).x / v_before;
-    // The approach of the centres counts from first touch of the exact surfaces.
-    let delta = approach_max - gap;
-    let tc = match (t_on, t_off) {
-        (Some(a), Some(b)) => b - a,
-        _ => f64::NAN,
+
+    // Report: the measured impact beside Hertz.
+    let impact = meter.finish(&sim)?;
+    let particles: usize = sim.scene().iter().map(|(_, b)| b.particle_count()).sum();
+    let at = if args.corner {
+        "cell corner"
+    } else {
+        "lattice site"
     };
     println!(
         "two_spheres: R = 5 cm, E = 10 MPa, rho = 1100 kg/m3, v = 1 m/s, {:?} mode",
         args.mode
     );
     println!(
-        "  {} cells across ({} per radius, centre on a {}), {} particles, {} steps, {:.2} s wall",
-        cells,
+        "  {cells} cells across ({} per radius, centre on a {at}), {particles} particles, {} steps, {wall:.2} s wall",
         args.cells_per_radius,
-        if args.corner {
-            "cell corner"
-        } else {
-            "lattice site"
-        },
-        particles,
-        sim.steps(),
-        wall
+        sim.steps()
     );
     println!(
         "  {:<22} {:>12} {:>12} {:>9}",
         "quantity", "measured", "Hertz", "error"
     );
     let row = |name: &str, m: f64, h: f64, unit: &str, scale: f64| {
-        println!(
-            "  {:<22} {:>9.3} {unit:<2} {:>9.3} {unit:<2} {:>+8.1}%",
-            name,
-            m * scale,
-            h * scale,
-            100.0 * (m / h - 1.0)
-        );
+        let (ms, hs, err) = (m * scale, h * scale, 100.0 * (m / h - 1.0));
+        println!("  {name:<22} {ms:>9.3} {unit:<2} {hs:>9.3} {unit:<2} {err:>+8.1}%");
     };
-    row("contact duration", tc, HERTZ_TC, "ms", 1e3);
-    row("peak force", f_max, HERTZ_FMAX, "N", 1.0);
-    row("largest approach", delta, HERTZ_DELTA, "mm", 1e3);
+    row(
+        "contact duration",
+        impact.contact_duration.unwrap_or(f64::NAN),
+        hertz.contact_duration,
+        "ms",
+        1e3,
+    );
+    row("peak force", impact.peak_force, hertz.peak_force, "N", 1.0);
+    row(
+        "largest approach",
+        impact.largest_approach,
+        hertz.largest_approach,
+        "mm",
+        1e3,
+    );
     println!(
         "  {:<22} {:>12.4} {:>12} (set {})",
-        "restitution e", e, "-", args.restitution
+        "restitution e", impact.restitution, "-", args.restitution
     );
     if let (Some(dir), Some(png)) = (summary.dir(), png) {
+        let n = summary.frames_written();
         println!(
-            "  wrote {} frames to {} (open frames.pvd in ParaView) and {}",
-            summary.frames_written(),
+            "  wrote {n} frames to {} (open frames.pvd in ParaView) and {}",
             dir.display(),
             png.display()
         );
     }
     Ok(())
+}
+
+/// The command line.
+struct Args {
+    cells_per_radius: usize,
+    corner: bool,
+    mode: Mode,
+    out: Option<std::path::PathBuf>,
+    restitution: f64,
+    damping: Option<ContactDamping>,
+}
+
+impl Args {
+    fn parse() -> Result<Self, Box<dyn Error>> {
+        let mut a = Self {
+            cells_per_radius: 20,
+            corner: false,
+            mode: Mode::Modern,
+            out: Some("out/two_spheres".into()),
+            restitution: 1.0,
+            damping: None,
+        };
+        let mut it = std::env::args().skip(1);
+        while let Some(arg) = it.next() {
+            let mut value = || it.next().ok_or(format!("{arg} needs a value"));
+            match arg.as_str() {
+                "--cells-per-radius" => a.cells_per_radius = value()?.parse()?,
+                "--align" => {
+                    a.corner = match value()?.as_str() {
+                        "corner" => true,
+                        "site" => false,
+                        other => return Err(format!("--align site|corner, got {other}").into()),
+                    }
+                }
+                "--classic" => a.mode = Mode::Classic,
+                "--out" => a.out = Some(value()?.into()),
+                "--no-frames" => a.out = None,
+                "--restitution" => a.restitution = value()?.parse()?,
+                "--damping" => {
+                    a.damping = Some(match value()?.as_str() {
+                        "wb" => ContactDamping::WaltonBraun,
+                        "dashpot" => ContactDamping::Dashpot,
+                        "none" => ContactDamping::None,
+                        other => {
+                            return Err(format!("--damping wb|dashpot|none, got {other}").into());
+                        }
+                    })
+                }
+                other => {
+                    return Err(format!("unknown argument {other} (see the file's header)").into());
+                }
+            }
+        }
+        Ok(a)
+    }
 }

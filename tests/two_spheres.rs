@@ -32,7 +32,7 @@ fn sphere(x: Real, v: Real) -> Body {
 fn momentum(sim: &Simulation, handles: [BodyHandle; 2]) -> Vector {
     handles
         .iter()
-        .map(|h| sim.scene().bodies.get(*h).unwrap().momentum())
+        .map(|h| sim.scene().get(*h).unwrap().momentum())
         .sum()
 }
 
@@ -41,12 +41,12 @@ fn head_on_impact_conserves_momentum_and_rebounds() {
     let gap = 0.5 * 2.0 * RADIUS / CELLS as Real;
     let half = RADIUS + 0.5 * gap;
     let extent = Vector::new(3.0 * RADIUS, 1.5 * RADIUS, 1.5 * RADIUS);
-    let mut scene = Scene::new(Dim::Three, (-extent, extent)).unwrap();
+    let mut scene = Scene::with_extents(Dim::Three, (-extent, extent)).unwrap();
     let a = scene.insert(sphere(-half, 0.5)).unwrap();
     let b = scene.insert(sphere(half, -0.5)).unwrap();
     let mut sim = Simulation::new(scene, SimConfig::modern()).unwrap();
     let p0 = momentum(&sim, [a, b]);
-    let scale = sim.scene().bodies.get(a).unwrap().momentum().length();
+    let scale = sim.scene().get(a).unwrap().momentum().length();
     let mut meter = ImpactMeter::new(&sim, a, b, gap).unwrap();
     let hertz = HertzReference::identical_spheres(
         &ElasticSphere {

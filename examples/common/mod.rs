@@ -33,7 +33,7 @@ pub fn run(
                 rep.step,
                 1e3 * rep.time,
                 rep.dt,
-                sim.scene().bodies.len(),
+                sim.scene().len(),
                 tally.broken,
                 sim.energy().total()
             );
@@ -45,7 +45,7 @@ pub fn run(
 /// The energy line, and a warning when the run gained more than 1 %.
 pub fn print_energy(start: f64, end: f64) {
     println!(
-        "  energy (kinetic + springs + gravity): {start:.4} J at the start, {end:.4} J at the end"
+        "  energy (kinetic + springs + gravity + contact): {start:.4} J at the start, {end:.4} J at the end"
     );
     if end > 1.01 * start {
         println!(

@@ -50,11 +50,11 @@ impl BodySet {
         self.len == 0
     }
 
-    /// Inserts a body and returns its handle.
+    /// Inserts a body and returns its handle (through [`Scene::insert`], which checks it).
     ///
     /// # Panics
     /// If the set already holds `u32::MAX` slots.
-    pub fn insert(&mut self, body: Body) -> BodyHandle {
+    pub(crate) fn insert(&mut self, body: Body) -> BodyHandle {
         self.len += 1;
         if let Some(index) = self.free.pop() {
             let slot = &mut self.slots[index as usize];
@@ -84,7 +84,7 @@ impl BodySet {
     }
 
     /// Removes the body, returning it; `None` if the handle is stale.
-    pub fn remove(&mut self, handle: BodyHandle) -> Option<Body> {
+    pub(crate) fn remove(&mut self, handle: BodyHandle) -> Option<Body> {
         let slot = self.slots.get_mut(handle.index as usize)?;
         if slot.generation != handle.generation {
             return None;
@@ -158,49 +158,86 @@ impl BodySet {
     }
 }
 
-/// A scene: bodies in a box of given extents, all planar or all spatial.
+/// A scene: bodies, all planar or all spatial, and optionally the box they move in.
+///
+/// The fields are private so that every body enters through [`insert`](Self::insert), which
+/// checks its dimension. The extents are needed by classic mode (the thesis's voxel
+/// broadphase divides them into voxels; particles that leave them are sorted into the border
+/// voxels, so no pair is missed and nothing is clamped) and by nothing in modern mode.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Scene {
-    /// Planar or spatial; every body has this dimension.
-    pub dim: Dim,
-    /// Lower and upper corner of the scene box (m).
-    pub extents: (Vector, Vector),
-    /// The bodies.
-    pub bodies: BodySet,
+    dim: Dim,
+    extents: Option<(Vector, Vector)>,
+    bodies: BodySet,
 }
 
 impl Scene {
-    /// An empty scene.
+    /// An empty scene without extents.
+    #[must_use]
+    pub fn new(dim: Dim) -> Self {
+        Self {
+            dim,
+            extents: None,
+            bodies: BodySet::new(),
+        }
+    }
+
+    /// An empty scene in the box `extents` (lower and upper corner, m).
     ///
     /// # Errors
     /// [`CoreError::InvalidExtents`] unless both corners are finite and min < max along x and
     /// y (and z in 3D; a 2D scene needs min.z ≤ 0 ≤ max.z).
-    pub fn new(dim: Dim, extents: (Vector, Vector)) -> Result<Self, CoreError> {
-        let (lo, hi) = extents;
-        let bad = |reason: String| Err(CoreError::InvalidExtents { reason });
-        if !lo.is_finite() || !hi.is_finite() {
-            return bad(format!("corners must be finite, got {lo} and {hi}"));
-        }
-        let axes = dim.count();
-        for a in 0..axes {
-            if lo[a] >= hi[a] {
+    pub fn with_extents(dim: Dim, extents: (Vector, Vector)) -> Result<Self, CoreError> {
+        let mut scene = Self::new(dim);
+        scene.set_extents(Some(extents))?;
+        Ok(scene)
+    }
+
+    /// Planar or spatial; every body has this dimension.
+    #[must_use]
+    pub fn dim(&self) -> Dim {
+        self.dim
+    }
+
+    /// The scene box, if one was given.
+    #[must_use]
+    pub fn extents(&self) -> Option<(Vector, Vector)> {
+        self.extents
+    }
+
+    /// Sets (or with `None` drops) the scene box.
+    ///
+    /// # Errors
+    /// As [`with_extents`](Self::with_extents); the scene is unchanged on error.
+    pub fn set_extents(&mut self, extents: Option<(Vector, Vector)>) -> Result<(), CoreError> {
+        if let Some((lo, hi)) = extents {
+            let bad = |reason: String| Err(CoreError::InvalidExtents { reason });
+            if !lo.is_finite() || !hi.is_finite() {
+                return bad(format!("corners must be finite, got {lo} and {hi}"));
+            }
+            for a in 0..self.dim.count() {
+                if lo[a] >= hi[a] {
+                    return bad(format!(
+                        "min must be below max along axis {a}: {} >= {}",
+                        lo[a], hi[a]
+                    ));
+                }
+            }
+            if self.dim == Dim::Two && !(lo.z <= 0.0 && hi.z >= 0.0) {
                 return bad(format!(
-                    "min must be below max along axis {a}: {} >= {}",
-                    lo[a], hi[a]
+                    "a 2D scene's z range must contain 0, got {}..{}",
+                    lo.z, hi.z
                 ));
             }
         }
-        if dim == Dim::Two && !(lo.z <= 0.0 && hi.z >= 0.0) {
-            return bad(format!(
-                "a 2D scene's z range must contain 0, got {}..{}",
-                lo.z, hi.z
-            ));
-        }
-        Ok(Self {
-            dim,
-            extents,
-            bodies: BodySet::new(),
-        })
+        self.extents = extents;
+        Ok(())
+    }
+
+    /// The bodies.
+    #[must_use]
+    pub fn bodies(&self) -> &BodySet {
+        &self.bodies
     }
 
     /// Adds a body.
@@ -220,5 +257,45 @@ impl Scene {
     /// Removes a body; `None` if the handle is stale.
     pub fn remove(&mut self, handle: BodyHandle) -> Option<Body> {
         self.bodies.remove(handle)
+    }
+
+    /// The body, if the handle is live.
+    #[must_use]
+    pub fn get(&self, handle: BodyHandle) -> Option<&Body> {
+        self.bodies.get(handle)
+    }
+
+    /// The body, mutably, if the handle is live (a simulation checks edited bodies before its
+    /// next step).
+    pub fn get_mut(&mut self, handle: BodyHandle) -> Option<&mut Body> {
+        self.bodies.get_mut(handle)
+    }
+
+    /// Handles and bodies, in slot order.
+    pub fn iter(&self) -> impl Iterator<Item = (BodyHandle, &Body)> {
+        self.bodies.iter()
+    }
+
+    /// Handles and bodies, mutably, in slot order.
+    pub fn iter_mut(&mut self) -> impl Iterator<Item = (BodyHandle, &mut Body)> {
+        self.bodies.iter_mut()
+    }
+
+    /// True when the handle refers to a body of this scene.
+    #[must_use]
+    pub fn contains(&self, handle: BodyHandle) -> bool {
+        self.bodies.contains(handle)
+    }
+
+    /// Number of bodies.
+    #[must_use]
+    pub fn len(&self) -> usize {
+        self.bodies.len()
+    }
+
+    /// True when there are no bodies.
+    #[must_use]
+    pub fn is_empty(&self) -> bool {
+        self.bodies.is_empty()
     }
 }

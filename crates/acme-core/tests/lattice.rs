@@ -720,17 +720,17 @@ fn opposite_walls_in_one_dual_cell_stay_apart() {
 #[test]
 fn scene_checks_extents_and_dimension() {
     assert!(matches!(
-        Scene::new(Dim::Three, (Vector::ONE, Vector::ZERO)),
+        Scene::with_extents(Dim::Three, (Vector::ONE, Vector::ZERO)),
         Err(CoreError::InvalidExtents { .. })
     ));
     assert!(matches!(
-        Scene::new(
+        Scene::with_extents(
             Dim::Two,
             (Vector::new(0.0, 0.0, 1.0), Vector::new(1.0, 1.0, 2.0))
         ),
         Err(CoreError::InvalidExtents { .. })
     ));
-    let mut scene = Scene::new(
+    let mut scene = Scene::with_extents(
         Dim::Two,
         (Vector::new(-1.0, -1.0, 0.0), Vector::new(1.0, 1.0, 0.0)),
     )
@@ -746,7 +746,7 @@ fn scene_checks_extents_and_dimension() {
     let h = scene
         .insert(block(Dim::Two, [2, 2, 1], Stencil::Axis, false))
         .unwrap();
-    assert_eq!(scene.bodies.len(), 1);
+    assert_eq!(scene.len(), 1);
     assert!(scene.remove(h).is_some());
     assert!(scene.remove(h).is_none());
 }
@@ -764,7 +764,7 @@ proptest! {
     fn removed_handles_never_alias(ops in prop::collection::vec(
         prop_oneof![Just(Op::Insert), (0usize..16).prop_map(Op::Remove)], 1..60)) {
         let template = block(Dim::Two, [1, 1, 1], Stencil::Axis, false);
-        let mut set = BodySet::new();
+        let mut set = Scene::new(Dim::Two);
         let mut live: Vec<(BodyHandle, String)> = Vec::new();
         let mut dead: Vec<BodyHandle> = Vec::new();
         let mut next = 0;
@@ -774,7 +774,7 @@ proptest! {
                     let mut body = template.clone();
                     body.name = format!("body {next}");
                     next += 1;
-                    let h = set.insert(body.clone());
+                    let h = set.insert(body.clone()).unwrap();
                     prop_assert!(!dead.contains(&h), "a new body reused a dead handle");
                     live.push((h, body.name));
                 }

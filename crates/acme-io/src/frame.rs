@@ -76,7 +76,7 @@ impl Frame {
     ///     &LatticeOptions::modern(),
     /// )?;
     /// let n = ball.particle_count();
-    /// let mut scene = Scene::new(Dim::Three, (Vector::splat(-0.1), Vector::splat(0.1)))?;
+    /// let mut scene = Scene::with_extents(Dim::Three, (Vector::splat(-0.1), Vector::splat(0.1)))?;
     /// scene.insert(ball)?;
     /// let sim = Simulation::new(scene, SimConfig::modern())?;
     ///
@@ -90,8 +90,7 @@ impl Frame {
     #[must_use]
     pub fn from_simulation(sim: &Simulation, index: u64) -> Self {
         let scene = sim.scene();
-        let bodies = scene
-            .bodies
+        let bodies: Vec<FrameBody> = scene
             .iter()
             .map(|(_, b)| {
                 let mut fb = FrameBody::new(
@@ -113,8 +112,8 @@ impl Frame {
             index,
             step: sim.steps(),
             time: sim.time(),
-            dim: scene.dim,
-            extents: scene.extents,
+            dim: scene.dim(),
+            extents: scene.extents().unwrap_or_else(|| particle_box(&bodies)),
             bodies,
         }
     }
@@ -181,4 +180,16 @@ impl Frame {
         }
         Ok(())
     }
+}
+
+/// The box of every particle of `bodies`, grown by 5 % of its largest side on each side (the
+/// frame of a scene without extents); the origin for a scene without particles.
+fn particle_box(bodies: &[FrameBody]) -> (Vector, Vector) {
+    let mut points = bodies.iter().flat_map(|b| b.positions.iter().copied());
+    let Some(first) = points.next() else {
+        return (Vector::ZERO, Vector::ZERO);
+    };
+    let (lo, hi) = points.fold((first, first), |(lo, hi), p| (lo.min(p), hi.max(p)));
+    let pad = 0.05 * (hi - lo).max_element();
+    (lo - Vector::splat(pad), hi + Vector::splat(pad))
 }

@@ -128,7 +128,7 @@ impl RecorderSummary {
 ///     &material,
 ///     &LatticeOptions::modern(),
 /// )?;
-/// let mut scene = Scene::new(Dim::Three, (Vector::splat(-0.1), Vector::splat(0.1)))?;
+/// let mut scene = Scene::with_extents(Dim::Three, (Vector::splat(-0.1), Vector::splat(0.1)))?;
 /// scene.insert(ball)?;
 /// let mut sim = Simulation::new(scene, SimConfig::modern())?;
 ///

@@ -19,7 +19,7 @@
 //!     .build()?;
 //! let raster = RasterOptions { cells: 6, ..Default::default() };
 //! let ball = |x: f64| Solid::from_shell(Sphere::new(Vector::new(x, 0.0, 0.0), 0.05).unwrap());
-//! let mut scene = Scene::new(Dim::Three, (Vector::splat(-0.2), Vector::splat(0.2)))?;
+//! let mut scene = Scene::with_extents(Dim::Three, (Vector::splat(-0.2), Vector::splat(0.2)))?;
 //! let mut left = Body::from_solid(&ball(-0.051), &raster, &rubber, &LatticeOptions::modern())?;
 //! left.set_velocity(Vector::new(2.0, 0.0, 0.0), Vector::ZERO)?;
 //! let right = Body::from_solid(&ball(0.051), &raster, &rubber, &LatticeOptions::modern())?;
@@ -38,8 +38,8 @@
 //! }
 //! assert!(peak > 0.0, "the balls met");
 //! // The impulses on the left ball are the momentum it lost.
-//! let p = sim.scene().bodies.get(a).unwrap().momentum();
-//! let p0 = 2.0 * sim.scene().bodies.get(a).unwrap().total_mass();
+//! let p = sim.scene().get(a).unwrap().momentum();
+//! let p0 = 2.0 * sim.scene().get(a).unwrap().total_mass();
 //! assert!((p.x - p0 - impulse.x).abs() < 1e-9 * p0);
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```

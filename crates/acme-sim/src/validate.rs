@@ -22,7 +22,7 @@ pub(crate) fn check_modes(
     config: &SimConfig,
     is_new: impl Fn(BodyHandle) -> bool,
 ) -> Result<(), SimError> {
-    for (handle, body) in scene.bodies.iter().filter(|(h, _)| is_new(*h)) {
+    for (handle, body) in scene.iter().filter(|(h, _)| is_new(*h)) {
         if body.options.mode != config.mode {
             return Err(SimError::ModeMismatch {
                 body: body.name.clone(),
@@ -48,16 +48,16 @@ pub(crate) fn check_modes(
 
 /// Checks the scene's dimension against the simulation's (`dim`) and every body.
 pub(crate) fn check_scene(scene: &Scene, dim: Dim) -> Result<(), SimError> {
-    if scene.dim != dim {
+    if scene.dim() != dim {
         return Err(SimError::InvalidParameter {
-            field: "scene.dim",
+            field: "scene.dim()",
             reason: format!(
                 "the simulation was made for a {dim:?} scene, the scene is now {:?}",
-                scene.dim
+                scene.dim()
             ),
         });
     }
-    for (h, body) in scene.bodies.iter() {
+    for (h, body) in scene.iter() {
         check_body(h, body, dim)?;
     }
     Ok(())

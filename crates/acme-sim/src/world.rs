@@ -54,13 +54,15 @@ impl Simulation {
     /// classic broadphase.
     pub fn new(scene: Scene, config: SimConfig) -> Result<Self, SimError> {
         validate_config(&config)?;
-        let dim = scene.dim;
+        let dim = scene.dim();
         validate::check_scene(&scene, dim)?;
         validate::check_modes(&scene, &config, |_| true)?;
-        let voxels = (config.mode == Mode::Classic).then(|| {
-            let (min, max) = scene.extents;
-            (SceneExtents { min, max }, config.voxels_per_axis)
-        });
+        let voxels = if config.mode == Mode::Classic {
+            let (min, max) = classic_extents(&scene)?;
+            Some((SceneExtents { min, max }, config.voxels_per_axis))
+        } else {
+            None
+        };
         Ok(Self {
             pipeline: Pipeline::new(dim, voxels)?,
             scene,
@@ -117,7 +119,7 @@ impl Simulation {
     ///
     /// # Errors
     /// [`SimError::InvalidBody`] naming the body (name and handle), the particle, spring or
-    /// patch, the field and the reason; [`SimError::InvalidParameter`] (`scene.dim`) when the
+    /// patch, the field and the reason; [`SimError::InvalidParameter`] (`scene.dim()`) when the
     /// scene's dimension was changed; [`SimError::ModeMismatch`] and
     /// [`SimError::MissingSurface`] for a body inserted since the last step that was built
     /// for the other mode or lacks the surface the contact model needs.
@@ -194,7 +196,7 @@ impl Simulation {
         }
         Energy {
             contact: self.contacts.ledger.contact_energy,
-            ..scene_energy(&self.scene.bodies, &self.config)
+            ..scene_energy(self.scene.bodies(), &self.config)
         }
     }
 
@@ -212,7 +214,7 @@ impl Simulation {
                 classic: self.classic_extension_law(),
             }
         };
-        2.0 / timestep::omega_max_sq(&self.scene.bodies, &self.states, lattice).sqrt()
+        2.0 / timestep::omega_max_sq(self.scene.bodies(), &self.states, lattice).sqrt()
     }
 
     fn classic_extension_law(&self) -> bool {
@@ -232,25 +234,20 @@ impl Simulation {
         }
         let dt = timestep::choose_dt(
             &self.config,
-            &self.scene.bodies,
+            self.scene.bodies(),
             &self.states,
             !self.obstacles.is_empty(),
         )?;
-        motion::drift(&mut self.scene.bodies, &mut self.states, dt);
+        motion::drift(&mut self.scene, &mut self.states, dt);
         if self.config.skip_unaffected {
-            affected::advance_front(&self.scene.bodies, &mut self.states);
+            affected::advance_front(self.scene.bodies(), &mut self.states);
         }
         self.force_pass(dt)?;
-        motion::kick(
-            &mut self.scene.bodies,
-            &self.states,
-            self.config.integrator,
-            dt,
-        );
+        motion::kick(&mut self.scene, &self.states, self.config.integrator, dt);
         self.time += dt;
         self.step += 1;
         damage::damage_and_split(
-            &mut self.scene.bodies,
+            &mut self.scene,
             &mut self.states,
             &mut self.contacts,
             &mut self.pieces_named,
@@ -259,7 +256,7 @@ impl Simulation {
             self.config.skip_unaffected,
         )?;
         self.watchdog
-            .check(&self.scene.bodies, &self.config, self.step, self.time)?;
+            .check(self.scene.bodies(), &self.config, self.step, self.time)?;
         Ok(StepReport {
             dt,
             time: self.time,
@@ -292,17 +289,17 @@ impl Simulation {
         }
         let classic = self.classic_extension_law();
         prepare::sync_states(
-            &self.scene.bodies,
+            self.scene.bodies(),
             &mut self.states,
             &mut self.contacts,
             classic,
         );
         if self.config.skip_unaffected {
-            affected::advance_front(&self.scene.bodies, &mut self.states);
+            affected::advance_front(self.scene.bodies(), &mut self.states);
         }
         self.force_pass(0.0)?;
         self.watchdog
-            .reset(scene_energy(&self.scene.bodies, &self.config).total());
+            .reset(scene_energy(self.scene.bodies(), &self.config).total());
         self.started = true;
         Ok(())
     }
@@ -310,10 +307,13 @@ impl Simulation {
     /// The classic voxel grid follows edited scene extents (the pairs it finds do not depend
     /// on the grid, only the work does).
     fn match_extents(&mut self) -> Result<(), SimError> {
-        let (min, max) = self.scene.extents;
-        let extents = SceneExtents { min, max };
         let voxel = &mut self.pipeline.broadphase.voxel;
-        if voxel.as_ref().is_some_and(|v| v.extents() != extents) {
+        let Some(current) = voxel.as_ref().map(|v| v.extents()) else {
+            return Ok(());
+        };
+        let (min, max) = classic_extents(&self.scene)?;
+        let extents = SceneExtents { min, max };
+        if current != extents {
             *voxel = Some(VoxelBroadphase::new(
                 self.dim,
                 extents,
@@ -326,7 +326,7 @@ impl Simulation {
     /// The force pass: forces and accelerations at the current positions. `dt` > 0 inside a
     /// step: velocity-dependent forces then use the half-step velocity `v + ½·a·dt`.
     fn force_pass(&mut self, dt: Real) -> Result<(), SimError> {
-        let bodies = &self.scene.bodies;
+        let bodies = self.scene.bodies();
         let c = &mut self.contacts;
         springs::spring_pass(bodies, &mut self.states, &self.config, dt);
         c.ledger.begin();
@@ -438,4 +438,14 @@ fn validate_config(c: &SimConfig) -> Result<(), SimError> {
         return bad("voxels_per_axis", "must be at least 1".into());
     }
     Ok(())
+}
+
+/// The scene box that classic mode's voxel broadphase divides into voxels.
+fn classic_extents(scene: &Scene) -> Result<(acme_shape::Vector, acme_shape::Vector), SimError> {
+    scene.extents().ok_or(SimError::InvalidParameter {
+        field: "scene.extents",
+        reason: "classic mode divides the scene box into voxels: give the scene extents \
+                 (Scene::with_extents)"
+            .into(),
+    })
 }

@@ -85,7 +85,7 @@ fn bounce(config: SimConfig, e: Real) -> Fallible<(Real, u64)> {
     body.set_velocity(Vector::new(0.0, 0.0, -v0), Vector::ZERO)?;
     let ext = Vector::splat(0.1);
     let mut sim = Simulation::new(scene(-ext, ext, vec![body])?, config)?;
-    let h = sim.scene().bodies.handles()[0];
+    let h = sim.scene().bodies().handles()[0];
     sim.add_obstacle(Obstacle::HalfSpace {
         point: Vector::ZERO,
         normal: Vector::Z,
@@ -94,7 +94,7 @@ fn bounce(config: SimConfig, e: Real) -> Fallible<(Real, u64)> {
     let mut touched = false;
     while sim.time() < 10.0 * period + gap / v0 {
         sim.step()?;
-        let p = &sim.scene().bodies.get(h).ok_or("particle")?.particles;
+        let p = &sim.scene().get(h).ok_or("particle")?.particles;
         let (z, vz) = (p.position[0].z, p.velocity[0].z);
         if z < 0.5 * CELL {
             touched = true;

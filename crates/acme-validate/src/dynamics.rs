@@ -77,7 +77,7 @@ pub(crate) fn block_in(
 /// A scene box from `lo` to `hi`, of the bodies' dimension.
 pub(crate) fn scene(lo: Vector, hi: Vector, bodies: Vec<Body>) -> Fallible<Scene> {
     let dim = bodies.first().map_or(Dim::Three, |b| b.dim);
-    let mut s = Scene::new(dim, (lo, hi))?;
+    let mut s = Scene::with_extents(dim, (lo, hi))?;
     for b in bodies {
         s.insert(b)?;
     }
@@ -376,12 +376,12 @@ fn pulse_speed(
         sim = Simulation::new(scene, c)?;
         dt_note = format!("fixed step {fixed_fraction} × 2/ω_max");
     }
-    let handle = sim.scene().bodies.handles()[0];
+    let handle = sim.scene().bodies().handles()[0];
     let t_end = (probe_x[1] - x0 + 3.0 * sigma) / c0;
     let (mut t, mut u1, mut u2) = (vec![0.0], vec![0.0], vec![0.0]);
     while sim.time() < t_end {
         sim.step()?;
-        let b = sim.scene().bodies.get(handle).ok_or("body vanished")?;
+        let b = sim.scene().get(handle).ok_or("body vanished")?;
         let mean_u = |m: &[usize]| {
             m.iter()
                 .map(|&p| b.particles.position[p].x - b.reference_position(p).x)
@@ -774,13 +774,13 @@ pub fn bars_run_with(setup: BarsSetup) -> Fallible<BarsRun> {
         config.timestep = TimestepRule::Fixed(f * l / bar_speed());
     }
     let mut sim = Simulation::new(scene(-ext, ext, bars)?, config)?;
-    let hs = sim.scene().bodies.handles();
+    let hs = sim.scene().bodies().handles();
     let (ha, hb) = (hs[0], hs[1]);
     let c0 = bar_speed();
     let t_ref = 2.0 * length / c0;
     let signed_gap = |sim: &Simulation| -> Fallible<Real> {
-        let a = sim.scene().bodies.get(ha).ok_or("left")?;
-        let b = sim.scene().bodies.get(hb).ok_or("right")?;
+        let a = sim.scene().get(ha).ok_or("left")?;
+        let b = sim.scene().get(hb).ok_or("right")?;
         let xs = |body: &Body, idx: &[usize]| -> Vec<Real> {
             match setup.joint {
                 BarsJoint::Bumper => idx.iter().map(|&p| body.particles.position[p].x).collect(),
@@ -824,8 +824,8 @@ pub fn bars_run_with(setup: BarsSetup) -> Fallible<BarsRun> {
         .last()
         .filter(|&&u| u > begin)
         .ok_or("the bars never separated")?;
-    let a = sim.scene().bodies.get(ha).ok_or("left")?;
-    let b = sim.scene().bodies.get(hb).ok_or("right")?;
+    let a = sim.scene().get(ha).ok_or("left")?;
+    let b = sim.scene().get(hb).ok_or("right")?;
     let va = a.momentum().x / a.total_mass();
     let vb = b.momentum().x / b.total_mass();
     Ok(BarsRun {
@@ -1338,7 +1338,7 @@ fn impact_momenta(
     let mut sim = Simulation::new(scene(-ext, ext, vec![a, b])?, config)?;
     let totals = |sim: &Simulation| {
         let (mut p, mut lm, mut m) = (Vector::ZERO, Vector::ZERO, 0.0);
-        for (_, b) in sim.scene().bodies.iter() {
+        for (_, b) in sim.scene().iter() {
             p += b.momentum();
             lm += b.angular_momentum_about(Vector::ZERO);
             m += b.total_mass();
@@ -1346,9 +1346,9 @@ fn impact_momenta(
         (p, lm, m)
     };
     let (p0, l0, mass) = totals(&sim);
-    let ha = sim.scene().bodies.handles()[0];
+    let ha = sim.scene().bodies().handles()[0];
     let body_a = |sim: &Simulation| -> Fallible<(Vector, Real)> {
-        let b = sim.scene().bodies.get(ha).ok_or("body a")?;
+        let b = sim.scene().get(ha).ok_or("body a")?;
         Ok((b.momentum(), b.total_mass()))
     };
     let (pa0, ma) = body_a(&sim)?;

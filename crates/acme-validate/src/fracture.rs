@@ -1255,7 +1255,7 @@ pub fn split_conservation(size: Size) -> CaseResult {
         let totals = |sim: &Simulation| {
             let (mut n, mut mass, mut p, mut ang, mut scale_p, mut scale_l) =
                 (0usize, 0.0, Vector::ZERO, Vector::ZERO, 0.0, 0.0);
-            for (_, b) in sim.scene().bodies.iter() {
+            for (_, b) in sim.scene().iter() {
                 n += b.particle_count();
                 mass += b.total_mass();
                 p += b.momentum();
@@ -1274,8 +1274,8 @@ pub fn split_conservation(size: Size) -> CaseResult {
             (n, mass, p, ang, scale_p, scale_l)
         };
         let mut scene =
-            acme_core::Scene::new(Dim::Three, (Vector::splat(-1.0), Vector::splat(1.0)))?;
-        scene.bodies.insert(body);
+            acme_core::Scene::with_extents(Dim::Three, (Vector::splat(-1.0), Vector::splat(1.0)))?;
+        scene.insert(body)?;
         let mut sim = Simulation::new(
             scene,
             SimConfig {
@@ -1285,12 +1285,8 @@ pub fn split_conservation(size: Size) -> CaseResult {
         )?;
         let (n0, m0, p0, l0, sp, sl) = totals(&sim);
         for _ in 0..5000 {
-            let parents: HashMap<_, Body> = sim
-                .scene()
-                .bodies
-                .iter()
-                .map(|(h, b)| (h, b.clone()))
-                .collect();
+            let parents: HashMap<_, Body> =
+                sim.scene().iter().map(|(h, b)| (h, b.clone())).collect();
             sim.step()?;
             let events = sim.drain_events();
             let Some((parent, pieces)) = events.iter().find_map(|e| match e {
@@ -1320,7 +1316,6 @@ pub fn split_conservation(size: Size) -> CaseResult {
                 .iter()
                 .map(|h| {
                     sim.scene()
-                        .bodies
                         .get(*h)
                         .map(|b| b.particles.site.clone())
                         .unwrap_or_default()

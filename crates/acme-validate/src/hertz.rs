@@ -284,16 +284,17 @@ pub fn run_impact(setup: &ImpactSetup) -> Fallible<ImpactResult> {
     let mass_ratio = (a.total_mass() + b.total_mass()) / exact_mass;
     let particles = a.particle_count() + b.particle_count();
     let extent = Vector::new(3.0 * r, 1.5 * r, 1.5 * r);
-    let mut scene = Scene::new(Dim::Three, (setup.offset - extent, setup.offset + extent))?;
-    let ha = scene.bodies.insert(a);
-    let hb = scene.bodies.insert(b);
+    let mut scene =
+        Scene::with_extents(Dim::Three, (setup.offset - extent, setup.offset + extent))?;
+    let ha = scene.insert(a)?;
+    let hb = scene.insert(b)?;
     let mut sim = Simulation::new(scene, setup.config.clone())?;
 
     // Velocities of the centres of mass along x, for the energy left in vibration.
     let com_velocity = |sim: &Simulation| -> Fallible<(Real, Real)> {
         let s = sim.scene();
-        let a = s.bodies.get(ha).ok_or("body a vanished")?;
-        let b = s.bodies.get(hb).ok_or("body b vanished")?;
+        let a = s.get(ha).ok_or("body a vanished")?;
+        let b = s.get(hb).ok_or("body b vanished")?;
         Ok((
             a.momentum().x / a.total_mass(),
             b.momentum().x / b.total_mass(),
@@ -311,7 +312,7 @@ pub fn run_impact(setup: &ImpactSetup) -> Fallible<ImpactResult> {
         let rep = sim.step()?;
         meter.observe(&sim, &rep)?;
         if setup.precision == StatePrecision::F32Storage {
-            for (_, body) in sim.scene_mut().bodies.iter_mut() {
+            for (_, body) in sim.scene_mut().iter_mut() {
                 let p = &mut body.particles;
                 p.position.iter_mut().for_each(|x| *x = round_f32(*x));
                 p.velocity.iter_mut().for_each(|x| *x = round_f32(*x));
@@ -337,8 +338,8 @@ pub fn run_impact(setup: &ImpactSetup) -> Fallible<ImpactResult> {
     let (ma, mb) = {
         let s = sim.scene();
         (
-            s.bodies.get(ha).ok_or("body a vanished")?.total_mass(),
-            s.bodies.get(hb).ok_or("body b vanished")?.total_mass(),
+            s.get(ha).ok_or("body a vanished")?.total_mass(),
+            s.get(hb).ok_or("body b vanished")?.total_mass(),
         )
     };
     let ke_com = 0.5 * (ma * va1 * va1 + mb * vb1 * vb1);
@@ -1024,14 +1025,14 @@ pub fn lattice_kernel_study(
     let lattice = KernelLattice::new(&body);
     let springs = body.spring_count();
     let particles = body.particle_count();
-    let mut scene = Scene::new(
+    let mut scene = Scene::with_extents(
         Dim::Three,
         (
             centre - Vector::splat(2.0 * material.radius),
             centre + Vector::splat(2.0 * material.radius),
         ),
     )?;
-    scene.bodies.insert(body);
+    scene.insert(body)?;
     let sim = Simulation::new(scene, SimConfig::modern())?;
     let dt = 0.5 * sim.stability_bound();
     let (x64, t64) = kernel_f64(&lattice, &x0, &v0, dt, steps);

@@ -23,25 +23,23 @@ fn collide(restitution: f64) -> Result<Outcome, Box<dyn std::error::Error>> {
         .restitution(restitution)
         .build()?;
     let gap = 0.5 * 2.0 * RADIUS / CELLS as f64;
-    let config = SimConfig::modern();
-    let mut scene = Scene::new(Dim::Three, (Vector::splat(-0.2), Vector::splat(0.2)))?;
+    // Modern mode needs no scene box.
+    let mut sim = Simulation::new(Scene::new(Dim::Three), SimConfig::modern())?;
     let mut handles = Vec::new();
     for side in [-1.0, 1.0] {
         let centre = Vector::new(side * (RADIUS + 0.5 * gap), 0.0, 0.0);
         let ball = Solid::from_shell(Sphere::new(centre, RADIUS)?);
         let body = Body::builder(&ball, &rubber)
             .cells(CELLS)
-            .velocity(Vector::new(-side * 0.5 * SPEED, 0.0, 0.0))
-            .build(config.mode)?;
-        handles.push(scene.insert(body)?);
+            .velocity(Vector::new(-side * 0.5 * SPEED, 0.0, 0.0));
+        // Built for the simulation's mode: the surface the modern contact needs is embedded.
+        handles.push(sim.add_body(&body)?);
     }
-    let mut sim = Simulation::new(scene, config)?;
     let momentum =
-        |sim: &Simulation| -> Vector { sim.scene().bodies.iter().map(|(_, b)| b.momentum()).sum() };
+        |sim: &Simulation| -> Vector { sim.scene().iter().map(|(_, b)| b.momentum()).sum() };
     let p0 = momentum(&sim);
     let scale = sim
         .scene()
-        .bodies
         .get(handles[0])
         .map_or(0.0, |b| b.momentum().length());
     let sphere = ElasticSphere {

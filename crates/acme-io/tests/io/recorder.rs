@@ -35,7 +35,8 @@ fn two_balls() -> Simulation {
             .unwrap();
         b
     };
-    let mut scene = Scene::new(Dim::Three, (Vector::splat(-0.05), Vector::splat(0.05))).unwrap();
+    let mut scene =
+        Scene::with_extents(Dim::Three, (Vector::splat(-0.05), Vector::splat(0.05))).unwrap();
     scene
         .insert(ball("left", [200, 40, 40], -0.0105, 2.0))
         .unwrap();
@@ -57,10 +58,10 @@ fn a_frame_of_a_simulation_is_its_scene_bit_for_bit() {
     assert_eq!(frame.time.to_bits(), sim.time().to_bits());
     assert!(frame.time > 0.0);
     let scene = sim.scene();
-    assert_eq!(frame.dim, scene.dim);
-    assert_eq!(frame.extents, scene.extents);
+    assert_eq!(frame.dim, scene.dim());
+    assert_eq!(frame.extents, scene.extents().unwrap());
     assert_eq!(frame.bodies.len(), 2);
-    for (fb, (_, body)) in frame.bodies.iter().zip(scene.bodies.iter()) {
+    for (fb, (_, body)) in frame.bodies.iter().zip(scene.iter()) {
         assert_eq!(fb.name, body.name);
         assert_eq!(fb.color, body.material.color());
         let bits = |v: &[Vector]| -> Vec<[u64; 3]> {

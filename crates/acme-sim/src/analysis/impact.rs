@@ -31,7 +31,7 @@
 //!     body.set_velocity(Vector::new(v, 0.0, 0.0), Vector::ZERO)?;
 //!     Ok(body)
 //! };
-//! let mut scene = Scene::new(Dim::Three, (Vector::splat(-0.2), Vector::splat(0.2)))?;
+//! let mut scene = Scene::with_extents(Dim::Three, (Vector::splat(-0.2), Vector::splat(0.2)))?;
 //! let a = scene.insert(ball(-0.051, 0.5)?)?;
 //! let b = scene.insert(ball(0.051, -0.5)?)?;
 //! let mut sim = Simulation::new(scene, SimConfig::modern())?;
@@ -187,7 +187,7 @@ impl ImpactMeter {
     }
 
     fn centres(&self, sim: &Simulation) -> Result<(Centre, Centre), AnalysisError> {
-        let bodies = &sim.scene().bodies;
+        let bodies = &sim.scene().bodies();
         let a = bodies.get(self.a).ok_or(AnalysisError::NoBody {
             role: "a",
             handle: self.a,
@@ -284,7 +284,7 @@ mod tests {
             body
         };
         let extent = Vector::new(3.0 * r, 1.5 * r, 1.5 * r);
-        let mut scene = Scene::new(Dim::Three, (-extent, extent)).unwrap();
+        let mut scene = Scene::with_extents(Dim::Three, (-extent, extent)).unwrap();
         let a = scene.insert(ball(-(r + 0.5 * gap), 0.5)).unwrap();
         let b = scene.insert(ball(r + 0.5 * gap, -0.5)).unwrap();
         (
@@ -302,7 +302,7 @@ mod tests {
         let (mut sim, ha, hb, gap) = pair(9, Mode::Modern);
         let com = |sim: &Simulation| {
             let s = sim.scene();
-            let (a, b) = (s.bodies.get(ha).unwrap(), s.bodies.get(hb).unwrap());
+            let (a, b) = (s.bodies().get(ha).unwrap(), s.bodies().get(hb).unwrap());
             (
                 a.centre_of_mass().x,
                 b.centre_of_mass().x,
@@ -367,7 +367,7 @@ mod tests {
         assert_eq!(field(ImpactMeter::new(&sim, a, a, gap)), "b");
         assert_eq!(field(ImpactMeter::new(&sim, a, b, -1.0)), "gap");
         let apart = |sim: &mut Simulation, h, v| {
-            let body = sim.scene_mut().bodies.get_mut(h).unwrap();
+            let body = sim.scene_mut().get_mut(h).unwrap();
             body.set_velocity(Vector::new(v, 0.0, 0.0), Vector::ZERO)
                 .unwrap();
         };

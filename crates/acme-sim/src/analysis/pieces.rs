@@ -26,7 +26,6 @@ pub struct Piece {
 pub fn pieces(sim: &Simulation, skip: &[BodyHandle]) -> Vec<Piece> {
     let mut pieces: Vec<Piece> = sim
         .scene()
-        .bodies
         .iter()
         .filter(|(h, _)| !skip.contains(h))
         .map(|(handle, b)| Piece {

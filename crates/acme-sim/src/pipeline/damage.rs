@@ -3,7 +3,7 @@
 
 use std::collections::HashMap;
 
-use acme_core::{BodyHandle, BodySet};
+use acme_core::{BodyHandle, Scene};
 
 use crate::SimError;
 use crate::damage::{Piece, Thresholds, components, damage_body, split_body};
@@ -19,7 +19,7 @@ pub(crate) type PieceNames = HashMap<String, u32>;
 /// the states, the contact histories of split bodies, the piece names and the events.
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn damage_and_split(
-    bodies: &mut BodySet,
+    bodies: &mut Scene,
     states: &mut BodyStates,
     contacts: &mut ContactState,
     names: &mut PieceNames,
@@ -67,7 +67,7 @@ pub(crate) fn damage_and_split(
 
 /// Replaces body `h` by its pieces if it has fallen apart.
 fn split_if_apart(
-    bodies: &mut BodySet,
+    bodies: &mut Scene,
     states: &mut BodyStates,
     contacts: &mut ContactState,
     names: &mut PieceNames,
@@ -95,7 +95,7 @@ fn split_if_apart(
             .as_ref()
             .map(|st| piece_state(st, &piece))
             .unwrap_or_default();
-        let hp = bodies.insert(piece.body);
+        let hp = bodies.insert(piece.body)?;
         states.insert(hp, state);
         handles.push(hp);
     }

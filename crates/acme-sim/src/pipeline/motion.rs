@@ -1,7 +1,7 @@
 //! Stages: the two halves of the integrator — the drift of the positions before the force
 //! pass and the kick of the velocities after it.
 
-use acme_core::BodySet;
+use acme_core::Scene;
 use acme_shape::Real;
 
 use crate::integrate::{Integrator, drift as drift_positions, kick_classic, kick_verlet};
@@ -9,7 +9,7 @@ use crate::state::BodyStates;
 
 /// Stage: moves every particle by `v·dt + ½·a·dt²` and keeps its acceleration as the step's
 /// starting one (`accel_old`). Writes the positions and the states' accelerations.
-pub(crate) fn drift(bodies: &mut BodySet, states: &mut BodyStates, dt: Real) {
+pub(crate) fn drift(bodies: &mut Scene, states: &mut BodyStates, dt: Real) {
     for (h, body) in bodies.iter_mut() {
         let st = states.get_mut(h).expect("state of a live body");
         let p = &mut body.particles;
@@ -20,7 +20,7 @@ pub(crate) fn drift(bodies: &mut BodySet, states: &mut BodyStates, dt: Real) {
 
 /// Stage: the velocity update with the accelerations of the start (and, for velocity
 /// Verlet, the end) of the step. Reads the states; writes the velocities.
-pub(crate) fn kick(bodies: &mut BodySet, states: &BodyStates, integrator: Integrator, dt: Real) {
+pub(crate) fn kick(bodies: &mut Scene, states: &BodyStates, integrator: Integrator, dt: Real) {
     for (h, body) in bodies.iter_mut() {
         let st = states.get(h).expect("state of a live body");
         let v = &mut body.particles.velocity;

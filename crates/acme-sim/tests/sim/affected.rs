@@ -22,7 +22,8 @@ fn run(skip: bool) -> Vec<Vector> {
     let mut body = block();
     // Displace one corner particle: the body is at rest but strained.
     body.particles.position[0] += Vector::new(1e-4, 0.0, 0.0);
-    let mut scene = Scene::new(Dim::Three, (Vector::splat(-0.1), Vector::splat(0.1))).unwrap();
+    let mut scene =
+        Scene::with_extents(Dim::Three, (Vector::splat(-0.1), Vector::splat(0.1))).unwrap();
     let h = scene.insert(body).unwrap();
     let mut config = SimConfig::classic();
     config.gravity = Vector::ZERO;
@@ -39,13 +40,7 @@ fn run(skip: bool) -> Vec<Vector> {
     for _ in 0..200 {
         sim.step().unwrap();
     }
-    sim.scene()
-        .bodies
-        .get(h)
-        .unwrap()
-        .particles
-        .position
-        .clone()
+    sim.scene().get(h).unwrap().particles.position.clone()
 }
 
 #[test]

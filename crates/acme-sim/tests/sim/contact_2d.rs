@@ -38,7 +38,7 @@ fn wall_force(cells: usize, delta: f64) -> f64 {
         &LatticeOptions::modern(),
     )
     .unwrap();
-    let mut scene = Scene::new(
+    let mut scene = Scene::with_extents(
         Dim::Two,
         (Vector::new(-0.2, -0.2, 0.0), Vector::new(0.2, 0.2, 0.0)),
     )
@@ -56,7 +56,7 @@ fn wall_force(cells: usize, delta: f64) -> f64 {
     })
     .unwrap();
     let report = sim.step().unwrap();
-    let p = sim.scene().bodies.get(h).unwrap().momentum();
+    let p = sim.scene().get(h).unwrap().momentum();
     p.y / report.dt
 }
 

@@ -37,7 +37,8 @@ fn ball(x: f64, mode: Mode) -> Body {
 /// Two spheres meet at 2 m/s (off-centre, spinning); returns the sum of the pair's impulses
 /// on each body and each body's change of momentum.
 fn impact(config: SimConfig, mode: Mode) -> [(Vector, Vector); 2] {
-    let mut scene = Scene::new(Dim::Three, (Vector::splat(-0.3), Vector::splat(0.3))).unwrap();
+    let mut scene =
+        Scene::with_extents(Dim::Three, (Vector::splat(-0.3), Vector::splat(0.3))).unwrap();
     let mut a = ball(-0.052, mode);
     a.set_velocity(Vector::new(1.0, 0.0, 0.0), Vector::new(0.0, 0.0, 3.0))
         .unwrap();
@@ -47,7 +48,7 @@ fn impact(config: SimConfig, mode: Mode) -> [(Vector, Vector); 2] {
     let ha = scene.insert(a).unwrap();
     let hb = scene.insert(b).unwrap();
     let mut sim = Simulation::new(scene, config).unwrap();
-    let momentum = |sim: &Simulation, h: BodyHandle| sim.scene().bodies.get(h).unwrap().momentum();
+    let momentum = |sim: &Simulation, h: BodyHandle| sim.scene().get(h).unwrap().momentum();
     let (pa0, pb0) = (momentum(&sim, ha), momentum(&sim, hb));
     let mut impulse = Vector::ZERO;
     let (mut met, mut touching) = (false, false);
@@ -146,7 +147,8 @@ fn resting(block: bool, steps: usize) -> (f64, Vector, Vector, Vector) {
         b.particles.position[0] = Vector::new(0.0, 0.0, 0.5 * l);
         b
     };
-    let mut scene = Scene::new(Dim::Three, (Vector::splat(-0.1), Vector::splat(0.1))).unwrap();
+    let mut scene =
+        Scene::with_extents(Dim::Three, (Vector::splat(-0.1), Vector::splat(0.1))).unwrap();
     let h = scene.insert(body).unwrap();
     let config = SimConfig {
         gravity: g,
@@ -163,8 +165,8 @@ fn resting(block: bool, steps: usize) -> (f64, Vector, Vector, Vector) {
         normal: Vector::Z,
     })
     .unwrap();
-    let mass = sim.scene().bodies.get(h).unwrap().total_mass();
-    let p0 = sim.scene().bodies.get(h).unwrap().momentum();
+    let mass = sim.scene().get(h).unwrap().total_mass();
+    let p0 = sim.scene().get(h).unwrap().momentum();
     let mut impulse = Vector::ZERO;
     let mut force = Vector::ZERO;
     for _ in 0..steps {
@@ -181,7 +183,7 @@ fn resting(block: bool, steps: usize) -> (f64, Vector, Vector, Vector) {
             force = Vector::ZERO;
         }
     }
-    let dp = sim.scene().bodies.get(h).unwrap().momentum() - p0;
+    let dp = sim.scene().get(h).unwrap().momentum() - p0;
     (mass * 9.81, force, impulse, dp)
 }
 

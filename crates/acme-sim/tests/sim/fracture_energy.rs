@@ -56,7 +56,7 @@ fn a_shattering_plate_gains_no_energy() {
     .unwrap();
     ball.set_velocity(Vector::new(0.0, 0.0, -20.0), Vector::ZERO)
         .unwrap();
-    let mut scene = Scene::new(
+    let mut scene = Scene::with_extents(
         Dim::Three,
         (Vector::new(-0.1, -0.1, -0.1), Vector::new(0.1, 0.1, 0.1)),
     )
@@ -90,7 +90,6 @@ fn a_shattering_plate_gains_no_energy() {
     // fragment off the ball); the bug's fragments flew at 20× it.
     let fastest = sim
         .scene()
-        .bodies
         .iter()
         .flat_map(|(_, b)| b.particles.velocity.iter().map(|v| v.length()))
         .fold(0.0, f64::max);

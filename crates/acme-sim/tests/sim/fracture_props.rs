@@ -79,7 +79,7 @@ fn build(s: &Setup) -> Simulation {
         let [x, y, z] = s.velocities[i % s.velocities.len()];
         *v = Vector::new(x, y, if s.dim == Dim::Two { 0.0 } else { z });
     }
-    let mut scene = Scene::new(s.dim, (Vector::splat(-1.0), Vector::splat(1.0))).unwrap();
+    let mut scene = Scene::with_extents(s.dim, (Vector::splat(-1.0), Vector::splat(1.0))).unwrap();
     scene.insert(body).unwrap();
     // The mode is the body's (its damage rules); a block has no exact surface to embed, so
     // its particles meet through bumper springs.
@@ -95,7 +95,6 @@ fn build(s: &Setup) -> Simulation {
 fn sites(sim: &Simulation) -> Vec<[i32; 3]> {
     let mut all: Vec<[i32; 3]> = sim
         .scene()
-        .bodies
         .iter()
         .flat_map(|(_, b)| b.particles.site.iter().copied())
         .collect();
@@ -110,15 +109,15 @@ proptest! {
     fn damage_keeps_particles_and_splits_only_what_broke(s in setup()) {
         let mut sim = build(&s);
         let initial = sites(&sim);
-        let mass0: f64 = sim.scene().bodies.iter().map(|(_, b)| b.total_mass()).sum();
+        let mass0: f64 = sim.scene().iter().map(|(_, b)| b.total_mass()).sum();
         for _ in 0..25 {
             sim.step().unwrap();
             let events = sim.drain_events();
             // Never created or lost.
             prop_assert_eq!(sites(&sim), initial.clone());
-            let mass: f64 = sim.scene().bodies.iter().map(|(_, b)| b.total_mass()).sum();
+            let mass: f64 = sim.scene().iter().map(|(_, b)| b.total_mass()).sum();
             prop_assert!((mass - mass0).abs() <= 1e-12 * mass0);
-            for (_, b) in sim.scene().bodies.iter() {
+            for (_, b) in sim.scene().iter() {
                 let n = b.particle_count() as u32;
                 for &[p, q] in &b.springs.ends {
                     prop_assert!(p < n && q < n && p != q);
@@ -138,12 +137,12 @@ proptest! {
                 if let Event::Split { parent, pieces, .. } = e {
                     prop_assert!(fractured.contains(parent), "split without a broken spring");
                     prop_assert!(pieces.len() >= 2);
-                    prop_assert!(!sim.scene().bodies.contains(*parent));
+                    prop_assert!(!sim.scene().contains(*parent));
                 }
             }
             if s.fracture.is_none() {
                 prop_assert!(fractured.is_empty());
-                prop_assert_eq!(sim.scene().bodies.len(), 1);
+                prop_assert_eq!(sim.scene().len(), 1);
             }
         }
     }

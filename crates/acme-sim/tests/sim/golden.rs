@@ -17,7 +17,7 @@ fn state_hash(sim: &Simulation) -> u64 {
             h = h.wrapping_mul(0x0000_0100_0000_01b3);
         }
     };
-    for (_, body) in sim.scene().bodies.iter() {
+    for (_, body) in sim.scene().iter() {
         for (p, v) in body.particles.position.iter().zip(&body.particles.velocity) {
             for x in p.to_array().into_iter().chain(v.to_array()) {
                 eat(x);
@@ -82,7 +82,7 @@ fn impact(mode: Mode, speed: f64, spin: f64, steps: usize) -> (Simulation, usize
         Vector::new(0.0, spin * speed, 0.0),
     )
     .unwrap();
-    let mut scene = Scene::new(
+    let mut scene = Scene::with_extents(
         Dim::Three,
         (Vector::new(-0.1, -0.1, -0.1), Vector::new(0.1, 0.1, 0.1)),
     )
@@ -124,7 +124,7 @@ fn classic_pair(steps: usize) -> Simulation {
         .unwrap();
     let (r, cells) = (0.05, 11);
     let l = 2.0 * r / cells as f64;
-    let mut scene = Scene::new(
+    let mut scene = Scene::with_extents(
         Dim::Three,
         (Vector::new(-0.2, -0.1, -0.1), Vector::new(0.2, 0.1, 0.1)),
     )
@@ -181,7 +181,7 @@ fn modern_pair_on_the_parallel_paths_is_unchanged() {
         .unwrap();
     let (r, cells) = (0.05, 21);
     let l = 2.0 * r / cells as f64;
-    let mut scene = Scene::new(
+    let mut scene = Scene::with_extents(
         Dim::Three,
         (Vector::new(-0.2, -0.1, -0.1), Vector::new(0.2, 0.1, 0.1)),
     )
@@ -208,7 +208,6 @@ fn modern_pair_on_the_parallel_paths_is_unchanged() {
     println!(
         "modern pair: {} particles, hash {h:#018x}",
         sim.scene()
-            .bodies
             .iter()
             .map(|(_, b)| b.particle_count())
             .sum::<usize>()

@@ -27,7 +27,8 @@ fn measured_zeta(zeta: f64, wdt: f64, periods: usize) -> f64 {
     let mu = 0.5 * body.particles.mass[0];
     let w0 = (k / mu).sqrt();
     body.particles.position[1].x += 1e-4;
-    let mut scene = Scene::new(Dim::Three, (Vector::splat(-0.1), Vector::splat(0.1))).unwrap();
+    let mut scene =
+        Scene::with_extents(Dim::Three, (Vector::splat(-0.1), Vector::splat(0.1))).unwrap();
     let h = scene.insert(body).unwrap();
     let config = SimConfig {
         gravity: Vector::ZERO,
@@ -37,7 +38,7 @@ fn measured_zeta(zeta: f64, wdt: f64, periods: usize) -> f64 {
     };
     let mut sim = Simulation::new(scene, config).unwrap();
     let ext = |sim: &Simulation| {
-        let p = &sim.scene().bodies.get(h).unwrap().particles.position;
+        let p = &sim.scene().get(h).unwrap().particles.position;
         (p[1] - p[0]).length() - l
     };
     // Peaks of the extension, refined by a parabola through the three samples around each.

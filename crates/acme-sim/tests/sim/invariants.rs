@@ -171,12 +171,12 @@ fn at<T>(v: &mut [T], i: u32) -> Option<&mut T> {
 
 /// Applies `edit` to the scene of `sim` through its public fields.
 fn apply(sim: &mut Simulation, edit: &Edit, mode: Mode) {
-    let handles: Vec<BodyHandle> = sim.scene().bodies.handles();
+    let handles: Vec<BodyHandle> = sim.scene().bodies().handles();
     let valid = sim.validate().is_ok();
     let pick = |b: usize| handles.get(b % handles.len().max(1)).copied();
     let scene = sim.scene_mut();
     fn body_of(scene: &mut Scene, h: Option<BodyHandle>) -> Option<&mut Body> {
-        h.and_then(|h| scene.bodies.get_mut(h))
+        h.and_then(|h| scene.get_mut(h))
     }
     match edit.clone() {
         Edit::PopPosition(b) => {
@@ -314,10 +314,19 @@ fn apply(sim: &mut Simulation, edit: &Edit, mode: Mode) {
             let _ = scene.insert(self::body(mode, d, x));
         }
         Edit::InsertUnchecked(d, x) => {
-            scene.bodies.insert(self::body(mode, d, x));
+            // The only insertion is the checked one; a body of the other dimension can still
+            // be made by editing one inside (SetDim).
+            let _ = scene.insert(self::body(mode, d, x));
         }
-        Edit::SetSceneDim(d) => scene.dim = d,
-        Edit::SetExtents(a, b) => scene.extents = (a, b),
+        Edit::SetSceneDim(d) => {
+            // A scene's dimension cannot change; a scene of the other dimension can replace it.
+            if d != scene.dim() {
+                *scene = Scene::new(d);
+            }
+        }
+        Edit::SetExtents(a, b) => {
+            let _ = scene.set_extents(Some((a, b)));
+        }
         Edit::Nothing => {}
     }
 }
@@ -337,13 +346,9 @@ fn steps(sim: &mut Simulation, n: usize) -> Result<(), TestCaseError> {
                     handle, item, body, ..
                 } = &e
                 {
-                    let named = sim.scene().bodies.get(*handle).map(|b| b.name.as_str());
+                    let named = sim.scene().get(*handle).map(|b| b.name.as_str());
                     prop_assert_eq!(named, Some(body.as_str()));
-                    let n = sim
-                        .scene()
-                        .bodies
-                        .get(*handle)
-                        .map_or(0, |b| b.particle_count());
+                    let n = sim.scene().get(*handle).map_or(0, |b| b.particle_count());
                     if let BodyItem::Particle(i) = item {
                         prop_assert!(*i < n);
                     }
@@ -360,7 +365,8 @@ fn steps(sim: &mut Simulation, n: usize) -> Result<(), TestCaseError> {
 }
 
 fn simulation(mode: Mode) -> Simulation {
-    let mut scene = Scene::new(Dim::Three, (Vector::splat(-0.2), Vector::splat(0.2))).unwrap();
+    let mut scene =
+        Scene::with_extents(Dim::Three, (Vector::splat(-0.2), Vector::splat(0.2))).unwrap();
     let mut a = body(mode, Dim::Three, -0.021);
     a.set_velocity(Vector::new(2.0, 0.0, 0.0), Vector::new(0.0, 0.0, 20.0))
         .unwrap();
@@ -423,8 +429,8 @@ proptest! {
 fn an_edit_that_breaks_an_invariant_is_named() {
     let mut sim = simulation(Mode::Modern);
     sim.step().unwrap();
-    let h = sim.scene().bodies.handles()[1];
-    let mass = &mut sim.scene_mut().bodies.get_mut(h).unwrap().particles.mass;
+    let h = sim.scene().bodies().handles()[1];
+    let mass = &mut sim.scene_mut().get_mut(h).unwrap().particles.mass;
     let good = mass[3];
     mass[3] = -good;
     assert!(sim.energy().total().is_nan());
@@ -445,11 +451,11 @@ fn an_edit_that_breaks_an_invariant_is_named() {
     }
     assert!(e.to_string().contains("particle 3"), "{e}");
     // Undone, the run goes on.
-    sim.scene_mut().bodies.get_mut(h).unwrap().particles.mass[3] = good;
+    sim.scene_mut().get_mut(h).unwrap().particles.mass[3] = good;
     assert!(sim.energy().total().is_finite());
     sim.step().unwrap();
 
-    let springs = &mut sim.scene_mut().bodies.get_mut(h).unwrap().springs;
+    let springs = &mut sim.scene_mut().get_mut(h).unwrap().springs;
     springs.ends[5] = [0, 9999];
     match sim.step().unwrap_err() {
         SimError::InvalidBody { item, field, .. } => {
@@ -478,7 +484,7 @@ fn classic_particles_outside_the_extents_still_collide() {
     };
     let run = |offset: f64| {
         let mut scene =
-            Scene::new(Dim::Three, (Vector::splat(-0.05), Vector::splat(0.05))).unwrap();
+            Scene::with_extents(Dim::Three, (Vector::splat(-0.05), Vector::splat(0.05))).unwrap();
         let mut a = block(offset - 0.031);
         a.set_velocity(Vector::new(1.0, 0.0, 0.0), Vector::ZERO)
             .unwrap();

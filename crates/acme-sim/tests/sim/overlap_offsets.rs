@@ -22,7 +22,8 @@ fn grain(z: f64, vz: f64) -> (Simulation, acme_core::BodyHandle) {
     let mut body = Body::from_grid(&grid, &m, &LatticeOptions::modern()).unwrap();
     body.particles.position[0] = Vector::new(0.0, 0.0, z);
     body.particles.velocity[0] = Vector::new(0.0, 0.0, vz);
-    let mut scene = Scene::new(Dim::Three, (Vector::splat(-0.1), Vector::splat(0.1))).unwrap();
+    let mut scene =
+        Scene::with_extents(Dim::Three, (Vector::splat(-0.1), Vector::splat(0.1))).unwrap();
     let h = scene.insert(body).unwrap();
     let config = SimConfig {
         gravity: Vector::ZERO,
@@ -41,20 +42,14 @@ fn grain(z: f64, vz: f64) -> (Simulation, acme_core::BodyHandle) {
 }
 
 fn speed(sim: &Simulation, h: acme_core::BodyHandle) -> f64 {
-    sim.scene().bodies.get(h).unwrap().particles.velocity[0].z
+    sim.scene().get(h).unwrap().particles.velocity[0].z
 }
 
 #[test]
 fn a_grain_put_inside_a_wall_by_an_edit_is_pushed_out() {
     let (mut sim, h) = grain(0.05, 0.0);
     sim.step().unwrap();
-    sim.scene_mut()
-        .bodies
-        .get_mut(h)
-        .unwrap()
-        .particles
-        .position[0]
-        .z = -0.003;
+    sim.scene_mut().get_mut(h).unwrap().particles.position[0].z = -0.003;
     for _ in 0..400 {
         sim.step().unwrap();
     }

@@ -49,13 +49,14 @@ fn run(config: &SimConfig, body: &Body, threads: usize, steps: usize) -> (Vec<u6
         .build()
         .unwrap();
     pool.install(|| {
-        let mut scene = Scene::new(body.dim, (Vector::splat(-1.0), Vector::splat(1.0))).unwrap();
-        scene.bodies.insert(body.clone());
+        let mut scene =
+            Scene::with_extents(body.dim, (Vector::splat(-1.0), Vector::splat(1.0))).unwrap();
+        scene.insert(body.clone()).unwrap();
         let mut sim = Simulation::new(scene, config.clone()).unwrap();
         for _ in 0..steps {
             sim.step().unwrap();
         }
-        let (_, b) = sim.scene().bodies.iter().next().unwrap();
+        let (_, b) = sim.scene().iter().next().unwrap();
         let bits = b
             .particles
             .position

@@ -36,7 +36,7 @@ fn drop_on_floor(dim: Dim, cells: usize, until: f64) -> (f64, f64, f64) {
     body.embed_surface(&solid.surface_patches(grid.cell_size / 2.0).unwrap())
         .unwrap();
     let mass = body.total_mass();
-    let mut scene = Scene::new(dim, (Vector::splat(-1.0), Vector::splat(1.0))).unwrap();
+    let mut scene = Scene::with_extents(dim, (Vector::splat(-1.0), Vector::splat(1.0))).unwrap();
     scene.insert(body).unwrap();
     let g = 9.81;
     let config = SimConfig {

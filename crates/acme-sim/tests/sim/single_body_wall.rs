@@ -28,7 +28,8 @@ fn a_lone_ball_bounces_off_the_ground() {
     .unwrap();
     ball.set_velocity(Vector::new(0.0, 0.0, -1.0), Vector::ZERO)
         .unwrap();
-    let mut scene = Scene::new(Dim::Three, (Vector::splat(-0.2), Vector::splat(0.2))).unwrap();
+    let mut scene =
+        Scene::with_extents(Dim::Three, (Vector::splat(-0.2), Vector::splat(0.2))).unwrap();
     let h = scene.insert(ball).unwrap();
     let config = SimConfig {
         gravity: Vector::ZERO,
@@ -44,7 +45,7 @@ fn a_lone_ball_bounces_off_the_ground() {
     // Hertz for this ball on a rigid wall lasts ~4 ms; run 20 ms.
     while sim.time() < 0.02 {
         sim.step().unwrap();
-        let b = sim.scene().bodies.get(h).unwrap();
+        let b = sim.scene().get(h).unwrap();
         lowest = lowest.min(
             b.particles
                 .position
@@ -53,7 +54,7 @@ fn a_lone_ball_bounces_off_the_ground() {
                 .fold(f64::INFINITY, f64::min),
         );
     }
-    let b = sim.scene().bodies.get(h).unwrap();
+    let b = sim.scene().get(h).unwrap();
     let vz = b.momentum().z / b.total_mass();
     // Elastic (e = 1): it comes back up at nearly the impact speed (lattice vibration keeps a
     // little), and no particle got below the ground by more than a cell.

@@ -43,7 +43,8 @@ fn config(mode: Mode) -> SimConfig {
 }
 
 fn scene(bodies: Vec<Body>) -> Scene {
-    let mut scene = Scene::new(Dim::Three, (Vector::splat(-0.3), Vector::splat(0.3))).unwrap();
+    let mut scene =
+        Scene::with_extents(Dim::Three, (Vector::splat(-0.3), Vector::splat(0.3))).unwrap();
     for b in bodies {
         scene.insert(b).unwrap();
     }
@@ -53,7 +54,6 @@ fn scene(bodies: Vec<Body>) -> Scene {
 /// Every position and velocity, as bits, in slot then particle order.
 fn bits(sim: &Simulation) -> Vec<u64> {
     sim.scene()
-        .bodies
         .iter()
         .flat_map(|(_, b)| {
             b.particles
@@ -90,10 +90,10 @@ fn edited_and_fresh(mode: Mode, before: usize, after: usize) -> (Simulation, Sim
     // In modern mode B has hit A (pair history, patch offsets); in classic it has not (A's
     // affected mask stays clear, as a fresh simulation's would).
     assert_eq!(b_met_a, mode == Mode::Modern);
-    let handles = sim.scene().bodies.handles();
+    let handles = sim.scene().bodies().handles();
     let (ha, hb) = (handles[0], handles[1]);
-    let a_now = sim.scene().bodies.get(ha).unwrap().clone();
-    let b_now = sim.scene().bodies.get(hb).unwrap();
+    let a_now = sim.scene().get(ha).unwrap().clone();
+    let b_now = sim.scene().get(hb).unwrap();
     let at = b_now.centre_of_mass() + Vector::new(0.04, 0.0, 0.0);
     let mut c = ball(Vector::new(at.x, 0.005, 0.0), mode);
     assert_eq!(c.particle_count(), b_now.particle_count());
