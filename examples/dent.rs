@@ -15,7 +15,7 @@ use std::time::Instant;
 
 use acme::collide::Obstacle;
 use acme::core::{Body, DentThreshold, LatticeOptions, Material, Scene};
-use acme::io::{Frame, FrameSchedule, PngOptions, Recorder, RecorderOptions, View};
+use acme::io::{Frame, FrameSchedule, Recorder, RecorderOptions, View};
 use acme::shape::{Dim, PolyMesh, RasterOptions, Solid, Sphere, Vector};
 use acme::sim::{SimConfig, Simulation};
 
@@ -113,14 +113,9 @@ fn main() -> Result<(), Box<dyn Error>> {
 
     let end = 3.0e-3;
     // 31 evenly spaced frames, plain text and VTK; an earlier run's frames are replaced.
-    let mut options =
-        RecorderOptions::new(FrameSchedule::every_time(end / 30.0).with_max_frames(31));
+    let mut options = RecorderOptions::new(FrameSchedule::evenly(end, 31));
     options.overwrite = true;
-    let mut recorder = if args.frames {
-        Recorder::create(&args.out, options)?
-    } else {
-        Recorder::without_frames(options)?
-    };
+    let mut recorder = Recorder::open(args.frames.then_some(args.out.as_path()), options)?;
     // Depth of the top face at the impact point below the top face's rim, and the plate's
     // top-centre particles (within one cell of the axis) and rim particles (beyond 3 cm).
     let top_site = {
@@ -227,24 +222,6 @@ fn main() -> Result<(), Box<dyn Error>> {
         }
     }
     // The end state as a picture beside the frames (none with --no-frames).
-    let png = recorder.write_png(
-        &slice,
-        "dent.png",
-        &PngOptions {
-            width: 900,
-            height: 600,
-            view: View::Xz,
-            ..Default::default()
-        },
-    )?;
-    let summary = recorder.finish()?;
-    if let (Some(dir), Some(png)) = (summary.dir(), png) {
-        println!(
-            "  wrote {} frames to {} and {}",
-            summary.frames_written(),
-            dir.display(),
-            png.display()
-        );
-    }
+    common::finish(recorder, &slice, "dent.png", View::Xz)?;
     Ok(())
 }

@@ -21,7 +21,7 @@ use std::time::Instant;
 
 use acme::collide::Obstacle;
 use acme::core::{Body, FractureThreshold, LatticeOptions, Material, Scene};
-use acme::io::{Frame, FrameSchedule, PngOptions, Recorder, RecorderOptions, View};
+use acme::io::{Frame, FrameSchedule, Recorder, RecorderOptions, View};
 use acme::shape::{Dim, PolyMesh, RasterOptions, Solid, Sphere, Vector};
 use acme::sim::analysis::pieces;
 use acme::sim::{SimConfig, Simulation};
@@ -134,14 +134,9 @@ fn main() -> Result<(), Box<dyn Error>> {
 
     let end = args.time;
     // 31 evenly spaced frames, plain text and VTK; an earlier run's frames are replaced.
-    let mut options =
-        RecorderOptions::new(FrameSchedule::every_time(end / 30.0).with_max_frames(31));
+    let mut options = RecorderOptions::new(FrameSchedule::evenly(end, 31));
     options.overwrite = true;
-    let mut recorder = if args.frames {
-        Recorder::create(&args.out, options)?
-    } else {
-        Recorder::without_frames(options)?
-    };
+    let mut recorder = Recorder::open(args.frames.then_some(args.out.as_path()), options)?;
     let e_start = sim.energy();
     let started = Instant::now();
     let tally = common::run(&mut sim, end, &mut recorder, args.verbose, |_, _| {})?;
@@ -185,24 +180,11 @@ fn main() -> Result<(), Box<dyn Error>> {
     );
     common::print_pieces(&pieces);
     // The end state as a picture beside the frames (none with --no-frames).
-    let png = recorder.write_png(
+    common::finish(
+        recorder,
         &Frame::from_simulation(&sim, 0),
         "shatter.png",
-        &PngOptions {
-            width: 900,
-            height: 600,
-            view: View::Oblique,
-            ..Default::default()
-        },
+        View::Oblique,
     )?;
-    let summary = recorder.finish()?;
-    if let (Some(dir), Some(png)) = (summary.dir(), png) {
-        println!(
-            "  wrote {} frames to {} and {}",
-            summary.frames_written(),
-            dir.display(),
-            png.display()
-        );
-    }
     Ok(())
 }

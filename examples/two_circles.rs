@@ -295,14 +295,9 @@ fn run(args: &Args, run: &Run) -> Result<Outcome, Box<dyn Error>> {
     let c0 = (YOUNG / DENSITY).sqrt();
     let end = 12.0 * RADIUS / c0 + gap / v;
     // 41 evenly spaced frames, plain text and VTK; an earlier run's frames are replaced.
-    let mut options =
-        RecorderOptions::new(FrameSchedule::every_time(end / 40.0).with_max_frames(41));
+    let mut options = RecorderOptions::new(FrameSchedule::evenly(end, 41));
     options.overwrite = true;
-    let mut recorder = if args.frames {
-        Recorder::create(&dir, options)?
-    } else {
-        Recorder::without_frames(options)?
-    };
+    let mut recorder = Recorder::open(args.frames.then_some(dir.as_path()), options)?;
 
     let com = |sim: &Simulation| {
         let s = sim.scene();

@@ -57,14 +57,10 @@ fn main() -> Result<(), Box<dyn Error>> {
 
     // Run: through contact and rebound, 41 frames and a progress bar.
     let end = 2.0 * hertz.contact_duration + gap / v;
-    let mut options =
-        RecorderOptions::new(FrameSchedule::every_time(end / 40.0).with_max_frames(41));
+    let mut options = RecorderOptions::new(FrameSchedule::evenly(end, 41));
     (options.overwrite, options.progress, options.end_time) =
         (true, Some(ProgressOptions::default()), Some(end));
-    let mut recorder = match args.out {
-        Some(ref dir) => Recorder::create(dir, options)?,
-        None => Recorder::without_frames(options)?,
-    };
+    let mut recorder = Recorder::open(args.out.as_deref(), options)?;
     let mut meter = ImpactMeter::new(&sim, handles[0], handles[1], gap)?;
     let started = Instant::now();
     recorder.record(&sim)?;

@@ -7,7 +7,7 @@
 
 use std::error::Error;
 
-use acme::io::Recorder;
+use acme::io::{Frame, PngOptions, Recorder, View};
 use acme::sim::analysis::{Piece, Tally};
 use acme::sim::{Simulation, StepReport};
 
@@ -73,4 +73,31 @@ pub fn print_pieces(pieces: &[Piece]) {
             pieces.len() - 8
         );
     }
+}
+
+/// Draws `frame` into `name` beside the frames (900 × 600, `view`), closes the recorder and
+/// says where everything went; with `--no-frames` writes nothing.
+pub fn finish(
+    recorder: Recorder,
+    frame: &Frame,
+    name: &str,
+    view: View,
+) -> Result<(), Box<dyn Error>> {
+    let options = PngOptions {
+        width: 900,
+        height: 600,
+        view,
+        ..Default::default()
+    };
+    let png = recorder.write_png(frame, name, &options)?;
+    let summary = recorder.finish()?;
+    if let (Some(dir), Some(png)) = (summary.dir(), png) {
+        let n = summary.frames_written();
+        println!(
+            "  wrote {n} frames to {} and {}",
+            dir.display(),
+            png.display()
+        );
+    }
+    Ok(())
 }

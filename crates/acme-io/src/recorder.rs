@@ -191,6 +191,18 @@ impl Recorder {
         Self::with_writer(None, &options)
     }
 
+    /// [`create`](Self::create) in `dir`, or [`without_frames`](Self::without_frames) when
+    /// `dir` is `None` (a run asked to write no files).
+    ///
+    /// # Errors
+    /// As [`create`](Self::create) and [`without_frames`](Self::without_frames).
+    pub fn open(dir: Option<&Path>, options: RecorderOptions) -> Result<Self, FrameError> {
+        match dir {
+            Some(dir) => Self::create(dir, options),
+            None => Self::without_frames(options),
+        }
+    }
+
     fn with_writer(
         writer: Option<FrameWriter>,
         options: &RecorderOptions,

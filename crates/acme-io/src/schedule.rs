@@ -48,6 +48,13 @@ impl FrameSchedule {
         }
     }
 
+    /// `frames` frames evenly spread over `end` seconds of simulated time, the first at the
+    /// start and the last at `end` (`every_time(end / (frames − 1))`, at most `frames`).
+    #[must_use]
+    pub fn evenly(end: Real, frames: u64) -> Self {
+        Self::every_time(end / frames.saturating_sub(1).max(1) as Real).with_max_frames(frames)
+    }
+
     /// The same schedule, stopping after `n` frames.
     #[must_use]
     pub fn with_max_frames(mut self, n: u64) -> Self {
