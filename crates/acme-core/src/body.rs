@@ -173,7 +173,7 @@ impl Body {
             .iter()
             .map(|&s| site_position(lattice_origin, l, s))
             .collect();
-        let spring_table = SpringTable::build(count, &springs.ends);
+        let spring_table = SpringTable::build(count, &springs.ends)?;
         Ok(Body {
             name: material.name().to_owned(),
             material: material.clone(),
@@ -381,8 +381,7 @@ impl Body {
         sp.rest_length.retain(|_| *k.next().unwrap_or(&true));
         let mut k = keep.iter();
         sp.stiffness.retain(|_| *k.next().unwrap_or(&true));
-        self.rebuild_spring_table();
-        Ok(())
+        self.rebuild_spring_table()
     }
 
     /// For every spring, the number of free boundary planes it lies in and the number of
@@ -405,8 +404,13 @@ impl Body {
     }
 
     /// Rebuilds [`spring_table`](Self::spring_table) from [`springs`](Self::springs).
-    pub fn rebuild_spring_table(&mut self) {
-        self.spring_table = SpringTable::build(self.particles.len(), &self.springs.ends);
+    ///
+    /// # Errors
+    /// [`CoreError::IndexOutOfRange`] (`springs.ends`) for a spring end that is not a particle
+    /// (the table is then left as it was).
+    pub fn rebuild_spring_table(&mut self) -> Result<(), CoreError> {
+        self.spring_table = SpringTable::build(self.particles.len(), &self.springs.ends)?;
+        Ok(())
     }
 
     /// Makes every interior particle that lacks a spring to one of its axis neighbour sites

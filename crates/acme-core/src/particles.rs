@@ -3,6 +3,8 @@
 use acme_shape::{Real, Vector};
 use serde::{Deserialize, Serialize};
 
+use crate::CoreError;
+
 /// Whether a particle lies on the body's surface (MODEL.md §3).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[repr(u8)]
@@ -87,8 +89,21 @@ pub struct SpringTable {
 impl SpringTable {
     /// Builds the table for `particle_count` particles (counting sort: deterministic, each
     /// particle's list ascending).
-    #[must_use]
-    pub fn build(particle_count: usize, ends: &[[u32; 2]]) -> Self {
+    ///
+    /// # Errors
+    /// [`CoreError::IndexOutOfRange`] (`springs.ends`) for an end that is not a particle.
+    pub fn build(particle_count: usize, ends: &[[u32; 2]]) -> Result<Self, CoreError> {
+        if let Some(&end) = ends
+            .iter()
+            .flatten()
+            .find(|&&p| p as usize >= particle_count)
+        {
+            return Err(CoreError::IndexOutOfRange {
+                field: "springs.ends",
+                index: end as usize,
+                len: particle_count,
+            });
+        }
         let mut offsets = vec![0u32; particle_count + 1];
         for e in ends {
             offsets[e[0] as usize + 1] += 1;
@@ -106,7 +121,7 @@ impl SpringTable {
                 *slot += 1;
             }
         }
-        Self { offsets, springs }
+        Ok(Self { offsets, springs })
     }
 
     /// The springs of particle `particle`.
@@ -209,7 +224,7 @@ mod tests {
     #[test]
     fn table_lists_each_spring_at_both_ends() {
         let ends = [[0, 1], [1, 2], [0, 2], [2, 3]];
-        let t = SpringTable::build(5, &ends);
+        let t = SpringTable::build(5, &ends).unwrap();
         assert_eq!(t.offsets, vec![0, 2, 4, 7, 8, 8]);
         assert_eq!(t.of(0), &[0, 2]);
         assert_eq!(t.of(1), &[0, 1]);

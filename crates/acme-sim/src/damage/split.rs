@@ -166,7 +166,7 @@ pub fn split_body(body: &Body, components: &Components) -> Result<Vec<Piece>, Si
         let material = MaterialBuilder::from(body.material.clone())
             .color(piece_color(body.material.color(), c))
             .build()?;
-        let spring_table = SpringTable::build(ids.len(), &springs.ends);
+        let spring_table = SpringTable::build(ids.len(), &springs.ends)?;
         let mut piece = Body {
             name: format!("{}/{}", body.name, c + 1),
             material,
@@ -665,7 +665,7 @@ mod tests {
             assert_eq!(components(&piece.body).count, 1);
             assert_eq!(
                 piece.body.spring_table,
-                SpringTable::build(piece.body.particle_count(), &piece.body.springs.ends)
+                SpringTable::build(piece.body.particle_count(), &piece.body.springs.ends).unwrap()
             );
         }
     }

@@ -122,7 +122,7 @@ proptest! {
                 for &[p, q] in &b.springs.ends {
                     prop_assert!(p < n && q < n && p != q);
                 }
-                prop_assert_eq!(&b.spring_table, &SpringTable::build(b.particle_count(), &b.springs.ends));
+                prop_assert_eq!(&b.spring_table, &SpringTable::build(b.particle_count(), &b.springs.ends).unwrap());
                 // One body, one component: nothing joins two bodies, nothing apart stays one.
                 prop_assert_eq!(components(b).count, 1, "body {} is not connected", b.name);
             }

@@ -237,11 +237,8 @@ fn apply(sim: &mut Simulation, edit: &Edit, mode: Mode) {
                 if let Some(end) = at(&mut x.springs.ends, s) {
                     end[e] = p % n.max(1);
                 }
-                // `SpringTable::build` indexes by the ends (acme-core): rebuild only when
-                // they are all in range.
-                if x.springs.ends.iter().flatten().all(|&q| q < n) {
-                    x.rebuild_spring_table();
-                }
+                // Rebuilding refuses ends out of range (the table is then kept).
+                let _ = x.rebuild_spring_table();
             }
         }
         Edit::SetRestLength(b, s, v) => {
