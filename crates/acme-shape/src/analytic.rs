@@ -4,8 +4,22 @@ use std::f64::consts::{PI, TAU};
 
 use glam::DVec2;
 
-use crate::error::{ShapeError, check_finite, check_positive};
+use crate::budget::{bytes_of, check};
+use crate::error::{ShapeError, check_finite, check_length, check_positive, invalid};
 use crate::{Real, SurfacePatch, Vector};
+
+/// Rejects a radius too small to be told apart from the centre's coordinates (the shape's
+/// box would have no width, and every surface point would round onto the centre).
+pub(crate) fn check_resolvable(coords: &[Real], radius: Real) -> Result<(), ShapeError> {
+    if coords.iter().all(|&c| c - radius < c && c < c + radius) {
+        Ok(())
+    } else {
+        Err(invalid(
+            "radius",
+            format!("{radius} is below the resolution of the centre's coordinates {coords:?}"),
+        ))
+    }
+}
 
 /// A disc in the plane z = 0 (thesis id 0).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -18,11 +32,14 @@ impl Circle {
     /// A circle of `radius` about `centre`.
     ///
     /// # Errors
-    /// [`ShapeError::InvalidField`] for a non-finite centre or a radius that is not positive and
-    /// finite.
+    /// [`ShapeError::InvalidField`] for a centre that is not finite or beyond
+    /// ±[`crate::MAX_COORDINATE`], or a radius that is not positive and finite, lies outside
+    /// [[`crate::MIN_LENGTH`], [`crate::MAX_COORDINATE`]] or is too small to be resolved at the
+    /// centre's coordinates.
     pub fn new(centre: DVec2, radius: Real) -> Result<Self, ShapeError> {
         check_finite("centre", &centre.to_array())?;
-        check_positive("radius", radius)?;
+        check_length("radius", radius)?;
+        check_resolvable(&centre.to_array(), radius)?;
         Ok(Self { centre, radius })
     }
 
@@ -76,9 +93,26 @@ impl Circle {
 
     /// Arcs no longer than `max_size` (so their chords are no longer either), each with its
     /// exact length, its midpoint on the circle and the radial normal.
-    #[must_use]
-    pub fn surface_patches(&self, max_size: Real) -> Vec<SurfacePatch> {
-        let n = ((self.perimeter() / max_size).ceil() as usize).max(3);
+    ///
+    /// # Errors
+    /// [`ShapeError::InvalidField`] (`max_size`) unless positive and finite;
+    /// [`ShapeError::OverBudget`] for more pieces than the memory budget holds.
+    pub fn surface_patches(&self, max_size: Real) -> Result<Vec<SurfacePatch>, ShapeError> {
+        check_positive("max_size", max_size)?;
+        check(
+            "surface patches",
+            bytes_of(self.patch_count(max_size), size_of::<SurfacePatch>()),
+        )?;
+        Ok(self.patches_unchecked(max_size))
+    }
+
+    /// How many pieces [`Circle::surface_patches`] makes.
+    pub(crate) fn patch_count(&self, max_size: Real) -> Real {
+        (self.perimeter() / max_size).ceil().max(3.0)
+    }
+
+    pub(crate) fn patches_unchecked(&self, max_size: Real) -> Vec<SurfacePatch> {
+        let n = self.patch_count(max_size) as usize;
         let dtheta = TAU / n as Real;
         (0..n)
             .map(|i| {
@@ -105,11 +139,11 @@ impl Sphere {
     /// A sphere of `radius` about `centre`.
     ///
     /// # Errors
-    /// [`ShapeError::InvalidField`] for a non-finite centre or a radius that is not positive and
-    /// finite.
+    /// As [`Circle::new`].
     pub fn new(centre: Vector, radius: Real) -> Result<Self, ShapeError> {
         check_finite("centre", &centre.to_array())?;
-        check_positive("radius", radius)?;
+        check_length("radius", radius)?;
+        check_resolvable(&centre.to_array(), radius)?;
         Ok(Self { centre, radius })
     }
 
@@ -165,8 +199,48 @@ impl Sphere {
     /// meridian and parallel arcs no longer than `max_size / 2` (so any two points of a piece
     /// are at most `max_size` apart). Areas are exact (r²·Δφ·Δcos θ); the centroid is the
     /// sphere point at the piece's mean height and mean longitude; the normal is radial.
-    #[must_use]
-    pub fn surface_patches(&self, max_size: Real) -> Vec<SurfacePatch> {
+    ///
+    /// # Errors
+    /// As [`Circle::surface_patches`].
+    pub fn surface_patches(&self, max_size: Real) -> Result<Vec<SurfacePatch>, ShapeError> {
+        check_positive("max_size", max_size)?;
+        check(
+            "surface patches",
+            bytes_of(self.patch_count(max_size), size_of::<SurfacePatch>()),
+        )?;
+        Ok(self.patches_unchecked(max_size))
+    }
+
+    /// Bands and the sectors of each band of [`Sphere::surface_patches`].
+    fn bands(&self, max_size: Real) -> (Real, impl Fn(usize) -> Real) {
+        let r = self.radius;
+        let half = 0.5 * max_size;
+        let bands = (PI * r / half).ceil().max(2.0);
+        let dtheta = PI / bands;
+        let sectors = move |b: usize| {
+            let (t0, t1) = (b as Real * dtheta, (b + 1) as Real * dtheta);
+            let rho_max = if t0 <= PI / 2.0 && PI / 2.0 <= t1 {
+                r
+            } else {
+                r * t0.sin().max(t1.sin())
+            };
+            (TAU * rho_max / half).ceil().max(3.0)
+        };
+        (bands, sectors)
+    }
+
+    /// How many pieces [`Sphere::surface_patches`] makes: exact up to a million bands, an upper
+    /// bound (every band as wide as the equator's) beyond.
+    pub(crate) fn patch_count(&self, max_size: Real) -> Real {
+        let (bands, sectors) = self.bands(max_size);
+        if bands <= 1e6 {
+            (0..bands as usize).map(sectors).sum()
+        } else {
+            bands * ((TAU * self.radius / (0.5 * max_size)).ceil() + 3.0)
+        }
+    }
+
+    pub(crate) fn patches_unchecked(&self, max_size: Real) -> Vec<SurfacePatch> {
         let r = self.radius;
         let half = 0.5 * max_size;
         let bands = ((PI * r / half).ceil() as usize).max(2);
@@ -236,7 +310,7 @@ mod tests {
     fn patches_tile_the_exact_surface() {
         let s = Sphere::new(Vector::new(1.0, 2.0, 3.0), 0.7).unwrap();
         let max = 1.4 / 60.0;
-        let patches = s.surface_patches(max);
+        let patches = s.surface_patches(max).unwrap();
         let total: Real = patches.iter().map(|p| p.area).sum();
         // The zone areas are exact: the sum equals 4πr² to rounding.
         assert!((total - s.area()).abs() < 1e-10 * s.area());
@@ -245,7 +319,7 @@ mod tests {
             assert!((p.normal.length() - 1.0).abs() < 1e-12);
         }
         let c = Circle::new(DVec2::ZERO, 2.0).unwrap();
-        let total: Real = c.surface_patches(0.1).iter().map(|p| p.area).sum();
+        let total: Real = c.surface_patches(0.1).unwrap().iter().map(|p| p.area).sum();
         assert!((total - c.perimeter()).abs() < 1e-12 * c.perimeter());
     }
 }

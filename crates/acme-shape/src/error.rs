@@ -2,6 +2,8 @@
 
 use thiserror::Error;
 
+use crate::Real;
+
 /// Why a shape, a solid or a rasterisation request was rejected. Every variant names the
 /// offending field (or element) and the reason.
 #[derive(Clone, Debug, PartialEq, Error)]
@@ -44,23 +46,32 @@ pub enum ShapeError {
         reason: String,
     },
     /// An edge belongs to only one face: the mesh has a hole.
-    #[error("mesh is open: edge {edge:?} belongs to one face only")]
+    #[error("mesh is open: edge {edge:?} of face {face} belongs to no other face")]
     OpenMesh {
         /// The edge, as its two vertex indices.
         edge: [u32; 2],
+        /// The one face it belongs to (index into the faces given to the constructor).
+        face: usize,
     },
     /// An edge belongs to more than two faces, or the faces around a vertex form more than one
-    /// fan.
-    #[error("mesh is not manifold at {what}")]
+    /// fan (for a NURBS surface: a side met by several others).
+    #[error("mesh is not manifold at {what} (faces {faces:?})")]
     NonManifold {
         /// The edge or vertex, in words.
         what: String,
+        /// The faces (NURBS: patches) that meet there.
+        faces: Vec<usize>,
     },
     /// Two faces sharing an edge run through it in the same direction.
-    #[error("mesh is inconsistently oriented: edge {edge:?} is used twice in the same direction")]
+    #[error(
+        "mesh is inconsistently oriented: faces {} and {} both run through edge {edge:?} in the same direction",
+        faces[0], faces[1]
+    )]
     InconsistentOrientation {
         /// The edge, as its two vertex indices.
         edge: [u32; 2],
+        /// The two faces.
+        faces: [usize; 2],
     },
     /// A knot vector is decreasing, has the wrong length, or is not finite.
     #[error("bad knot vector `{field}`: {reason}")]
@@ -108,6 +119,65 @@ pub enum ShapeError {
         /// The second shell.
         second: usize,
     },
+    /// A derived quantity (an area, a length, a volume, a derivative bound) overflowed `f64`
+    /// although every input was finite.
+    #[error("the {quantity} of `{field}` overflows f64: the input is too large or too extreme")]
+    Overflow {
+        /// The input it was computed from.
+        field: &'static str,
+        /// What overflowed, in words.
+        quantity: &'static str,
+    },
+    /// A request would allocate more than the memory budget allows (see
+    /// [`crate::MemoryBudget`]).
+    #[error(
+        "{what} would need about {estimate} bytes, above the memory budget of {budget} bytes \
+         (lower the resolution, or raise the budget with MemoryBudget)"
+    )]
+    OverBudget {
+        /// What would be allocated.
+        what: &'static str,
+        /// The estimate, in bytes.
+        estimate: u64,
+        /// The budget in force, in bytes.
+        budget: u64,
+    },
+}
+
+/// The largest coordinate magnitude (m) a shape accepts. The exact predicates multiply three
+/// coordinate differences and the measures square and cube lengths; within ±10⁵⁰ none of that
+/// can overflow `f64` (10¹⁵⁰ ≪ 1.8·10³⁰⁸), nor, downstream, a body's energies.
+pub const MAX_COORDINATE: Real = 1e50;
+
+/// The smallest length (m) a shape accepts for a radius, a half extent or its overall extent,
+/// and the smallest cell size: cubes of lengths above 10⁻⁵⁰ stay far from `f64` underflow, so
+/// inside tests and predicates keep their meaning (a radius of 10⁻³⁰⁰ would square to zero
+/// and rasterise to no cell at all).
+pub const MIN_LENGTH: Real = 1e-50;
+
+impl ShapeError {
+    /// Maps the triangle indices of a topology error to the faces they were cut from.
+    pub(crate) fn on_faces(self, face_of: &[usize]) -> Self {
+        let f = |t: usize| face_of.get(t).copied().unwrap_or(t);
+        match self {
+            ShapeError::OpenMesh { edge, face } => ShapeError::OpenMesh {
+                edge,
+                face: f(face),
+            },
+            ShapeError::InconsistentOrientation { edge, faces } => {
+                ShapeError::InconsistentOrientation {
+                    edge,
+                    faces: faces.map(f),
+                }
+            }
+            ShapeError::NonManifold { what, faces } => {
+                let mut faces: Vec<usize> = faces.into_iter().map(f).collect();
+                faces.dedup();
+                ShapeError::NonManifold { what, faces }
+            }
+            e => e,
+        }
+    }
 }
 
 /// Shorthand for the invalid-field variant.
@@ -129,14 +199,55 @@ pub(crate) fn check_positive(field: &'static str, value: f64) -> Result<(), Shap
     Ok(())
 }
 
-/// Rejects a point with a NaN or infinite coordinate.
+/// Rejects a NaN, infinite or non-positive length, and one outside
+/// [[`MIN_LENGTH`], [`MAX_COORDINATE`]].
+pub(crate) fn check_length(field: &'static str, value: f64) -> Result<(), ShapeError> {
+    check_positive(field, value)?;
+    if value < MIN_LENGTH {
+        return Err(invalid(
+            field,
+            format!("{value} is below MIN_LENGTH = {MIN_LENGTH:e} (its square would underflow)"),
+        ));
+    }
+    if value > MAX_COORDINATE {
+        return Err(invalid(
+            field,
+            format!(
+                "{value} is above MAX_COORDINATE = {MAX_COORDINATE:e} (its cube would overflow)"
+            ),
+        ));
+    }
+    Ok(())
+}
+
+/// Rejects a point with a NaN or infinite coordinate, or one beyond ±[`MAX_COORDINATE`].
 pub(crate) fn check_finite(field: &'static str, coords: &[f64]) -> Result<(), ShapeError> {
-    if coords.iter().all(|c| c.is_finite()) {
-        Ok(())
-    } else {
-        Err(invalid(
+    if !coords.iter().all(|c| c.is_finite()) {
+        return Err(invalid(
             field,
             format!("coordinates must be finite, got {coords:?}"),
-        ))
+        ));
+    }
+    if coords.iter().any(|c| c.abs() > MAX_COORDINATE) {
+        return Err(invalid(
+            field,
+            format!(
+                "coordinates must lie within ±MAX_COORDINATE = {MAX_COORDINATE:e}, got {coords:?}"
+            ),
+        ));
+    }
+    Ok(())
+}
+
+/// Rejects a derived quantity that overflowed (or became NaN) from finite input.
+pub(crate) fn check_derived(
+    field: &'static str,
+    quantity: &'static str,
+    value: f64,
+) -> Result<(), ShapeError> {
+    if value.is_finite() {
+        Ok(())
+    } else {
+        Err(ShapeError::Overflow { field, quantity })
     }
 }

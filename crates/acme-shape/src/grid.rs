@@ -3,6 +3,8 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::budget::{bytes_of, check};
+use crate::error::{ShapeError, invalid};
 use crate::{Real, Vector};
 
 /// Whether a grid, a shape or a scene is planar or spatial.
@@ -67,7 +69,36 @@ pub struct CellGrid {
 }
 
 impl CellGrid {
+    /// An all-undefined grid, its size checked: [`CellGrid::new`] for sizes from user input.
+    ///
+    /// # Errors
+    /// [`ShapeError::InvalidField`] (`dims`) for a cell count that overflows `usize` or
+    /// exceeds [`crate::MAX_GRID_CELLS`]; [`ShapeError::OverBudget`] above the memory budget.
+    pub fn try_new(
+        dim: Dim,
+        origin: Vector,
+        cell_size: Real,
+        dims: [usize; 3],
+    ) -> Result<Self, ShapeError> {
+        let layers = if dim == Dim::Two { 1 } else { dims[2] };
+        let count = dims[0]
+            .checked_mul(dims[1])
+            .and_then(|n| n.checked_mul(layers))
+            .filter(|&n| n <= crate::MAX_GRID_CELLS);
+        let Some(count) = count else {
+            return Err(invalid(
+                "dims",
+                format!("grid {dims:?} exceeds {} cells", crate::MAX_GRID_CELLS),
+            ));
+        };
+        check("grid", bytes_of(count as Real, size_of::<CellState>()))?;
+        Ok(Self::new(dim, origin, cell_size, dims))
+    }
+
     /// An all-undefined grid.
+    ///
+    /// # Panics
+    /// If the cell count overflows `usize` (see [`CellGrid::try_new`]).
     #[must_use]
     pub fn new(dim: Dim, origin: Vector, cell_size: Real, dims: [usize; 3]) -> Self {
         let dims = match dim {

@@ -15,6 +15,13 @@
 //!   within [`NURBS_RASTER_TOLERANCE`] of a cell with a proved sampling step.
 //! * The exact surface: [`Solid::signed_distance`], [`Solid::surface_patches`]
 //!   ([`SurfacePatch`]), [`Solid::measure`], [`Solid::surface_measure`].
+//! * Limits: coordinates within ±[`MAX_COORDINATE`], lengths above [`MIN_LENGTH`] (so that no
+//!   product in a predicate or a measure can overflow or underflow), NURBS weights within
+//!   [`MAX_WEIGHT_RATIO`] of each other; derived quantities that still overflow are
+//!   [`ShapeError::Overflow`]. Every allocation sized by a resolution (grids, tessellations,
+//!   patches, generated meshes) is estimated first and refused above the [`MemoryBudget`]
+//!   ([`ShapeError::OverBudget`]); see [`Solid::estimate_raster_bytes`] and
+//!   [`Solid::estimate_patch_bytes`].
 //!
 //! ```
 //! use acme_shape::{FillMethod, RasterOptions, Solid, Sphere, Vector};
@@ -36,6 +43,7 @@
 //!   solids and raster options, for other crates' property tests.
 
 mod analytic;
+mod budget;
 mod bvh;
 mod error;
 mod exact;
@@ -52,12 +60,13 @@ mod solid;
 mod surface;
 
 pub use analytic::{Circle, Sphere};
-pub use error::ShapeError;
+pub use budget::{BUDGET_ENV, DEFAULT_BUDGET_FRACTION, FALLBACK_BUDGET_BYTES, MemoryBudget};
+pub use error::{MAX_COORDINATE, MIN_LENGTH, ShapeError};
 pub use grid::{CellGrid, CellState, Dim};
 pub use mesh::{MAX_ICOSPHERE_SUBDIVISIONS, PolyMesh};
-pub use nurbs::{MAX_DEGREE, NurbsCurve, NurbsPatch, NurbsProfile, NurbsSurface};
+pub use nurbs::{MAX_DEGREE, MAX_WEIGHT_RATIO, NurbsCurve, NurbsPatch, NurbsProfile, NurbsSurface};
 pub use polygon::Polygon;
-pub use raster::{FillMethod, MAX_GRID_CELLS, RasterOptions};
+pub use raster::{FillMethod, MAX_GRID_CELLS, MIN_RELATIVE_CELL_SIZE, RasterOptions};
 pub use shell::Shell;
 pub use solid::{NURBS_RASTER_TOLERANCE, Solid};
 pub use surface::SurfacePatch;

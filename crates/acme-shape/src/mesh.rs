@@ -4,8 +4,11 @@ use std::collections::HashMap;
 use std::f64::consts::TAU;
 use std::sync::OnceLock;
 
+use crate::budget::{bytes_of, check};
 use crate::bvh::{Bvh, closest_point_on_triangle, other_axes};
-use crate::error::{ShapeError, check_finite, check_positive, invalid};
+use crate::error::{
+    MIN_LENGTH, ShapeError, check_derived, check_finite, check_length, check_positive, invalid,
+};
 use crate::exact::{orient2d, orient2d_sos, side3d_sos};
 use crate::{Real, SurfacePatch, Vector};
 
@@ -36,11 +39,13 @@ impl PolyMesh {
     /// flipped, so that [`PolyMesh::triangles`] always turn counter-clockwise seen from outside.
     ///
     /// # Errors
-    /// [`ShapeError::InvalidField`] for too few vertices or faces, non-finite or unused
-    /// vertices, or zero enclosed volume; [`ShapeError::IndexOutOfRange`];
+    /// [`ShapeError::InvalidField`] for too few vertices or faces, unused vertices, vertices
+    /// that are not finite or beyond ±[`crate::MAX_COORDINATE`], an extent below
+    /// [`crate::MIN_LENGTH`], or zero enclosed volume; [`ShapeError::IndexOutOfRange`];
     /// [`ShapeError::DegenerateFace`] (fewer than three vertices, a repeated vertex, zero area,
     /// not simple in its plane); [`ShapeError::OpenMesh`]; [`ShapeError::NonManifold`];
-    /// [`ShapeError::InconsistentOrientation`].
+    /// [`ShapeError::InconsistentOrientation`] (each naming the faces as well as the edge);
+    /// [`ShapeError::Overflow`] (`vertices`) when the volume or the area overflows.
     pub fn new(vertices: Vec<Vector>, faces: Vec<Vec<u32>>) -> Result<Self, ShapeError> {
         if vertices.len() < 4 {
             return Err(invalid(
@@ -62,6 +67,20 @@ impl PolyMesh {
         }
         for v in &vertices {
             check_finite("vertices", &v.to_array())?;
+        }
+        let (lo, hi) = vertices.iter().fold(
+            (
+                Vector::splat(Real::INFINITY),
+                Vector::splat(Real::NEG_INFINITY),
+            ),
+            |(lo, hi), &p| (lo.min(p), hi.max(p)),
+        );
+        let extent = (hi - lo).max_element();
+        if extent < MIN_LENGTH {
+            return Err(invalid(
+                "vertices",
+                format!("the mesh's extent {extent} is below MIN_LENGTH = {MIN_LENGTH:e}"),
+            ));
         }
         let mut triangles = Vec::with_capacity(faces.len() * 2);
         let mut face_of = Vec::with_capacity(faces.len() * 2);
@@ -99,9 +118,13 @@ impl PolyMesh {
                 format!("vertex {i} is used by no face"),
             ));
         }
-        let neighbours = check_topology(vertices.len(), &triangles)?;
+        let neighbours =
+            check_topology(vertices.len(), &triangles).map_err(|e| e.on_faces(&face_of))?;
         orient_components(&vertices, &mut triangles, &neighbours)?;
-        Ok(Self::from_checked(vertices, triangles))
+        let mesh = Self::from_checked(vertices, triangles);
+        check_derived("vertices", "volume", mesh.volume)?;
+        check_derived("vertices", "surface area", mesh.area)?;
+        Ok(mesh)
     }
 
     /// Builds the derived data of an already validated, oriented mesh.
@@ -133,23 +156,24 @@ impl PolyMesh {
     /// An axis-aligned cube of six square faces.
     ///
     /// # Errors
-    /// [`ShapeError::InvalidField`] for a non-finite centre or a half extent that is not
-    /// positive and finite.
+    /// [`ShapeError::InvalidField`] for a centre that is not finite or beyond
+    /// ±[`crate::MAX_COORDINATE`], or a half extent that is not positive and finite or lies
+    /// outside [[`crate::MIN_LENGTH`], [`crate::MAX_COORDINATE`]].
     pub fn cube(centre: Vector, half_extent: Real) -> Result<Self, ShapeError> {
-        check_positive("half_extent", half_extent)?;
+        check_length("half_extent", half_extent)?;
         Self::cuboid(centre, Vector::splat(half_extent))
     }
 
     /// An axis-aligned box of six rectangular faces, half extents `half` along x, y, z.
     ///
     /// # Errors
-    /// [`ShapeError::InvalidField`] for a non-finite centre or a half extent that is not
-    /// positive and finite.
+    /// As [`PolyMesh::cube`], for each half extent; the errors of [`PolyMesh::new`] for a half
+    /// extent too small to be resolved at the centre's coordinates.
     pub fn cuboid(centre: Vector, half: Vector) -> Result<Self, ShapeError> {
         check_finite("centre", &centre.to_array())?;
-        check_positive("half.x", half.x)?;
-        check_positive("half.y", half.y)?;
-        check_positive("half.z", half.z)?;
+        check_length("half.x", half.x)?;
+        check_length("half.y", half.y)?;
+        check_length("half.z", half.z)?;
         let vertices = (0..8)
             .map(|i| {
                 let s = |bit: u32| if i & bit != 0 { 1.0 } else { -1.0 };
@@ -175,17 +199,26 @@ impl PolyMesh {
     /// 4/3 π r³).
     ///
     /// # Errors
-    /// [`ShapeError::InvalidField`] for a bad centre or radius, or more than
-    /// [`MAX_ICOSPHERE_SUBDIVISIONS`] subdivisions.
+    /// [`ShapeError::InvalidField`] for a bad centre or radius (as [`PolyMesh::cube`]), or
+    /// more than [`MAX_ICOSPHERE_SUBDIVISIONS`] subdivisions; [`ShapeError::OverBudget`] for a
+    /// mesh larger than the memory budget; the errors of [`PolyMesh::new`] for a radius too
+    /// small to be resolved at the centre.
     pub fn icosphere(centre: Vector, radius: Real, subdivisions: u32) -> Result<Self, ShapeError> {
         check_finite("centre", &centre.to_array())?;
-        check_positive("radius", radius)?;
+        check_length("radius", radius)?;
         if subdivisions > MAX_ICOSPHERE_SUBDIVISIONS {
             return Err(invalid(
                 "subdivisions",
                 format!("at most {MAX_ICOSPHERE_SUBDIVISIONS}, got {subdivisions}"),
             ));
         }
+        check(
+            "icosphere mesh",
+            bytes_of(
+                20.0 * 4f64.powi(subdivisions as i32),
+                MESH_BYTES_PER_TRIANGLE,
+            ),
+        )?;
         let t = (1.0 + 5.0_f64.sqrt()) / 2.0;
         let mut unit: Vec<Vector> = [
             (-1.0, t, 0.0),
@@ -251,8 +284,10 @@ impl PolyMesh {
     /// `major`, with `segments_major` × `segments_minor` planar quadrilateral faces.
     ///
     /// # Errors
-    /// [`ShapeError::InvalidField`] unless 0 < minor < major (finite) and both segment counts
-    /// are at least 3.
+    /// [`ShapeError::InvalidField`] unless 0 < minor < major (lengths as for
+    /// [`PolyMesh::cube`]) and both segment counts are in 3..=32768;
+    /// [`ShapeError::OverBudget`] for a mesh larger than the memory budget; the errors of
+    /// [`PolyMesh::new`] for a tube too thin to be resolved.
     pub fn torus(
         centre: Vector,
         major: Real,
@@ -261,8 +296,8 @@ impl PolyMesh {
         segments_minor: usize,
     ) -> Result<Self, ShapeError> {
         check_finite("centre", &centre.to_array())?;
-        check_positive("major", major)?;
-        check_positive("minor", minor)?;
+        check_length("major", major)?;
+        check_length("minor", minor)?;
         if minor >= major {
             return Err(invalid(
                 "minor",
@@ -278,6 +313,10 @@ impl PolyMesh {
             }
         }
         let (n, m) = (segments_major, segments_minor);
+        check(
+            "torus mesh",
+            bytes_of(2.0 * (n * m) as Real, MESH_BYTES_PER_TRIANGLE),
+        )?;
         let mut vertices = Vec::with_capacity(n * m);
         for i in 0..n {
             let theta = TAU * i as Real / n as Real;
@@ -376,14 +415,47 @@ impl PolyMesh {
 
     /// Every triangle split into k² equal triangles (k = ⌈longest edge / max_size⌉), so no
     /// piece is larger than `max_size` across; exact areas, centroids on the face, face normals.
-    #[must_use]
-    pub fn surface_patches(&self, max_size: Real) -> Vec<SurfacePatch> {
+    ///
+    /// # Errors
+    /// [`ShapeError::InvalidField`] (`max_size`) unless positive and finite;
+    /// [`ShapeError::OverBudget`] for more pieces than the memory budget holds.
+    pub fn surface_patches(&self, max_size: Real) -> Result<Vec<SurfacePatch>, ShapeError> {
+        check_positive("max_size", max_size)?;
+        check(
+            "surface patches",
+            bytes_of(self.patch_count(max_size), size_of::<SurfacePatch>()),
+        )?;
+        Ok(self.patches_unchecked(max_size))
+    }
+
+    pub(crate) fn patch_count(&self, max_size: Real) -> Real {
+        self.triangles
+            .iter()
+            .map(|&t| {
+                let k = triangle_splits(corners(&self.vertices, t), max_size);
+                k * k
+            })
+            .sum()
+    }
+
+    pub(crate) fn patches_unchecked(&self, max_size: Real) -> Vec<SurfacePatch> {
         let mut out = Vec::new();
         for &t in &self.triangles {
             triangle_patches(corners(&self.vertices, t), max_size, &mut out);
         }
         out
     }
+}
+
+/// Peak bytes per triangle of a generated mesh while [`PolyMesh::new`] checks it (faces, the
+/// triangulation, the edge map, the vertex links, neighbours; measured about 230).
+const MESH_BYTES_PER_TRIANGLE: usize = 256;
+
+/// k, the pieces along each edge of a triangle for [`triangle_patches`] (as a float: it may be
+/// huge before the budget refuses it).
+fn triangle_splits([a, b, c]: [Vector; 3], max_size: Real) -> Real {
+    let longest = (b - a).length().max((c - b).length()).max((a - c).length());
+    (longest / max_size).ceil().max(1.0)
 }
 
 pub(crate) fn triangle_patches(
@@ -397,8 +469,7 @@ pub(crate) fn triangle_patches(
         return;
     }
     let normal = cross / len;
-    let longest = (b - a).length().max((c - b).length()).max((a - c).length());
-    let k = ((longest / max_size).ceil() as usize).max(1);
+    let k = triangle_splits([a, b, c], max_size) as usize;
     let area = 0.5 * len / (k * k) as Real;
     let (eu, ev) = ((b - a) / k as Real, (c - a) / k as Real);
     let at = |i: usize, j: usize| a + i as Real * eu + j as Real * ev;
@@ -586,13 +657,30 @@ pub(crate) fn check_topology(
     for &(&(a, b), e) in &sorted {
         match (e[0], e[1]) {
             (1, 1) => {}
-            (f, r) if f + r == 1 => return Err(ShapeError::OpenMesh { edge: [a, b] }),
-            (f, r) if f + r > 2 => {
-                return Err(ShapeError::NonManifold {
-                    what: format!("edge [{a}, {b}], used by {} faces", f + r),
+            (f, r) if f + r == 1 => {
+                return Err(ShapeError::OpenMesh {
+                    edge: [a, b],
+                    face: e[2] as usize,
                 });
             }
-            _ => return Err(ShapeError::InconsistentOrientation { edge: [a, b] }),
+            (f, r) if f + r > 2 => {
+                let users: Vec<usize> = triangles
+                    .iter()
+                    .enumerate()
+                    .filter(|(_, t)| t.contains(&a) && t.contains(&b))
+                    .map(|(t, _)| t)
+                    .collect();
+                return Err(ShapeError::NonManifold {
+                    what: format!("edge [{a}, {b}], used by {} faces", f + r),
+                    faces: users,
+                });
+            }
+            _ => {
+                return Err(ShapeError::InconsistentOrientation {
+                    edge: [a, b],
+                    faces: [e[2] as usize, e[3] as usize],
+                });
+            }
         }
     }
     // Each vertex's link: triangle (v, a, b) contributes a → b; one cycle means one fan.
@@ -621,8 +709,16 @@ pub(crate) fn check_topology(
             }
         }
         if steps != group.len() {
+            let mut users: Vec<usize> = triangles
+                .iter()
+                .enumerate()
+                .filter(|(_, t)| t.contains(&v))
+                .map(|(t, _)| t)
+                .collect();
+            users.dedup();
             return Err(ShapeError::NonManifold {
                 what: format!("vertex {v}, whose faces form more than one fan"),
+                faces: users,
             });
         }
         start = end;
@@ -672,7 +768,8 @@ fn orient_components(
         volume[component[t] as usize] += (a - o).dot((b - o).cross(c - o)) / 6.0;
     }
     for (c, &vol) in volume.iter().enumerate() {
-        if vol == 0.0 || !vol.is_finite() {
+        check_derived("vertices", "volume", vol)?;
+        if vol == 0.0 {
             return Err(invalid(
                 "faces",
                 format!("mesh component {c} encloses zero volume"),
@@ -854,7 +951,7 @@ mod tests {
     fn patches_tile_the_mesh_surface() {
         let m = PolyMesh::icosphere(Vector::ZERO, 1.0, 2).unwrap();
         let max = 2.0 / 60.0;
-        let patches = m.surface_patches(max);
+        let patches = m.surface_patches(max).unwrap();
         let total: Real = patches.iter().map(|p| p.area).sum();
         assert!((total - m.area()).abs() < 1e-12 * m.area());
         for p in patches.iter().step_by(97) {

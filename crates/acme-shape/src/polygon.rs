@@ -2,7 +2,8 @@
 
 use glam::DVec2;
 
-use crate::error::{ShapeError, check_finite, invalid};
+use crate::budget::{bytes_of, check};
+use crate::error::{MIN_LENGTH, ShapeError, check_derived, check_finite, check_positive, invalid};
 use crate::exact::{orient2d, orient2d_sos};
 use crate::{Real, SurfacePatch, Vector};
 
@@ -20,9 +21,11 @@ impl Polygon {
     /// counter-clockwise (outward normals to the right of each edge).
     ///
     /// # Errors
-    /// [`ShapeError::InvalidField`] (`vertices`) for fewer than three vertices, a non-finite
-    /// coordinate, a repeated consecutive vertex or zero area;
-    /// [`ShapeError::SelfIntersecting`] when two edges cross or touch.
+    /// [`ShapeError::InvalidField`] (`vertices`) for fewer than three vertices, a coordinate
+    /// that is not finite or beyond ±[`crate::MAX_COORDINATE`], an extent below
+    /// [`crate::MIN_LENGTH`], a repeated consecutive vertex or zero area;
+    /// [`ShapeError::SelfIntersecting`] when two edges cross or touch;
+    /// [`ShapeError::Overflow`] (`vertices`) when the area or the perimeter overflows.
     pub fn new(vertices: Vec<DVec2>) -> Result<Self, ShapeError> {
         if vertices.len() < 3 {
             return Err(invalid(
@@ -35,6 +38,14 @@ impl Polygon {
         }
         for v in &vertices {
             check_finite("vertices", &v.to_array())?;
+        }
+        let (lo, hi) = bounds(&vertices);
+        let extent = (hi - lo).max_element();
+        if extent < MIN_LENGTH {
+            return Err(invalid(
+                "vertices",
+                format!("the polygon's extent {extent} is below MIN_LENGTH = {MIN_LENGTH:e}"),
+            ));
         }
         let n = vertices.len();
         for i in 0..n {
@@ -53,9 +64,14 @@ impl Polygon {
             });
         }
         let signed = signed_area(&vertices);
-        if signed == 0.0 || !signed.is_finite() {
+        check_derived("vertices", "area", signed)?;
+        if signed == 0.0 {
             return Err(invalid("vertices", "the polygon encloses zero area"));
         }
+        let perimeter: Real = (0..n)
+            .map(|i| (vertices[(i + 1) % n] - vertices[i]).length())
+            .sum();
+        check_derived("vertices", "perimeter", perimeter)?;
         let mut vertices = vertices;
         if signed < 0.0 {
             vertices.reverse();
@@ -116,10 +132,33 @@ impl Polygon {
     }
 
     /// Each edge cut into equal pieces no longer than `max_size`, with the edge's outward normal.
-    #[must_use]
-    pub fn surface_patches(&self, max_size: Real) -> Vec<SurfacePatch> {
+    ///
+    /// # Errors
+    /// [`ShapeError::InvalidField`] (`max_size`) unless positive and finite;
+    /// [`ShapeError::OverBudget`] for more pieces than the memory budget holds.
+    pub fn surface_patches(&self, max_size: Real) -> Result<Vec<SurfacePatch>, ShapeError> {
+        check_positive("max_size", max_size)?;
+        check(
+            "surface patches",
+            bytes_of(self.patch_count(max_size), size_of::<SurfacePatch>()),
+        )?;
+        Ok(self.patches_unchecked(max_size))
+    }
+
+    pub(crate) fn patch_count(&self, max_size: Real) -> Real {
+        segment_patch_count(self.edges(), max_size)
+    }
+
+    pub(crate) fn patches_unchecked(&self, max_size: Real) -> Vec<SurfacePatch> {
         segment_patches(self.edges(), max_size)
     }
+}
+
+/// How many pieces [`segment_patches`] makes.
+pub(crate) fn segment_patch_count(edges: impl Iterator<Item = [DVec2; 2]>, max_size: Real) -> Real {
+    edges
+        .map(|[a, b]| ((b - a).length() / max_size).ceil().max(1.0))
+        .sum()
 }
 
 /// Pieces of polyline edges (counter-clockwise, outward to the right).
@@ -346,7 +385,7 @@ mod tests {
     #[test]
     fn patches_sum_to_perimeter_with_outward_normals() {
         let p = Polygon::new(l_shape()).unwrap();
-        let patches = p.surface_patches(0.3);
+        let patches = p.surface_patches(0.3).unwrap();
         let total: Real = patches.iter().map(|q| q.area).sum();
         assert!((total - 8.0).abs() < 1e-12);
         for q in &patches {

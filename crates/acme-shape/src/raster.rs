@@ -12,8 +12,9 @@
 use glam::DVec2;
 
 use crate::analytic::{Circle, Sphere};
+use crate::budget::{Reservation, bytes_of};
 use crate::bvh::other_axes;
-use crate::error::{ShapeError, invalid};
+use crate::error::{MIN_LENGTH, ShapeError, invalid};
 use crate::exact::side3d_sos;
 use crate::mesh::triangle_hit_sign;
 use crate::polygon::{crossing_before_x, crossing_before_y};
@@ -65,6 +66,39 @@ impl RasterOptions {
 /// The most cells a grid may have (indices are `u32` in the flood fill's stack).
 pub const MAX_GRID_CELLS: usize = 1 << 31;
 
+/// The smallest cell size relative to the largest coordinate of the grid's box: below 10⁻¹²
+/// of it, neighbouring cell centres are a few thousand ulps apart and the cut is noise.
+pub const MIN_RELATIVE_CELL_SIZE: Real = 1e-12;
+
+/// Rejects a cell size below [`MIN_LENGTH`] or too small for the box's coordinates.
+fn check_cell_size(
+    field: &'static str,
+    l: Real,
+    aabb: (Vector, Vector),
+    axes: usize,
+) -> Result<(), ShapeError> {
+    if l < MIN_LENGTH {
+        return Err(invalid(
+            field,
+            format!("the cell size {l} m is below MIN_LENGTH = {MIN_LENGTH:e} m"),
+        ));
+    }
+    let far = (0..axes)
+        .map(|a| aabb.0[a].abs().max(aabb.1[a].abs()))
+        .fold(0.0, Real::max);
+    if l < MIN_RELATIVE_CELL_SIZE * far {
+        return Err(invalid(
+            field,
+            format!(
+                "the cell size {l} m is below {MIN_RELATIVE_CELL_SIZE:e} of the coordinates \
+                 (up to {far} m): cell centres could not be told apart; move the solid nearer \
+                 the origin or use larger cells"
+            ),
+        ));
+    }
+    Ok(())
+}
+
 /// Grid geometry: where cell centres are. `centre` reproduces [`CellGrid::cell_centre`] bit
 /// for bit, so every predicate sees the same points whichever line it walks.
 #[derive(Clone, Copy, Debug)]
@@ -91,6 +125,7 @@ impl Lattice {
             ));
         }
         let l = largest / cells as Real;
+        check_cell_size("cells", l, aabb, axes)?;
         let mut dims = [1usize; 3];
         for (a, d) in dims.iter_mut().enumerate().take(axes) {
             let n = ext[a] / l;
@@ -149,6 +184,7 @@ impl Lattice {
                 format!("extent must be positive and finite, got {ext:?}"),
             ));
         }
+        check_cell_size("cell_size", l, aabb, axes)?;
         let mut dims = [1usize; 3];
         let mut origin = match dim {
             Dim::Two => Vector::new(lo.x, lo.y, 0.0),
@@ -213,6 +249,30 @@ impl Lattice {
     pub(crate) fn axes(&self) -> usize {
         self.dim.count()
     }
+
+    /// Number of cells.
+    pub(crate) fn cells(&self) -> Real {
+        self.dims.iter().map(|&d| d as Real).product()
+    }
+
+    /// Number of scan lines along `axis`.
+    pub(crate) fn lines(&self, axis: usize) -> Real {
+        self.cells() / self.dims[axis] as Real
+    }
+
+    /// How many lines along `axis` a box [lo, hi] can meet (an upper bound: its width over the
+    /// cell size, plus one, along each of the other two axes).
+    pub(crate) fn lines_met(&self, axis: usize, lo: Vector, hi: Vector) -> Real {
+        let (u, v) = other_axes(axis);
+        let count = |a: usize| {
+            if a == 2 && self.dim == Dim::Two {
+                1.0
+            } else {
+                ((hi[a] - lo[a]) / self.l + 1.0).min(self.dims[a] as Real)
+            }
+        };
+        count(u) * count(v)
+    }
 }
 
 /// A scan line: the cells whose index along `axis` varies, the other indices fixed.
@@ -267,12 +327,21 @@ pub(crate) struct Buckets {
 }
 
 impl Buckets {
+    /// Bytes of the per-line arrays (counts, offsets, fill) along `axis`.
+    pub(crate) fn line_bytes(lat: &Lattice, axis: usize) -> u64 {
+        bytes_of(lat.lines(axis) + 1.0, 3 * size_of::<u32>())
+    }
+
+    /// Bytes per primitive of the temporary spans.
+    const SPAN_BYTES: usize = size_of::<Option<((usize, usize), (usize, usize))>>();
+
     fn build(
         lat: &Lattice,
         axis: usize,
         count: usize,
         mut range: impl FnMut(usize) -> (Vector, Vector),
-    ) -> Self {
+        budget: &mut Reservation,
+    ) -> Result<Self, ShapeError> {
         let (u, v) = other_axes(axis);
         let (nu, nv) = (lat.dims[u], lat.dims[v]);
         let span = |x_lo: Real, x_hi: Real, a: usize, n: usize| -> Option<(usize, usize)> {
@@ -299,19 +368,37 @@ impl Buckets {
             }
             (lo <= hi).then_some((lo as usize, hi as usize))
         };
+        let span_bytes = bytes_of(count as Real, Self::SPAN_BYTES);
+        budget.add(span_bytes)?;
         let mut spans = Vec::with_capacity(count);
-        let mut counts = vec![0u32; nu * nv + 1];
+        let mut total = 0.0;
         for item in 0..count {
             let (lo, hi) = range(item);
             let s = span(lo[u], hi[u], u, nu).zip(span(lo[v], hi[v], v, nv));
             if let Some(((j0, j1), (k0, k1))) = s {
+                total += ((j1 - j0 + 1) * (k1 - k0 + 1)) as Real;
+            }
+            spans.push(s);
+        }
+        // The exact item count, before the arrays that hold them.
+        if total > u32::MAX as Real {
+            return Err(invalid(
+                "cells",
+                format!("{total} scan-line crossings exceed the u32 index range"),
+            ));
+        }
+        let line_bytes = Self::line_bytes(lat, axis);
+        let item_bytes = bytes_of(total, size_of::<u32>());
+        budget.add(line_bytes.saturating_add(item_bytes))?;
+        let mut counts = vec![0u32; nu * nv + 1];
+        for s in &spans {
+            if let Some(((j0, j1), (k0, k1))) = *s {
                 for k in k0..=k1 {
                     for j in j0..=j1 {
                         counts[j + nu * k] += 1;
                     }
                 }
             }
-            spans.push(s);
         }
         let mut offsets = vec![0u32; nu * nv + 1];
         for n in 0..nu * nv {
@@ -330,7 +417,10 @@ impl Buckets {
                 }
             }
         }
-        Self { offsets, items }
+        // The spans and the counting arrays are freed; offsets and items stay.
+        budget.release(span_bytes);
+        budget.release(bytes_of(lat.lines(axis) + 1.0, 2 * size_of::<u32>()));
+        Ok(Self { offsets, items })
     }
 
     #[inline]
@@ -342,14 +432,18 @@ impl Buckets {
 }
 
 impl<'a> ScanShell<'a> {
-    pub(crate) fn segments(lat: &Lattice, edges: Vec<[DVec2; 2]>) -> Self {
+    pub(crate) fn segments(
+        lat: &Lattice,
+        edges: Vec<[DVec2; 2]>,
+        budget: &mut Reservation,
+    ) -> Result<Self, ShapeError> {
         let range = |e: &[DVec2; 2]| (e[0].min(e[1]).extend(0.0), e[0].max(e[1]).extend(0.0));
-        let b0 = Buckets::build(lat, 0, edges.len(), |i| range(&edges[i]));
-        let b1 = Buckets::build(lat, 1, edges.len(), |i| range(&edges[i]));
-        ScanShell::Segments {
+        let b0 = Buckets::build(lat, 0, edges.len(), |i| range(&edges[i]), budget)?;
+        let b1 = Buckets::build(lat, 1, edges.len(), |i| range(&edges[i]), budget)?;
+        Ok(ScanShell::Segments {
             edges,
             buckets: [b0, b1],
-        }
+        })
     }
 
     pub(crate) fn triangles(
@@ -357,17 +451,18 @@ impl<'a> ScanShell<'a> {
         vertices: &'a [Vector],
         triangles: &'a [[u32; 3]],
         axes: &[usize],
-    ) -> Self {
+        budget: &mut Reservation,
+    ) -> Result<Self, ShapeError> {
         let range = |t: usize| crate::bvh::triangle_box(vertices, triangles[t]);
         let mut buckets: [Buckets; 3] = Default::default();
         for &a in axes {
-            buckets[a] = Buckets::build(lat, a, triangles.len(), range);
+            buckets[a] = Buckets::build(lat, a, triangles.len(), range, budget)?;
         }
-        ScanShell::Triangles {
+        Ok(ScanShell::Triangles {
             vertices,
             triangles,
             buckets,
-        }
+        })
     }
 
     /// Appends this shell's toggles on `line`: for each crossing, the index of the first cell

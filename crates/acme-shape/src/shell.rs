@@ -3,8 +3,10 @@
 use glam::DVec2;
 
 use crate::analytic::{Circle, Sphere};
+use crate::budget::{bytes_of, check};
+use crate::error::{ShapeError, check_positive};
 use crate::mesh::PolyMesh;
-use crate::nurbs::{NurbsCurve, NurbsSurface};
+use crate::nurbs::{NurbsCurve, NurbsSurface, RefinedSpan};
 use crate::polygon::Polygon;
 use crate::{Dim, Real, SurfacePatch, Vector};
 
@@ -144,15 +146,68 @@ impl Shell {
 
     /// Pieces of the surface no larger than `max_size` across, outward normals (away from the
     /// region this shell encloses).
-    #[must_use]
-    pub fn surface_patches(&self, max_size: Real) -> Vec<SurfacePatch> {
+    ///
+    /// # Errors
+    /// [`ShapeError::InvalidField`] (`max_size`) unless positive and finite;
+    /// [`ShapeError::Overflow`] when a NURBS shell's derivative bound overflows;
+    /// [`ShapeError::OverBudget`] for more pieces than the memory budget holds.
+    pub fn surface_patches(&self, max_size: Real) -> Result<Vec<SurfacePatch>, ShapeError> {
+        check_positive("max_size", max_size)?;
+        let plan = self.patch_plan(max_size)?;
+        check(
+            "surface patches",
+            bytes_of(plan.count, size_of::<SurfacePatch>()),
+        )?;
+        Ok(self.patches_from(&plan, max_size))
+    }
+
+    /// How the shell would be cut into pieces of at most `max_size`, and how many.
+    pub(crate) fn patch_plan(&self, max_size: Real) -> Result<PatchPlan, ShapeError> {
+        let simple = |count| PatchPlan {
+            count,
+            curve: Vec::new(),
+            surface: Vec::new(),
+        };
+        Ok(match self {
+            Shell::Circle(s) => simple(s.patch_count(max_size)),
+            Shell::Sphere(s) => simple(s.patch_count(max_size)),
+            Shell::Polygon(s) => simple(s.patch_count(max_size)),
+            Shell::Mesh(s) => simple(s.patch_count(max_size)),
+            Shell::NurbsCurve(s) => {
+                let (curve, count) = s.patch_counts(max_size)?;
+                PatchPlan {
+                    count,
+                    curve,
+                    surface: Vec::new(),
+                }
+            }
+            Shell::NurbsSurface(s) => {
+                let (surface, count) = s.patch_counts(max_size)?;
+                PatchPlan {
+                    count,
+                    curve: Vec::new(),
+                    surface,
+                }
+            }
+        })
+    }
+
+    /// The pieces of a plan made by [`Shell::patch_plan`] with the same `max_size`.
+    pub(crate) fn patches_from(&self, plan: &PatchPlan, max_size: Real) -> Vec<SurfacePatch> {
         match self {
-            Shell::Circle(s) => s.surface_patches(max_size),
-            Shell::Sphere(s) => s.surface_patches(max_size),
-            Shell::Polygon(s) => s.surface_patches(max_size),
-            Shell::Mesh(s) => s.surface_patches(max_size),
-            Shell::NurbsCurve(s) => s.surface_patches(max_size),
-            Shell::NurbsSurface(s) => s.surface_patches(max_size),
+            Shell::Circle(s) => s.patches_unchecked(max_size),
+            Shell::Sphere(s) => s.patches_unchecked(max_size),
+            Shell::Polygon(s) => s.patches_unchecked(max_size),
+            Shell::Mesh(s) => s.patches_unchecked(max_size),
+            Shell::NurbsCurve(s) => s.patches_unchecked(&plan.curve),
+            Shell::NurbsSurface(s) => s.patches_unchecked(&plan.surface),
         }
     }
+}
+
+/// How a shell is cut into surface pieces: their count, and for NURBS the pieces per span.
+pub(crate) struct PatchPlan {
+    pub count: Real,
+    curve: Vec<Real>,
+    surface: Vec<Vec<RefinedSpan>>,
 }

@@ -51,6 +51,14 @@ impl KnotVector {
         if let Some(i) = knots.iter().position(|k| !k.is_finite()) {
             return Err(bad(format!("knot {i} is {}", knots[i])));
         }
+        let range = knots[knots.len() - 1] - knots[0];
+        if !range.is_finite() {
+            return Err(bad(format!(
+                "the knots run from {} to {}, a range that overflows f64",
+                knots[0],
+                knots[knots.len() - 1]
+            )));
+        }
         if let Some(i) = knots.windows(2).position(|w| w[1] < w[0]) {
             return Err(bad(format!(
                 "knots must not decrease: knot {} = {} follows {}",

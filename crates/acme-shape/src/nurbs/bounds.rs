@@ -303,7 +303,11 @@ pub(crate) fn refined_patch_steps(
 
 /// Largest step so that chords lie within `tol` of the curve (linear interpolation error ≤
 /// h²·M2/8) and, with `spacing`, consecutive samples are at most `spacing` apart (≤ M1·h).
+/// NaN when a bound overflowed (see [`steps`]).
 pub(crate) fn curve_step(b: CurveBounds, tol: Real, spacing: Option<Real>) -> Real {
+    if !(b.m1.is_finite() && b.m2.is_finite()) {
+        return Real::NAN;
+    }
     let mut h = if b.m2 > 0.0 {
         (8.0 * tol / b.m2).sqrt()
     } else {
@@ -315,6 +319,17 @@ pub(crate) fn curve_step(b: CurveBounds, tol: Real, spacing: Option<Real>) -> Re
     h
 }
 
+/// The largest step keeping `m`·step ≤ `size`; NaN when the bound `m` overflowed.
+pub(crate) fn bounded_step(size: Real, m: Real) -> Real {
+    if !m.is_finite() {
+        Real::NAN
+    } else if m > 0.0 {
+        size / m
+    } else {
+        Real::INFINITY
+    }
+}
+
 /// Largest steps (Δu, Δv) so that both triangles of every grid rectangle lie within `tol` of
 /// the surface. For a triangle with corners xᵢ and barycentric weights λᵢ, Taylor's theorem at
 /// each corner gives |S − IS| ≤ ½·Σλᵢ·Q(x − xᵢ) with Q(d) ≤ α·d_u² + β·d_v², α = M_uu + M_uv,
@@ -323,6 +338,10 @@ pub(crate) fn curve_step(b: CurveBounds, tol: Real, spacing: Option<Real>) -> Re
 /// is (α·Δu² + β·Δv²)/4. So the error is at most (α·Δu² + β·Δv²)/8, and Δu = √(4·tol/α),
 /// Δv = √(4·tol/β) keep it within tol. With `spacing`, also M1·Δ ≤ spacing.
 pub(crate) fn patch_step(b: PatchBounds, tol: Real, spacing: Option<Real>) -> (Real, Real) {
+    let bounds = [b.m1u, b.m1v, b.m2uu, b.m2uv, b.m2vv];
+    if !bounds.iter().all(|m| m.is_finite()) {
+        return (Real::NAN, Real::NAN);
+    }
     let step = |m: Real| {
         if m > 0.0 {
             (4.0 * tol / m).sqrt()
@@ -342,12 +361,16 @@ pub(crate) fn patch_step(b: PatchBounds, tol: Real, spacing: Option<Real>) -> (R
     (du, dv)
 }
 
-/// Sub-steps of a span of width `h` for a largest step `step`.
+/// Sub-steps of a span of width `h` for a largest step `step`, as a float (it may be huge
+/// before a budget refuses it): 1 for an infinite step (no constraint), NaN for a step that is
+/// zero or NaN (a derivative bound overflowed: the count is unknown).
 #[inline]
-pub(crate) fn steps(h: Real, step: Real) -> usize {
-    if step.is_finite() && step > 0.0 {
-        ((h / step).ceil() as usize).max(1)
+pub(crate) fn steps(h: Real, step: Real) -> Real {
+    if step == Real::INFINITY {
+        1.0
+    } else if step.is_finite() && step > 0.0 {
+        (h / step).ceil().max(1.0)
     } else {
-        1
+        Real::NAN
     }
 }

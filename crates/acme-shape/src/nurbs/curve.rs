@@ -7,14 +7,39 @@ use std::sync::Arc;
 use glam::{DVec2, DVec3};
 
 use super::basis::{KnotVector, MAX_DEGREE};
-use super::bounds::{curve_allowed_steps, curve_step, steps};
-use crate::error::{ShapeError, check_finite, check_positive, invalid};
+use super::bounds::{bounded_step, curve_allowed_steps, curve_step, steps};
+use crate::analytic::check_resolvable;
+use crate::budget::{bytes_of, check};
+use crate::error::{
+    MIN_LENGTH, ShapeError, check_derived, check_finite, check_length, check_positive, invalid,
+};
 use crate::polygon::{contains_segments, first_self_intersection, point_segment_distance};
 use crate::quadrature::{gauss8, integrate};
 use crate::{Real, SurfacePatch, Vector};
 
 /// Tolerance of the tessellation kept with each curve, relative to its extent.
 const CACHED_TOL: Real = 1e-5;
+
+/// Peak bytes per sample of a curve tessellation: its point and parameter, and the sweep order
+/// of the self-intersection test.
+pub(crate) const CURVE_BYTES_PER_SAMPLE: usize = 48;
+
+/// The largest ratio of a NURBS curve's (or patch's) largest weight to its smallest. The
+/// derivative bounds that set every sampling step grow with the ratio; past 10⁶ they make
+/// tessellations and patches explode for no gain in shape.
+pub const MAX_WEIGHT_RATIO: Real = 1e6;
+
+/// Weights must lie in [10⁻²⁰, 10²⁰]: a weight multiplies its control point (up to
+/// [`crate::MAX_COORDINATE`]) in homogeneous form, which must stay far from overflow.
+const WEIGHT_RANGE: (Real, Real) = (1e-20, 1e20);
+
+/// The error for a sampling whose derivative bounds overflowed.
+pub(crate) fn bound_overflow(field: &'static str) -> ShapeError {
+    ShapeError::Overflow {
+        field,
+        quantity: "derivative bound (knot spans too narrow or control points too far apart)",
+    }
+}
 
 /// Degree, knots, control points and weights, validated; evaluation with derivatives.
 #[derive(Clone, Debug, PartialEq)]
@@ -47,6 +72,32 @@ pub(crate) fn check_weights(
             index,
             value,
         });
+    }
+    let (lo, hi) = WEIGHT_RANGE;
+    if let Some((index, &value)) = weights
+        .iter()
+        .enumerate()
+        .find(|(_, w)| !(lo..=hi).contains(*w))
+    {
+        return Err(invalid(
+            field,
+            format!("weight {index} is {value:e}: weights must lie in [{lo:e}, {hi:e}]"),
+        ));
+    }
+    let arg = |better: fn(Real, Real) -> bool| {
+        (0..weights.len())
+            .reduce(|a, b| if better(weights[b], weights[a]) { b } else { a })
+            .unwrap_or(0)
+    };
+    let (min, max) = (arg(|a, b| a < b), arg(|a, b| a > b));
+    if weights[max] > MAX_WEIGHT_RATIO * weights[min] {
+        return Err(invalid(
+            field,
+            format!(
+                "weight {max} ({:e}) is more than MAX_WEIGHT_RATIO = {MAX_WEIGHT_RATIO:e} times weight {min} ({:e})",
+                weights[max], weights[min]
+            ),
+        ));
     }
     Ok(())
 }
@@ -138,20 +189,55 @@ impl RationalCurve {
         (hi - lo).max_element()
     }
 
+    /// Samples per span for [`RationalCurve::sample_params`], and their total (the domain's
+    /// end included).
+    ///
+    /// # Errors
+    /// [`ShapeError::Overflow`] when a derivative bound overflowed.
+    pub(crate) fn sample_counts(
+        &self,
+        tol: Real,
+        spacing: Option<Real>,
+    ) -> Result<(Vec<Real>, Real), ShapeError> {
+        let allowed = self.allowed_steps(|b| curve_step(b, tol, spacing));
+        let counts: Vec<Real> = self
+            .kv
+            .spans()
+            .into_iter()
+            .zip(allowed)
+            .map(|((_, a, b), step)| steps(b - a, step))
+            .collect();
+        let total = counts.iter().sum::<Real>() + 1.0;
+        if total.is_nan() {
+            return Err(bound_overflow("control_points"));
+        }
+        Ok((counts, total))
+    }
+
     /// Parameters of samples, span by span (starting at the domain start and ending at its
     /// end), fine enough that the chords lie within `tol` of the curve (and, with `spacing`,
     /// that consecutive samples are at most `spacing` apart): see `bounds`.
-    pub(crate) fn sample_params(&self, tol: Real, spacing: Option<Real>) -> Vec<Real> {
-        let allowed = self.allowed_steps(|b| curve_step(b, tol, spacing));
-        let mut out = Vec::new();
-        for ((_, a, b), step) in self.kv.spans().into_iter().zip(allowed) {
-            let m = steps(b - a, step);
+    ///
+    /// # Errors
+    /// [`ShapeError::Overflow`] when a derivative bound overflowed; [`ShapeError::OverBudget`]
+    /// (`what`) for more samples than the memory budget holds.
+    pub(crate) fn sample_params(
+        &self,
+        tol: Real,
+        spacing: Option<Real>,
+        what: &'static str,
+    ) -> Result<Vec<Real>, ShapeError> {
+        let (counts, total) = self.sample_counts(tol, spacing)?;
+        check(what, bytes_of(total, CURVE_BYTES_PER_SAMPLE))?;
+        let mut out = Vec::with_capacity(total as usize);
+        for ((_, a, b), m) in self.kv.spans().into_iter().zip(counts) {
+            let m = m as usize;
             for k in 0..m {
                 out.push(a + (b - a) * k as Real / m as Real);
             }
         }
         out.push(self.domain().1);
-        out
+        Ok(out)
     }
 
     /// Per span, the largest parameter step `allow` permits given the derivative bounds.
@@ -266,10 +352,16 @@ impl NurbsCurve {
     /// it starts and must not cross itself; a clockwise curve is reversed (so
     /// [`NurbsCurve::control_points`] run counter-clockwise).
     ///
+    /// Control points must lie within ±[`crate::MAX_COORDINATE`] and span at least
+    /// [`crate::MIN_LENGTH`]; weights must lie in [10⁻²⁰, 10²⁰], the largest at most
+    /// [`MAX_WEIGHT_RATIO`] times the smallest.
+    ///
     /// # Errors
-    /// [`ShapeError::InvalidField`] (degree, control points, weights count),
+    /// [`ShapeError::InvalidField`] (degree, control points, weights count or range),
     /// [`ShapeError::BadKnots`], [`ShapeError::NonPositiveWeight`], [`ShapeError::NotClosed`],
-    /// [`ShapeError::SelfIntersecting`] (found on a tessellation within 10⁻⁵ of the extent).
+    /// [`ShapeError::SelfIntersecting`] (found on a tessellation within 10⁻⁵ of the extent);
+    /// [`ShapeError::Overflow`] when the area, the length or a derivative bound overflows;
+    /// [`ShapeError::OverBudget`] when that tessellation would not fit the memory budget.
     pub fn new(
         degree: usize,
         knots: Vec<Real>,
@@ -281,6 +373,12 @@ impl NurbsCurve {
         let extent = curve.net_extent();
         if extent.is_nan() || extent <= 0.0 {
             return Err(invalid("control_points", "all control points coincide"));
+        }
+        if extent < MIN_LENGTH {
+            return Err(invalid(
+                "control_points",
+                format!("the control net's extent {extent} is below MIN_LENGTH = {MIN_LENGTH:e}"),
+            ));
         }
         let (start, end) = (curve.point(a), curve.point(b));
         if (start - end).length() > 1e-9 * extent {
@@ -294,7 +392,8 @@ impl NurbsCurve {
                 let [c, c1, _] = curve.eval(u, 1);
                 c.perp_dot(c1)
             });
-        if signed.is_nan() || signed.abs() <= 1e-12 * extent * extent {
+        check_derived("control_points", "area", signed)?;
+        if signed.abs() <= 1e-12 * extent * extent {
             return Err(invalid("control_points", "the curve encloses zero area"));
         }
         let curve = if signed < 0.0 {
@@ -302,7 +401,7 @@ impl NurbsCurve {
         } else {
             curve
         };
-        let tess = Arc::new(tessellate(&curve, CACHED_TOL * extent));
+        let tess = Arc::new(tessellate(&curve, CACHED_TOL * extent)?);
         if let Some((first, second)) = first_self_intersection(&tess.points) {
             return Err(ShapeError::SelfIntersecting {
                 field: "control_points",
@@ -311,6 +410,7 @@ impl NurbsCurve {
             });
         }
         let perimeter = curve.integrate(4, |u| curve.eval(u, 1)[1].length());
+        check_derived("control_points", "length", perimeter)?;
         let aabb = curve_aabb(&curve, &tess);
         Ok(Self {
             curve,
@@ -325,11 +425,11 @@ impl NurbsCurve {
     /// weights 1 and √2/2, knots 0, 0, 0, ¼, ¼, ½, ½, ¾, ¾, 1, 1, 1.
     ///
     /// # Errors
-    /// [`ShapeError::InvalidField`] for a non-finite centre or a radius that is not positive
-    /// and finite.
+    /// As [`crate::Circle::new`].
     pub fn circle(centre: DVec2, radius: Real) -> Result<Self, ShapeError> {
         check_finite("centre", &centre.to_array())?;
-        check_positive("radius", radius)?;
+        check_length("radius", radius)?;
+        check_resolvable(&centre.to_array(), radius)?;
         let (points, weights, knots) = unit_circle();
         let points = points.into_iter().map(|p| centre + radius * p).collect();
         Self::new(2, knots, points, weights)
@@ -398,11 +498,26 @@ impl NurbsCurve {
         self.perimeter
     }
 
-    pub(crate) fn tessellation(&self, tol: Real) -> Arc<CurveTessellation> {
+    /// Points of the tessellation kept with the curve.
+    pub(crate) fn kept_samples(&self) -> Real {
+        self.tess.points.len() as Real
+    }
+
+    /// Samples a new tessellation within `tol` would have (0 when the kept one is fine
+    /// enough).
+    pub(crate) fn tessellation_samples(&self, tol: Real) -> Result<Real, ShapeError> {
         if self.tess.tol <= tol {
-            Arc::clone(&self.tess)
+            Ok(0.0)
         } else {
-            Arc::new(tessellate(&self.curve, tol))
+            Ok(self.curve.sample_counts(tol, None)?.1)
+        }
+    }
+
+    pub(crate) fn tessellation(&self, tol: Real) -> Result<Arc<CurveTessellation>, ShapeError> {
+        if self.tess.tol <= tol {
+            Ok(Arc::clone(&self.tess))
+        } else {
+            Ok(Arc::new(tessellate(&self.curve, tol)?))
         }
     }
 
@@ -459,19 +574,43 @@ impl NurbsCurve {
     /// Arcs no longer than `max_size` (the derivative bound times the parameter step), with
     /// Gauss-quadrature lengths; centroid the curve point at the arc's mid-parameter, normal the
     /// outward normal there.
-    #[must_use]
-    pub fn surface_patches(&self, max_size: Real) -> Vec<SurfacePatch> {
+    ///
+    /// # Errors
+    /// [`ShapeError::InvalidField`] (`max_size`) unless positive and finite;
+    /// [`ShapeError::Overflow`] when a derivative bound overflows;
+    /// [`ShapeError::OverBudget`] for more pieces than the memory budget holds.
+    pub fn surface_patches(&self, max_size: Real) -> Result<Vec<SurfacePatch>, ShapeError> {
+        check_positive("max_size", max_size)?;
+        let (counts, total) = self.patch_counts(max_size)?;
+        check(
+            "surface patches",
+            bytes_of(total, size_of::<SurfacePatch>()),
+        )?;
+        Ok(self.patches_unchecked(&counts))
+    }
+
+    /// Arcs per span of [`NurbsCurve::surface_patches`], and their total.
+    pub(crate) fn patch_counts(&self, max_size: Real) -> Result<(Vec<Real>, Real), ShapeError> {
+        let allowed = self.curve.allowed_steps(|b| bounded_step(max_size, b.m1));
+        let counts: Vec<Real> = self
+            .curve
+            .spans()
+            .into_iter()
+            .zip(allowed)
+            .map(|((_, a, b), step)| steps(b - a, step))
+            .collect();
+        let total: Real = counts.iter().sum();
+        if total.is_nan() {
+            return Err(bound_overflow("control_points"));
+        }
+        Ok((counts, total))
+    }
+
+    pub(crate) fn patches_unchecked(&self, counts: &[Real]) -> Vec<SurfacePatch> {
         let mut out = Vec::new();
         let (x, w) = gauss8();
-        let allowed = self.curve.allowed_steps(|b| {
-            if b.m1 > 0.0 {
-                max_size / b.m1
-            } else {
-                Real::INFINITY
-            }
-        });
-        for ((_, a, b), step) in self.curve.spans().into_iter().zip(allowed) {
-            let m = steps(b - a, step);
+        for ((_, a, b), &m) in self.curve.spans().into_iter().zip(counts) {
+            let m = m as usize;
             let h = (b - a) / m as Real;
             for k in 0..m {
                 let u0 = a + k as Real * h;
@@ -493,14 +632,19 @@ impl NurbsCurve {
         out
     }
 
+    /// How many samples [`NurbsCurve::spaced_samples`] takes.
+    pub(crate) fn spaced_sample_count(&self, spacing: Real) -> Result<Real, ShapeError> {
+        Ok(self.curve.sample_counts(Real::INFINITY, Some(spacing))?.1)
+    }
+
     /// The classic (thesis) shell samples: curve points no more than `spacing` apart.
-    pub(crate) fn spaced_samples(&self, spacing: Real) -> Vec<DVec2> {
-        let tol = Real::INFINITY;
-        self.curve
-            .sample_params(tol, Some(spacing))
+    pub(crate) fn spaced_samples(&self, spacing: Real) -> Result<Vec<DVec2>, ShapeError> {
+        Ok(self
+            .curve
+            .sample_params(Real::INFINITY, Some(spacing), "shell samples")?
             .into_iter()
             .map(|u| self.curve.point(u))
-            .collect()
+            .collect())
     }
 }
 
@@ -527,17 +671,20 @@ pub(crate) fn unit_circle() -> (Vec<DVec2>, Vec<Real>, Vec<Real>) {
     (points, weights, knots)
 }
 
-pub(crate) fn tessellate(curve: &RationalCurve, tol: Real) -> CurveTessellation {
-    let params = curve.sample_params(tol, None);
+pub(crate) fn tessellate(
+    curve: &RationalCurve,
+    tol: Real,
+) -> Result<CurveTessellation, ShapeError> {
+    let params = curve.sample_params(tol, None, "curve tessellation")?;
     let points = params[..params.len() - 1]
         .iter()
         .map(|&u| curve.point(u))
         .collect();
-    CurveTessellation {
+    Ok(CurveTessellation {
         tol,
         points,
         params,
-    }
+    })
 }
 
 /// Golden-section search for the maximum of `f` on [a, b].
@@ -653,11 +800,19 @@ impl NurbsProfile {
     /// up to (0, elongation·radius). `elongation` = 1 is the half circle.
     ///
     /// # Errors
-    /// [`ShapeError::InvalidField`] for a radius or elongation that is not positive and finite.
+    /// [`ShapeError::InvalidField`] for a radius or elongation that is not positive and finite,
+    /// a radius outside [[`crate::MIN_LENGTH`], [`crate::MAX_COORDINATE`]], or a height
+    /// (elongation × radius) outside it.
     pub fn egg(radius: Real, elongation: Real) -> Result<Self, ShapeError> {
-        check_positive("radius", radius)?;
+        check_length("radius", radius)?;
         check_positive("elongation", elongation)?;
         let top = elongation * radius;
+        check_length("elongation", top).map_err(|_| {
+            invalid(
+                "elongation",
+                format!("the height {top} (elongation × radius) must lie in [MIN_LENGTH, MAX_COORDINATE]"),
+            )
+        })?;
         let points = vec![
             DVec2::new(0.0, -radius),
             DVec2::new(radius, -radius),
@@ -775,7 +930,7 @@ mod tests {
     fn tessellation_honours_its_tolerance() {
         let c = NurbsCurve::circle(DVec2::ZERO, 1.0).unwrap();
         for tol in [1e-2, 1e-3, 1e-4] {
-            let t = tessellate(&c.curve, tol);
+            let t = tessellate(&c.curve, tol).unwrap();
             // Chord sagitta of a unit circle: 1 − cos(θ/2) for the largest chord.
             let worst = t
                 .edges()

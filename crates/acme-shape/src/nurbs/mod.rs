@@ -10,7 +10,11 @@ mod curve;
 mod surface;
 
 pub use basis::MAX_DEGREE;
+pub(crate) use bounds::RefinedSpan;
+pub(crate) use curve::CURVE_BYTES_PER_SAMPLE;
 pub(crate) use curve::CurveTessellation;
+pub use curve::MAX_WEIGHT_RATIO;
 pub use curve::{NurbsCurve, NurbsProfile};
+pub(crate) use surface::SURFACE_BYTES_PER_POINT;
 pub(crate) use surface::SurfaceTessellation;
 pub use surface::{NurbsPatch, NurbsSurface};

@@ -5,15 +5,32 @@ use std::sync::{Arc, OnceLock};
 use glam::{DVec2, DVec4};
 
 use super::basis::KnotVector;
-use super::bounds::{PatchBounds, patch_allowed_steps, patch_step, refined_patch_steps, steps};
-use super::curve::{NurbsProfile, check_degree, check_weights, unit_circle};
-use crate::error::{ShapeError, check_finite, invalid};
+use super::bounds::{
+    PatchBounds, RefinedSpan, bounded_step, patch_allowed_steps, patch_step, refined_patch_steps,
+    steps,
+};
+use super::curve::{NurbsProfile, bound_overflow, check_degree, check_weights, unit_circle};
+use crate::analytic::check_resolvable;
+use crate::budget::{bytes_of, check};
+use crate::error::{MIN_LENGTH, ShapeError, check_derived, check_finite, check_positive, invalid};
 use crate::mesh::{PolyMesh, check_topology};
 use crate::quadrature::{gauss2, gauss8};
 use crate::{Real, SurfacePatch, Vector};
 
 /// Tolerance of the tessellation kept (lazily) with each surface, relative to its extent.
 const CACHED_TOL: Real = 5e-4;
+
+/// Peak bytes per grid point of a surface tessellation: the union-find and index arrays, the
+/// vertex, two triangles with their parameters, and the bounding-box refinement's scratch.
+pub(crate) const SURFACE_BYTES_PER_POINT: usize = 256;
+
+/// Sub-steps along u and v of every patch: what a tessellation is sampled with.
+#[derive(Clone, Debug)]
+pub(crate) struct TessellationPlan {
+    need: Vec<(usize, usize)>,
+    /// Grid points of the whole tessellation.
+    pub points: Real,
+}
 
 /// A tensor-product rational B-spline patch.
 #[derive(Clone, Debug, PartialEq)]
@@ -340,6 +357,8 @@ pub struct NurbsSurface {
     area: Real,
     aabb: (Vector, Vector),
     extent: Real,
+    /// Steps of the kept tessellation, checked against the budget at construction.
+    cache_plan: TessellationPlan,
     cache: OnceLock<Arc<SurfaceTessellation>>,
 }
 
@@ -371,9 +390,12 @@ impl NurbsSurface {
     /// normals S_u × S_v all point inward is flipped.
     ///
     /// # Errors
-    /// [`ShapeError::InvalidField`] (`patches`: none, or sides meeting the same way round, or
-    /// zero volume); [`ShapeError::NotClosed`] (a side with no partner);
-    /// [`ShapeError::NonManifold`] (a side with several).
+    /// [`ShapeError::InvalidField`] (`patches`: none, an extent below [`crate::MIN_LENGTH`],
+    /// sides meeting the same way round, or zero volume); [`ShapeError::NotClosed`] (a side
+    /// with no partner); [`ShapeError::NonManifold`] (a side with several);
+    /// [`ShapeError::Overflow`] (`patches`) when the volume, the area or a derivative bound
+    /// overflows; [`ShapeError::OverBudget`] when the tessellation kept with the surface
+    /// (within 5·10⁻⁴ of its extent) would not fit the memory budget.
     pub fn new(patches: Vec<NurbsPatch>) -> Result<Self, ShapeError> {
         if patches.is_empty() {
             return Err(invalid("patches", "a surface needs at least one patch"));
@@ -388,6 +410,12 @@ impl NurbsSurface {
         let extent = (hi - lo).max_element();
         if extent.is_nan() || extent <= 0.0 {
             return Err(invalid("patches", "all control points coincide"));
+        }
+        if extent < MIN_LENGTH {
+            return Err(invalid(
+                "patches",
+                format!("the control nets' extent {extent} is below MIN_LENGTH = {MIN_LENGTH:e}"),
+            ));
         }
         let eps = 1e-9 * extent;
         // Samples of every side: breakpoints and three points inside each interval.
@@ -475,6 +503,9 @@ impl NurbsSurface {
                             SIDE_NAMES[ida.1],
                             found.len()
                         ),
+                        faces: std::iter::once(ida.0)
+                            .chain(found.iter().map(|&ib| sides[ib].0.0))
+                            .collect(),
                     });
                 }
             }
@@ -507,11 +538,19 @@ impl NurbsSurface {
             area: 0.0,
             aabb: (lo, hi),
             extent,
+            cache_plan: TessellationPlan {
+                need: Vec::new(),
+                points: 0.0,
+            },
             cache: OnceLock::new(),
         };
         // The coarsest tessellation must be a closed manifold: this catches sides that match
         // in pairs but do not close up the surface.
-        let coarse = surface.tessellate_with(|_| (1, 1), Real::INFINITY);
+        let ones = TessellationPlan {
+            need: vec![(1, 1); surface.patches.len()],
+            points: 0.0,
+        };
+        let coarse = surface.tessellate_with(&ones, Real::INFINITY);
         check_topology(coarse.mesh.vertices().len(), coarse.mesh.triangles()).map_err(|e| {
             ShapeError::NotClosed {
                 field: "patches",
@@ -519,7 +558,8 @@ impl NurbsSurface {
             }
         })?;
         let mut volume = volume_of(&surface.patches);
-        if volume.is_nan() || volume.abs() <= 1e-12 * extent.powi(3) {
+        check_derived("patches", "volume", volume)?;
+        if volume.abs() <= 1e-12 * extent.powi(3) {
             return Err(invalid("patches", "the surface encloses zero volume"));
         }
         if volume < 0.0 {
@@ -545,7 +585,9 @@ impl NurbsSurface {
                 })
             })
             .sum();
-        surface.aabb = surface.refined_aabb();
+        check_derived("patches", "surface area", surface.area)?;
+        surface.cache_plan = surface.plan(CACHED_TOL * extent, None, "surface tessellation")?;
+        surface.aabb = surface.refined_aabb()?;
         Ok(surface)
     }
 
@@ -553,10 +595,12 @@ impl NurbsSurface {
     /// the 9-point rational circle; one patch, poles at its v sides.
     ///
     /// # Errors
-    /// [`ShapeError::InvalidField`] for a bad centre or radius.
+    /// As [`crate::Sphere::new`].
     pub fn sphere(centre: Vector, radius: Real) -> Result<Self, ShapeError> {
         check_finite("centre", &centre.to_array())?;
-        Self::revolve(&NurbsProfile::semicircle(radius)?, centre)
+        let profile = NurbsProfile::semicircle(radius)?;
+        check_resolvable(&centre.to_array(), radius)?;
+        Self::revolve(&profile, centre)
     }
 
     /// An egg: two half spheroids of equatorial radius `radius`, the lower one a hemisphere,
@@ -567,7 +611,9 @@ impl NurbsSurface {
     /// [`ShapeError::InvalidField`] for a bad centre, radius or elongation.
     pub fn egg(centre: Vector, radius: Real, elongation: Real) -> Result<Self, ShapeError> {
         check_finite("centre", &centre.to_array())?;
-        Self::revolve(&NurbsProfile::egg(radius, elongation)?, centre)
+        let profile = NurbsProfile::egg(radius, elongation)?;
+        check_resolvable(&centre.to_array(), radius.min(radius * elongation))?;
+        Self::revolve(&profile, centre)
     }
 
     /// The surface of revolution of `profile` (x = distance from the axis, y = height) about
@@ -661,17 +707,31 @@ impl NurbsSurface {
     /// Pieces of the parameter domain whose images are at most `max_size` across (the
     /// derivative bounds times the parameter steps), with 2 × 2-point Gauss areas; centroid
     /// the surface point at the piece's parameter centre, normal the area-weighted mean normal.
-    #[must_use]
-    pub fn surface_patches(&self, max_size: Real) -> Vec<SurfacePatch> {
-        let mut out = Vec::new();
-        // Pieces are small and the integrand smooth: 2 × 2 Gauss points (exact for bicubics)
-        // leave the summed area within about 1e-9 of the quadrature of the whole surface.
-        let (x, w) = gauss2();
+    ///
+    /// # Errors
+    /// [`ShapeError::InvalidField`] (`max_size`) unless positive and finite;
+    /// [`ShapeError::Overflow`] when a derivative bound overflows;
+    /// [`ShapeError::OverBudget`] for more pieces than the memory budget holds.
+    pub fn surface_patches(&self, max_size: Real) -> Result<Vec<SurfacePatch>, ShapeError> {
+        check_positive("max_size", max_size)?;
+        let (pieces, total) = self.patch_counts(max_size)?;
+        check(
+            "surface patches",
+            bytes_of(total, size_of::<SurfacePatch>()),
+        )?;
+        Ok(self.patches_unchecked(&pieces))
+    }
+
+    /// Per patch, its refined span pairs with their piece counts (u, v); and the total.
+    #[allow(clippy::type_complexity)]
+    pub(crate) fn patch_counts(
+        &self,
+        max_size: Real,
+    ) -> Result<(Vec<Vec<RefinedSpan>>, Real), ShapeError> {
         let half = 0.5 * max_size;
-        let allow = |b: PatchBounds| {
-            let f = |m: Real| if m > 0.0 { half / m } else { Real::INFINITY };
-            (f(b.m1u), f(b.m1v))
-        };
+        let allow = |b: PatchBounds| (bounded_step(half, b.m1u), bounded_step(half, b.m1v));
+        let mut total = 0.0;
+        let mut out = Vec::with_capacity(self.patches.len());
         for patch in &self.patches {
             // Per refined span pair, so pieces near a pole or where the parametrisation is
             // slow are not cut finer than they need to be.
@@ -683,8 +743,30 @@ impl NurbsSurface {
                 patch.counts,
                 allow,
             );
-            for ((a, b), (c, d), (du, dv)) in refined {
-                let (mu, mv) = (steps(b - a, du), steps(d - c, dv));
+            let pieces: Vec<RefinedSpan> = refined
+                .into_iter()
+                .map(|((a, b), (c, d), (du, dv))| {
+                    let (mu, mv) = (steps(b - a, du), steps(d - c, dv));
+                    total += mu * mv;
+                    ((a, b), (c, d), (mu, mv))
+                })
+                .collect();
+            out.push(pieces);
+        }
+        if total.is_nan() {
+            return Err(bound_overflow("patches"));
+        }
+        Ok((out, total))
+    }
+
+    pub(crate) fn patches_unchecked(&self, pieces: &[Vec<RefinedSpan>]) -> Vec<SurfacePatch> {
+        let mut out = Vec::new();
+        // Pieces are small and the integrand smooth: 2 × 2 Gauss points (exact for bicubics)
+        // leave the summed area within about 1e-9 of the quadrature of the whole surface.
+        let (x, w) = gauss2();
+        for (patch, refined) in self.patches.iter().zip(pieces) {
+            for &((a, b), (c, d), (mu, mv)) in refined {
+                let (mu, mv) = (mu as usize, mv as usize);
                 let (hu, hv) = ((b - a) / mu as Real, (d - c) / mv as Real);
                 for i in 0..mu {
                     for j in 0..mv {
@@ -712,61 +794,115 @@ impl NurbsSurface {
     }
 
     fn cached(&self) -> &SurfaceTessellation {
-        self.cache
-            .get_or_init(|| Arc::new(self.tessellate(CACHED_TOL * self.extent, None)))
+        self.cache.get_or_init(|| {
+            Arc::new(self.tessellate_with(&self.cache_plan, CACHED_TOL * self.extent))
+        })
     }
 
-    /// A closed triangle mesh within `tol` of the surface (the kept one if fine enough).
-    pub(crate) fn tessellation(&self, tol: Real) -> Arc<SurfaceTessellation> {
-        let cached = self
-            .cache
-            .get_or_init(|| Arc::new(self.tessellate(CACHED_TOL * self.extent, None)));
-        if cached.tol <= tol {
-            Arc::clone(cached)
+    /// Grid points of the tessellation kept with the surface.
+    pub(crate) fn kept_points(&self) -> Real {
+        self.cache_plan.points
+    }
+
+    /// Grid points of a new tessellation within `tol` (0 when the kept one is fine enough).
+    pub(crate) fn tessellation_points(&self, tol: Real) -> Result<Real, ShapeError> {
+        if CACHED_TOL * self.extent <= tol {
+            Ok(0.0)
         } else {
-            Arc::new(self.tessellate(tol, None))
+            Ok(self.plan(tol, None, "surface tessellation")?.points)
         }
     }
 
+    /// A closed triangle mesh within `tol` of the surface (the kept one if fine enough).
+    pub(crate) fn tessellation(&self, tol: Real) -> Result<Arc<SurfaceTessellation>, ShapeError> {
+        let cached = self.cache.get_or_init(|| {
+            Arc::new(self.tessellate_with(&self.cache_plan, CACHED_TOL * self.extent))
+        });
+        if cached.tol <= tol {
+            return Ok(Arc::clone(cached));
+        }
+        let plan = self.plan(tol, None, "surface tessellation")?;
+        Ok(Arc::new(self.tessellate_with(&plan, tol)))
+    }
+
+    /// How many samples [`NurbsSurface::spaced_samples`] takes.
+    pub(crate) fn spaced_sample_count(&self, spacing: Real) -> Result<Real, ShapeError> {
+        Ok(self
+            .plan(Real::INFINITY, Some(spacing), "shell samples")?
+            .points)
+    }
+
     /// Surface samples no more than `spacing` apart along either parameter (the classic shell).
-    pub(crate) fn spaced_samples(&self, spacing: Real) -> Vec<Vector> {
-        self.tessellate(Real::INFINITY, Some(spacing))
+    pub(crate) fn spaced_samples(&self, spacing: Real) -> Result<Vec<Vector>, ShapeError> {
+        let plan = self.plan(Real::INFINITY, Some(spacing), "shell samples")?;
+        Ok(self
+            .tessellate_with(&plan, Real::INFINITY)
             .mesh
             .vertices()
-            .to_vec()
+            .to_vec())
     }
 
-    fn tessellate(&self, tol: Real, spacing: Option<Real>) -> SurfaceTessellation {
-        self.tessellate_with(
-            |p: &NurbsPatch| {
-                let allowed = p.allowed_steps(|b| patch_step(b, tol, spacing));
-                let sv = p.kv.spans();
-                let (mut mu, mut mv) = (1, 1);
-                for (iu, &(_, a, b)) in p.ku.spans().iter().enumerate() {
-                    for (iv, &(_, c, d)) in sv.iter().enumerate() {
-                        let (du, dv) = allowed[iu * sv.len() + iv];
-                        mu = mu.max(steps(b - a, du));
-                        mv = mv.max(steps(d - c, dv));
-                    }
+    /// The sub-steps of a tessellation within `tol` (and with `spacing`, samples at most that
+    /// far apart), and its size.
+    ///
+    /// # Errors
+    /// [`ShapeError::Overflow`] when a derivative bound overflowed; [`ShapeError::OverBudget`]
+    /// (`what`) for more points than the memory budget holds.
+    fn plan(
+        &self,
+        tol: Real,
+        spacing: Option<Real>,
+        what: &'static str,
+    ) -> Result<TessellationPlan, ShapeError> {
+        let mut need = Vec::with_capacity(self.patches.len());
+        for p in &self.patches {
+            let allowed = p.allowed_steps(|b| patch_step(b, tol, spacing));
+            let sv = p.kv.spans();
+            let (mut mu, mut mv) = (1.0, 1.0);
+            for (iu, &(_, a, b)) in p.ku.spans().iter().enumerate() {
+                for (iv, &(_, c, d)) in sv.iter().enumerate() {
+                    let (du, dv) = allowed[iu * sv.len() + iv];
+                    mu = nan_max(mu, steps(b - a, du));
+                    mv = nan_max(mv, steps(d - c, dv));
                 }
-                (mu, mv)
-            },
-            tol,
-        )
+            }
+            need.push((mu, mv));
+        }
+        let mut group_need = vec![1.0; 2 * self.patches.len()];
+        for (i, &g) in self.groups.iter().enumerate() {
+            let n = if i % 2 == 0 {
+                need[i / 2].0
+            } else {
+                need[i / 2].1
+            };
+            group_need[g] = nan_max(group_need[g], n);
+        }
+        let mut points = 0.0;
+        for (pi, p) in self.patches.iter().enumerate() {
+            let nu = p.ku.spans().len() as Real * group_need[self.groups[2 * pi]] + 1.0;
+            let nv = p.kv.spans().len() as Real * group_need[self.groups[2 * pi + 1]] + 1.0;
+            points += nu * nv;
+        }
+        if points.is_nan() {
+            return Err(bound_overflow("patches"));
+        }
+        check(what, bytes_of(points, SURFACE_BYTES_PER_POINT))?;
+        Ok(TessellationPlan {
+            need: need
+                .into_iter()
+                .map(|(u, v)| (u as usize, v as usize))
+                .collect(),
+            points,
+        })
     }
 
-    /// Samples every patch on a grid (per span pair, `steps` gives the sub-steps needed; each
+    /// Samples every patch on a grid (per span pair, `plan` gives the sub-steps needed; each
     /// patch direction takes the largest, shared by every direction its sides meet), welds
     /// matched sides and poles, and returns the closed mesh.
-    fn tessellate_with(
-        &self,
-        counts: impl Fn(&NurbsPatch) -> (usize, usize),
-        tol: Real,
-    ) -> SurfaceTessellation {
+    fn tessellate_with(&self, plan: &TessellationPlan, tol: Real) -> SurfaceTessellation {
         let np = self.patches.len();
         let mut need = vec![1usize; 2 * np];
-        for (pi, p) in self.patches.iter().enumerate() {
-            let (mu, mv) = counts(p);
+        for (pi, &(mu, mv)) in plan.need.iter().enumerate() {
             need[2 * pi] = mu;
             need[2 * pi + 1] = mv;
         }
@@ -829,7 +965,7 @@ impl NurbsSurface {
         }
         let root = parent;
         let mut index = vec![u32::MAX; total];
-        let mut vertices = Vec::new();
+        let mut vertices = Vec::with_capacity(total);
         for pi in 0..np {
             let (us, vs) = &grids[pi];
             for (i, &u) in us.iter().enumerate() {
@@ -842,8 +978,12 @@ impl NurbsSurface {
                 }
             }
         }
-        let mut triangles = Vec::new();
-        let mut tri_params = Vec::new();
+        let cells: usize = grids
+            .iter()
+            .map(|(us, vs)| (us.len() - 1) * (vs.len() - 1))
+            .sum();
+        let mut triangles = Vec::with_capacity(2 * cells);
+        let mut tri_params = Vec::with_capacity(2 * cells);
         for pi in 0..np {
             let (us, vs) = &grids[pi];
             for i in 0..us.len() - 1 {
@@ -874,8 +1014,9 @@ impl NurbsSurface {
     /// Bounding box: vertices of a coarse tessellation (within 1 % of the extent), the eight
     /// most extreme per axis and direction refined by Newton on the coordinate (never shrunk
     /// below the vertices').
-    fn refined_aabb(&self) -> (Vector, Vector) {
-        let t = self.tessellate(1e-2 * self.extent, None);
+    fn refined_aabb(&self) -> Result<(Vector, Vector), ShapeError> {
+        let plan = self.plan(1e-2 * self.extent, None, "surface tessellation")?;
+        let t = self.tessellate_with(&plan, 1e-2 * self.extent);
         let v = t.mesh.vertices();
         let (mut lo, mut hi) = t.mesh.aabb();
         // Each vertex's parameters, from any triangle using it.
@@ -923,7 +1064,16 @@ impl NurbsSurface {
                 }
             }
         }
-        (lo, hi)
+        Ok((lo, hi))
+    }
+}
+
+/// The larger of two counts, NaN (a count that broke down) if either is.
+fn nan_max(a: Real, b: Real) -> Real {
+    if a.is_nan() || b.is_nan() {
+        Real::NAN
+    } else {
+        a.max(b)
     }
 }
 
@@ -1004,7 +1154,8 @@ mod tests {
     fn tessellation_is_closed_and_within_tolerance() {
         let s = NurbsSurface::sphere(Vector::ZERO, 1.0).unwrap();
         for tol in [1e-2, 1e-3] {
-            let t = s.tessellate(tol, None);
+            let plan = s.plan(tol, None, "test").unwrap();
+            let t = s.tessellate_with(&plan, tol);
             check_topology(t.mesh.vertices().len(), t.mesh.triangles()).unwrap();
             // Worst deviation of a triangle from the sphere: at its centroid (inside).
             let worst = t
@@ -1113,7 +1264,7 @@ mod tests {
         let (_, su, sv) = t.patches()[0].derivatives(0.1, 0.3);
         let p = t.patches()[0].point(0.1, 0.3);
         assert!(su.cross(sv).dot(p) > 0.0);
-        for patch in t.surface_patches(0.1) {
+        for patch in t.surface_patches(0.1).unwrap() {
             assert!(patch.normal.dot(patch.centroid) > 0.0);
         }
     }
