@@ -45,7 +45,8 @@ pub enum CoreError {
     /// A material was given both a mass and a density.
     #[error("mass and density: give exactly one, not both")]
     MassAndDensity,
-    /// Both thresholds are strains and the fracture strain does not exceed the dent strain.
+    /// The fracture strain (given, or derived from a fracture energy on a lattice, see
+    /// [`crate::Material::check_thresholds`]) does not exceed the dent strain.
     #[error("fracture strain {fracture} must exceed the dent strain {dent}")]
     FractureNotAboveDent {
         /// The dent strain (given, or the yield stress over Young's modulus).
@@ -115,6 +116,19 @@ pub enum CoreError {
     Mechanism {
         /// Conjugate-gradient iterations done before the zero-stiffness direction was met.
         iterations: usize,
+    },
+    /// A body would need more memory than the budget allows ([`acme_shape::MemoryBudget`]).
+    #[error(
+        "{what} would need about {estimate} bytes, above the memory budget of {budget} bytes \
+         (use fewer cells, or raise the budget with acme_shape::MemoryBudget)"
+    )]
+    OverBudget {
+        /// What would be allocated.
+        what: &'static str,
+        /// The estimate, in bytes.
+        estimate: u64,
+        /// The budget in force, in bytes.
+        budget: u64,
     },
     /// The shape could not be rasterised or sampled.
     #[error(transparent)]

@@ -12,6 +12,8 @@
 //! - [`Body`]: particles ([`Particles`]) and springs ([`Springs`]) in struct-of-arrays form,
 //!   the particle → spring table ([`SpringTable`]) and the [`EmbeddedSurface`].
 //! - [`Scene`], [`BodySet`], [`BodyHandle`].
+//! - [`Body::estimate`] and [`Body::check_grid`]: a body's size ([`BodyEstimate`]) and every
+//!   check before it is built, the memory budget ([`acme_shape::MemoryBudget`]) included.
 //! - [`statics`]: a linear static solver for spring networks and the elastic measurements of
 //!   docs/lattice.md.
 //! - [`Mode`]: classic or modern, shared by every crate.
@@ -48,6 +50,7 @@ mod material;
 mod options;
 mod particles;
 mod scene;
+mod sizing;
 pub mod statics;
 mod stencil;
 mod surface;
@@ -60,5 +63,6 @@ pub use material::{DentThreshold, FractureThreshold, MassSpec, Material, Materia
 pub use options::{LatticeOptions, Mode};
 pub use particles::{ParticleClass, Particles, SpringTable, Springs};
 pub use scene::{BodyHandle, BodySet, Scene};
+pub use sizing::BodyEstimate;
 pub use stencil::{SpringConstants, Stencil, SurfaceFactors};
 pub use surface::{EmbeddedSurface, PatchBinding, corner_offsets, trilinear};

@@ -149,6 +149,34 @@ impl Material {
         })
     }
 
+    /// Checks the thresholds against a lattice of this stencil and cell size: a breaking
+    /// strain derived from a fracture energy must exceed the dent strain (two strains are
+    /// checked by [`MaterialBuilder::build`]; an energy's strain depends on the lattice, so it
+    /// is checked here, before a body is built). A yield stress counts as σ_y / Y, the axis
+    /// springs' dent strain, the largest of the stencil's.
+    ///
+    /// # Errors
+    /// [`CoreError::FractureNotAboveDent`] with the derived breaking strain;
+    /// [`CoreError::NotFinite`] (`fracture strain`) when it overflows; the errors of
+    /// [`fracture_strain`](Self::fracture_strain).
+    pub fn check_thresholds(
+        &self,
+        stencil: Stencil,
+        dim: Dim,
+        cell_size: Real,
+    ) -> Result<(), CoreError> {
+        let Some(fracture) = self.fracture_strain(stencil, dim, cell_size)? else {
+            return Ok(());
+        };
+        let fracture = positive("fracture strain", fracture)?;
+        match self.dent_strain() {
+            Some(dent) if fracture <= dent => {
+                Err(CoreError::FractureNotAboveDent { dent, fracture })
+            }
+            _ => Ok(()),
+        }
+    }
+
     /// Mass of each particle of a body of `particle_count` particles on cells of edge
     /// `cell_size`: M / N for a mass, ρ·l³ for a density (see the module docs).
     #[must_use]
@@ -258,6 +286,9 @@ impl MaterialBuilder {
     }
 
     /// Validates and builds.
+    ///
+    /// An energy-based fracture threshold is checked against the dent strain once the lattice
+    /// is known, by [`Material::check_thresholds`].
     ///
     /// # Errors
     /// [`CoreError::Missing`] without a modulus or without mass and density,

@@ -174,7 +174,8 @@ impl Stencil {
     /// (see the module table).
     ///
     /// # Errors
-    /// Non-finite or non-positive `young` or `l`; [`Stencil::BodyDiagonal`] in 2D.
+    /// Non-finite or non-positive `young` or `l`, or a product Y·l that overflows or
+    /// underflows; [`Stencil::BodyDiagonal`] in 2D.
     pub fn spring_constants(
         self,
         dim: Dim,
@@ -183,6 +184,8 @@ impl Stencil {
     ) -> Result<SpringConstants, CoreError> {
         self.check(dim)?;
         let yl = positive("young_modulus", young)? * positive("cell_size", l)?;
+        // Y·l from finite inputs can still overflow or underflow: name the product.
+        positive("spring constant (young_modulus × cell_size)", yl)?;
         Ok(match (self, dim) {
             (Stencil::Axis, _) => SpringConstants {
                 axis: yl,
