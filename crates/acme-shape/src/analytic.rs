@@ -103,7 +103,9 @@ impl Circle {
             "surface patches",
             bytes_of(self.patch_count(max_size), size_of::<SurfacePatch>()),
         )?;
-        Ok(self.patches_unchecked(max_size))
+        let mut out = Vec::with_capacity(self.patch_count(max_size) as usize);
+        self.patches_into(max_size, &mut out);
+        Ok(out)
     }
 
     /// How many pieces [`Circle::surface_patches`] makes.
@@ -111,20 +113,18 @@ impl Circle {
         (self.perimeter() / max_size).ceil().max(3.0)
     }
 
-    pub(crate) fn patches_unchecked(&self, max_size: Real) -> Vec<SurfacePatch> {
+    pub(crate) fn patches_into(&self, max_size: Real, out: &mut Vec<SurfacePatch>) {
         let n = self.patch_count(max_size) as usize;
         let dtheta = TAU / n as Real;
-        (0..n)
-            .map(|i| {
-                let theta = (i as Real + 0.5) * dtheta;
-                let normal = DVec2::new(theta.cos(), theta.sin());
-                SurfacePatch {
-                    centroid: (self.centre + self.radius * normal).extend(0.0),
-                    normal: normal.extend(0.0),
-                    area: self.radius * dtheta,
-                }
-            })
-            .collect()
+        out.extend((0..n).map(|i| {
+            let theta = (i as Real + 0.5) * dtheta;
+            let normal = DVec2::new(theta.cos(), theta.sin());
+            SurfacePatch {
+                centroid: (self.centre + self.radius * normal).extend(0.0),
+                normal: normal.extend(0.0),
+                area: self.radius * dtheta,
+            }
+        }));
     }
 }
 
@@ -208,7 +208,9 @@ impl Sphere {
             "surface patches",
             bytes_of(self.patch_count(max_size), size_of::<SurfacePatch>()),
         )?;
-        Ok(self.patches_unchecked(max_size))
+        let mut out = Vec::with_capacity(self.patch_count(max_size) as usize);
+        self.patches_into(max_size, &mut out);
+        Ok(out)
     }
 
     /// Bands and the sectors of each band of [`Sphere::surface_patches`].
@@ -240,12 +242,11 @@ impl Sphere {
         }
     }
 
-    pub(crate) fn patches_unchecked(&self, max_size: Real) -> Vec<SurfacePatch> {
+    pub(crate) fn patches_into(&self, max_size: Real, out: &mut Vec<SurfacePatch>) {
         let r = self.radius;
         let half = 0.5 * max_size;
         let bands = ((PI * r / half).ceil() as usize).max(2);
         let dtheta = PI / bands as Real;
-        let mut out = Vec::new();
         for b in 0..bands {
             let (t0, t1) = (b as Real * dtheta, (b + 1) as Real * dtheta);
             let rho_max = if t0 <= PI / 2.0 && PI / 2.0 <= t1 {
@@ -269,7 +270,6 @@ impl Sphere {
                 });
             }
         }
-        out
     }
 }
 

@@ -425,7 +425,9 @@ impl PolyMesh {
             "surface patches",
             bytes_of(self.patch_count(max_size), size_of::<SurfacePatch>()),
         )?;
-        Ok(self.patches_unchecked(max_size))
+        let mut out = Vec::with_capacity(self.patch_count(max_size) as usize);
+        self.patches_into(max_size, &mut out);
+        Ok(out)
     }
 
     pub(crate) fn patch_count(&self, max_size: Real) -> Real {
@@ -438,12 +440,10 @@ impl PolyMesh {
             .sum()
     }
 
-    pub(crate) fn patches_unchecked(&self, max_size: Real) -> Vec<SurfacePatch> {
-        let mut out = Vec::new();
+    pub(crate) fn patches_into(&self, max_size: Real, out: &mut Vec<SurfacePatch>) {
         for &t in &self.triangles {
-            triangle_patches(corners(&self.vertices, t), max_size, &mut out);
+            triangle_patches(corners(&self.vertices, t), max_size, out);
         }
-        out
     }
 }
 

@@ -142,15 +142,17 @@ impl Polygon {
             "surface patches",
             bytes_of(self.patch_count(max_size), size_of::<SurfacePatch>()),
         )?;
-        Ok(self.patches_unchecked(max_size))
+        let mut out = Vec::with_capacity(self.patch_count(max_size) as usize);
+        self.patches_into(max_size, &mut out);
+        Ok(out)
     }
 
     pub(crate) fn patch_count(&self, max_size: Real) -> Real {
         segment_patch_count(self.edges(), max_size)
     }
 
-    pub(crate) fn patches_unchecked(&self, max_size: Real) -> Vec<SurfacePatch> {
-        segment_patches(self.edges(), max_size)
+    pub(crate) fn patches_into(&self, max_size: Real, out: &mut Vec<SurfacePatch>) {
+        segment_patches(self.edges(), max_size, out);
     }
 }
 
@@ -165,8 +167,8 @@ pub(crate) fn segment_patch_count(edges: impl Iterator<Item = [DVec2; 2]>, max_s
 pub(crate) fn segment_patches(
     edges: impl Iterator<Item = [DVec2; 2]>,
     max_size: Real,
-) -> Vec<SurfacePatch> {
-    let mut out = Vec::new();
+    out: &mut Vec<SurfacePatch>,
+) {
     for [a, b] in edges {
         let d = b - a;
         let len = d.length();
@@ -181,7 +183,6 @@ pub(crate) fn segment_patches(
             });
         }
     }
-    out
 }
 
 /// Crossing-number test along +x with the (ε, ε²) perturbation of `p`.

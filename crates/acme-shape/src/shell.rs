@@ -158,7 +158,9 @@ impl Shell {
             "surface patches",
             bytes_of(plan.count, size_of::<SurfacePatch>()),
         )?;
-        Ok(self.patches_from(&plan, max_size))
+        let mut out = Vec::with_capacity(plan.count as usize);
+        self.patches_into(&plan, max_size, &mut out);
+        Ok(out)
     }
 
     /// How the shell would be cut into pieces of at most `max_size`, and how many.
@@ -193,14 +195,19 @@ impl Shell {
     }
 
     /// The pieces of a plan made by [`Shell::patch_plan`] with the same `max_size`.
-    pub(crate) fn patches_from(&self, plan: &PatchPlan, max_size: Real) -> Vec<SurfacePatch> {
+    pub(crate) fn patches_into(
+        &self,
+        plan: &PatchPlan,
+        max_size: Real,
+        out: &mut Vec<SurfacePatch>,
+    ) {
         match self {
-            Shell::Circle(s) => s.patches_unchecked(max_size),
-            Shell::Sphere(s) => s.patches_unchecked(max_size),
-            Shell::Polygon(s) => s.patches_unchecked(max_size),
-            Shell::Mesh(s) => s.patches_unchecked(max_size),
-            Shell::NurbsCurve(s) => s.patches_unchecked(&plan.curve),
-            Shell::NurbsSurface(s) => s.patches_unchecked(&plan.surface),
+            Shell::Circle(s) => s.patches_into(max_size, out),
+            Shell::Sphere(s) => s.patches_into(max_size, out),
+            Shell::Polygon(s) => s.patches_into(max_size, out),
+            Shell::Mesh(s) => s.patches_into(max_size, out),
+            Shell::NurbsCurve(s) => s.patches_into(&plan.curve, out),
+            Shell::NurbsSurface(s) => s.patches_into(&plan.surface, out),
         }
     }
 }

@@ -201,7 +201,7 @@ impl Solid {
         let mut out = Vec::with_capacity(count as usize);
         for ((s, &d), plan) in self.shells.iter().zip(&self.depth).zip(&plans) {
             let start = out.len();
-            out.extend(s.patches_from(plan, max_size));
+            s.patches_into(plan, max_size, &mut out);
             if d % 2 == 1 {
                 for p in &mut out[start..] {
                     p.normal = -p.normal;

@@ -73,6 +73,9 @@ pub(crate) fn check_weights(
             value,
         });
     }
+    if weights.is_empty() {
+        return Ok(());
+    }
     let (lo, hi) = WEIGHT_RANGE;
     if let Some((index, &value)) = weights
         .iter()
@@ -586,7 +589,9 @@ impl NurbsCurve {
             "surface patches",
             bytes_of(total, size_of::<SurfacePatch>()),
         )?;
-        Ok(self.patches_unchecked(&counts))
+        let mut out = Vec::with_capacity(total as usize);
+        self.patches_into(&counts, &mut out);
+        Ok(out)
     }
 
     /// Arcs per span of [`NurbsCurve::surface_patches`], and their total.
@@ -606,8 +611,7 @@ impl NurbsCurve {
         Ok((counts, total))
     }
 
-    pub(crate) fn patches_unchecked(&self, counts: &[Real]) -> Vec<SurfacePatch> {
-        let mut out = Vec::new();
+    pub(crate) fn patches_into(&self, counts: &[Real], out: &mut Vec<SurfacePatch>) {
         let (x, w) = gauss8();
         for ((_, a, b), &m) in self.curve.spans().into_iter().zip(counts) {
             let m = m as usize;
@@ -629,7 +633,6 @@ impl NurbsCurve {
                 });
             }
         }
-        out
     }
 
     /// How many samples [`NurbsCurve::spaced_samples`] takes.

@@ -719,7 +719,9 @@ impl NurbsSurface {
             "surface patches",
             bytes_of(total, size_of::<SurfacePatch>()),
         )?;
-        Ok(self.patches_unchecked(&pieces))
+        let mut out = Vec::with_capacity(total as usize);
+        self.patches_into(&pieces, &mut out);
+        Ok(out)
     }
 
     /// Per patch, its refined span pairs with their piece counts (u, v); and the total.
@@ -759,8 +761,7 @@ impl NurbsSurface {
         Ok((out, total))
     }
 
-    pub(crate) fn patches_unchecked(&self, pieces: &[Vec<RefinedSpan>]) -> Vec<SurfacePatch> {
-        let mut out = Vec::new();
+    pub(crate) fn patches_into(&self, pieces: &[Vec<RefinedSpan>], out: &mut Vec<SurfacePatch>) {
         // Pieces are small and the integrand smooth: 2 × 2 Gauss points (exact for bicubics)
         // leave the summed area within about 1e-9 of the quadrature of the whole surface.
         let (x, w) = gauss2();
@@ -790,7 +791,6 @@ impl NurbsSurface {
                 }
             }
         }
-        out
     }
 
     fn cached(&self) -> &SurfaceTessellation {
