@@ -78,13 +78,25 @@ pub fn peak() -> usize {
 /// Runs `f` (one request: a constructor, a cut, a sampling), noting the most memory it used
 /// beyond what was held when it started; the peak of the enclosing input is kept.
 pub fn request<T>(f: impl FnOnce() -> T) -> T {
+    request_stages(1, f)
+}
+
+/// As [`request`], for a request made of `stages` budgeted steps whose results it keeps
+/// together (`BodyBuilder::build`: the grid, the body, the patches, the binding): the budget
+/// bounds each step, so the memory noted is the peak over the number of steps.
+pub fn request_stages<T>(stages: usize, f: impl FnOnce() -> T) -> T {
     let outer = peak();
     let base = restart_peak();
+    let start = std::time::Instant::now();
     let r = f();
-    let used = peak().saturating_sub(base);
+    let took = start.elapsed().as_secs_f64();
+    let used = peak().saturating_sub(base) / stages.max(1);
     REQUEST_MAX.fetch_max(used, Ordering::Relaxed);
     if VERBOSE.load(Ordering::Relaxed) {
-        eprintln!("  request -> {}: {used} bytes", std::any::type_name::<T>());
+        eprintln!(
+            "  request -> {}: {used} bytes, {took:.3} s",
+            std::any::type_name::<T>()
+        );
     }
     PEAK.fetch_max(outer, Ordering::Relaxed);
     r

@@ -17,10 +17,11 @@ pub mod targets;
 pub use source::Source;
 pub use targets::{Outcome, TARGETS, Target, by_name, variant};
 
-/// The memory budget the driver and the tests run under (64 MiB): far below the 1 GiB limit,
+/// The memory budget the driver and the tests run under (16 MiB): far below the 1 GiB limit,
 /// so an estimate that is badly off shows as an abort, and small enough that whatever it lets
-/// through finishes well within the time limit.
-pub const FUZZ_BUDGET_BYTES: u64 = 64 << 20;
+/// through finishes well within the time limit (the 300 000 NURBS surface pieces it admits
+/// take about 0.4 s), yet large enough for the tessellation a NURBS sphere keeps.
+pub const FUZZ_BUDGET_BYTES: u64 = 16 << 20;
 
 /// The seed of input `index` of target number `target` in a run seeded with `seed`.
 #[must_use]

@@ -186,13 +186,13 @@ impl Source {
         }
     }
 
-    /// Cells across for a rasterisation: usually 1 to 48, sometimes none, hundreds or huge.
+    /// Cells across for a rasterisation: usually 1 to 32, sometimes none, up to 600 or huge.
     pub fn cells(&mut self) -> usize {
         match self.below(24) {
             0 => 0,
             1 => self.pick(&[2000, 1290, 100_000, 1 << 16, 1 << 31, usize::MAX]),
-            2 => 100 + self.index(500),
-            _ => 1 + self.index(48),
+            2 => 32 + self.index(568),
+            _ => 1 + self.index(32),
         }
     }
 

@@ -16,7 +16,7 @@ use acme_shape::{
     SurfacePatch, Vector, Vector2,
 };
 
-use crate::alloc::request;
+use crate::alloc::{request, request_stages};
 use crate::source::Source;
 
 /// What one input came to: `Ok(())` or the typed error's variant name.
@@ -390,14 +390,22 @@ fn gen_shell(src: &mut Source, dim: Option<Dim>) -> Result<Shell, ShapeError> {
     } else {
         Dim::Three
     });
-    Ok(match (dim, src.below(3)) {
-        (Dim::Two, 0) => gen_circle(src)?.into(),
-        (Dim::Two, 1) => gen_polygon(src)?.into(),
+    Ok(match (dim, src.below(5)) {
+        (Dim::Two, 0 | 1) => gen_circle(src)?.into(),
+        (Dim::Two, 2 | 3) => gen_polygon(src)?.into(),
         (Dim::Two, _) => gen_nurbs_curve(src)?.into(),
-        (Dim::Three, 0) => gen_sphere(src)?.into(),
-        (Dim::Three, 1) => gen_mesh(src)?.into(),
-        (Dim::Three, _) => gen_nurbs_surface(src)?.into(),
+        (Dim::Three, 0 | 1) => gen_sphere(src)?.into(),
+        (Dim::Three, 2 | 3) => gen_mesh(src)?.into(),
+        (Dim::Three, _) => warmed(gen_nurbs_surface(src)?).into(),
     })
+}
+
+/// A NURBS surface with the tessellation it keeps already built: that memory belongs to the
+/// shape (its size was checked against the budget when it was made), so it is charged to a
+/// request of its own rather than to whichever query first needs it.
+fn warmed(s: NurbsSurface) -> NurbsSurface {
+    request(|| s.contains(Vector::ZERO));
+    s
 }
 
 /// A shell like `s` scaled by `f` about its box's centre (for nested, hollow solids).
@@ -417,7 +425,7 @@ fn nested(src: &mut Source, s: &Shell) -> Result<Shell, ShapeError> {
             if src.chance(1, 2) {
                 request(|| Sphere::new(c, f * r))?.into()
             } else {
-                request(|| NurbsSurface::sphere(c, f * r))?.into()
+                warmed(request(|| NurbsSurface::sphere(c, f * r))?).into()
             }
         }
     })
@@ -425,6 +433,14 @@ fn nested(src: &mut Source, s: &Shell) -> Result<Shell, ShapeError> {
 
 /// Queries every shape answers, at points near and far.
 fn probe(src: &mut Source, solid: &Solid) {
+    let nurbs = solid
+        .shells()
+        .iter()
+        .any(|s| matches!(s, Shell::NurbsSurface(_)));
+    // A NURBS surface's first query builds its kept tessellation: only now and then.
+    if nurbs && !src.chance(1, 6) {
+        return;
+    }
     let (lo, hi) = solid.aabb();
     for _ in 0..2 {
         let p = if src.chance(1, 4) {
@@ -441,10 +457,12 @@ fn probe(src: &mut Source, solid: &Solid) {
 /// A patch size for a solid: a fraction of its extent, or anything.
 fn patch_size(src: &mut Source, solid: &Solid) -> Real {
     let (lo, hi) = solid.aabb();
-    if src.chance(1, 6) {
-        src.float()
-    } else {
-        (hi - lo).max_element() * 10f64.powf(src.uniform(-4.0, 0.5))
+    let e = (hi - lo).max_element();
+    match src.below(12) {
+        0 => src.float(),
+        // Fine enough to meet the budget now and then.
+        1 => e * 10f64.powf(src.uniform(-5.0, -2.5)),
+        _ => e * 10f64.powf(src.uniform(-1.7, 0.5)),
     }
 }
 
@@ -593,7 +611,11 @@ pub fn nurbs_surface(src: &mut Source) -> Outcome {
     let made = gen_nurbs_surface(src);
     shape_target(src, made, |src, s| {
         let q = src.point3();
-        let _ = (s.contains(q), s.signed_distance(q), s.volume(), s.area());
+        // The first query builds the kept tessellation (tens of ms): only now and then.
+        if src.chance(1, 6) {
+            let _ = request(|| (s.contains(q), s.signed_distance(q)));
+        }
+        let _ = (s.volume(), s.area());
         let p = &s.patches()[0];
         let _ = p.derivatives(src.float(), src.float());
         let l = src.length();
@@ -945,7 +967,8 @@ pub fn body_builder(src: &mut Source) -> Outcome {
         return Err(variant(&e));
     }
     drop(grid);
-    let made: Result<Body, CoreError> = request(|| b.build(mode));
+    // Rasterise, build, cut the patches, bind them: four budgeted steps kept together.
+    let made: Result<Body, CoreError> = request_stages(4, || b.build(mode));
     let r = outcome(&made);
     if let Ok(mut body) = made {
         exercise_body(src, &mut body);

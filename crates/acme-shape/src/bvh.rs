@@ -5,6 +5,11 @@ use crate::{Real, Vector};
 
 const LEAF_SIZE: usize = 4;
 
+/// Peak bytes per triangle of building a [`Bvh`]: its box (48), its place in the order (4),
+/// and its share of the nodes (56 per node, about one node per two triangles, doubled for the
+/// growth of the node list).
+pub(crate) const BVH_BYTES_PER_TRIANGLE: usize = 112;
+
 #[derive(Clone, Debug)]
 struct Node {
     lo: Vector,

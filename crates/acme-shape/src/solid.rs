@@ -510,11 +510,15 @@ impl Solid {
             .map(|(s, t)| match (s, t) {
                 (Shell::Circle(c), _) => Ok(ScanShell::Circle(c)),
                 (Shell::Sphere(c), _) => Ok(ScanShell::Sphere(c)),
-                (Shell::Polygon(p), _) => ScanShell::segments(lat, p.edges().collect(), budget),
+                (Shell::Polygon(p), _) => {
+                    budget.add(bytes_of(p.vertices().len() as Real, EDGE_BYTES))?;
+                    ScanShell::segments(lat, p.edges().collect(), budget)
+                }
                 (Shell::Mesh(m), _) => {
                     ScanShell::triangles(lat, m.vertices(), m.triangles(), axes, budget)
                 }
                 (_, Tessellation::Curve(c)) => {
+                    budget.add(bytes_of(c.points.len() as Real, EDGE_BYTES))?;
                     ScanShell::segments(lat, c.edges().collect(), budget)
                 }
                 (_, Tessellation::Surface(t)) => {
@@ -532,6 +536,9 @@ impl Solid {
 /// during rasterisation may lie from the exact surface: cells whose centre is farther than
 /// this from the surface are classified exactly.
 pub const NURBS_RASTER_TOLERANCE: Real = 0.05;
+
+/// Bytes of one edge in a scan shell's edge list.
+const EDGE_BYTES: usize = size_of::<[crate::Vector2; 2]>();
 
 enum Tessellation {
     None,

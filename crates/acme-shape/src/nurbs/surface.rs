@@ -4,7 +4,7 @@ use std::sync::{Arc, OnceLock};
 
 use glam::{DVec2, DVec4};
 
-use super::basis::KnotVector;
+use super::basis::{Ders, KnotVector};
 use super::bounds::{
     PatchBounds, RefinedSpan, bounded_step, patch_allowed_steps, patch_step, refined_patch_steps,
     steps,
@@ -12,6 +12,7 @@ use super::bounds::{
 use super::curve::{NurbsProfile, bound_overflow, check_degree, check_weights, unit_circle};
 use crate::analytic::check_resolvable;
 use crate::budget::{bytes_of, check};
+use crate::bvh::BVH_BYTES_PER_TRIANGLE;
 use crate::error::{MIN_LENGTH, ShapeError, check_derived, check_finite, check_positive, invalid};
 use crate::mesh::{PolyMesh, check_topology};
 use crate::quadrature::{gauss2, gauss8};
@@ -172,11 +173,28 @@ impl NurbsPatch {
 
     /// [S, S_u, S_v, S_uu, S_uv, S_vv] (entries above order `nd` are zero).
     pub(crate) fn eval(&self, u: Real, v: Real, nd: usize) -> [Vector; 6] {
+        self.eval_with(&self.basis_u(u, nd), &self.basis_v(v, nd), nd)
+    }
+
+    /// The span of `u` and the basis values there, to derivative order `nd`.
+    fn basis_u(&self, u: Real, nd: usize) -> (usize, Ders) {
+        let s = self.ku.span(u);
+        (s, self.ku.ders(s, u, nd))
+    }
+
+    /// The span of `v` and the basis values there, to derivative order `nd`.
+    fn basis_v(&self, v: Real, nd: usize) -> (usize, Ders) {
+        let s = self.kv.span(v);
+        (s, self.kv.ders(s, v, nd))
+    }
+
+    /// [`NurbsPatch::eval`] from bases computed before (to order `nd` or higher: the lower
+    /// orders do not depend on how many are computed, so the result is the same bit for bit).
+    fn eval_with(&self, bu: &(usize, Ders), bv: &(usize, Ders), nd: usize) -> [Vector; 6] {
         let (p, q) = (self.ku.degree(), self.kv.degree());
         let nv = self.counts[1];
-        let (su, sv) = (self.ku.span(u), self.kv.span(v));
-        let du = self.ku.ders(su, u, nd);
-        let dv = self.kv.ders(sv, v, nd);
+        let (su, du) = (bu.0, &bu.1);
+        let (sv, dv) = (bv.0, &bv.1);
         let nd = nd.min(2);
         // temp[l][a] = Σ_b dv[l][b] Pw[su−p+a][sv−q+b]
         let mut temp = [[DVec4::ZERO; super::basis::MAXP1]; 3];
@@ -586,7 +604,13 @@ impl NurbsSurface {
             })
             .sum();
         check_derived("patches", "surface area", surface.area)?;
-        surface.cache_plan = surface.plan(CACHED_TOL * extent, None, "surface tessellation")?;
+        // The kept tessellation and the BVH its queries build: checked now, built lazily.
+        surface.cache_plan = surface.plan(
+            CACHED_TOL * extent,
+            None,
+            "surface tessellation",
+            SURFACE_BYTES_PER_POINT + 2 * BVH_BYTES_PER_TRIANGLE,
+        )?;
         surface.aabb = surface.refined_aabb()?;
         Ok(surface)
     }
@@ -770,20 +794,26 @@ impl NurbsSurface {
                 let (mu, mv) = (mu as usize, mv as usize);
                 let (hu, hv) = ((b - a) / mu as Real, (d - c) / mv as Real);
                 for i in 0..mu {
+                    // The u bases of a row of pieces, computed once for the row.
+                    let u0 = a + i as Real * hu;
+                    let bu = [0, 1].map(|k| patch.basis_u(u0 + x[k] * hu, 1));
+                    let bu_mid = patch.basis_u(u0 + 0.5 * hu, 0);
                     for j in 0..mv {
-                        let (u0, v0) = (a + i as Real * hu, c + j as Real * hv);
+                        let v0 = c + j as Real * hv;
+                        let bv = [0, 1].map(|k| patch.basis_v(v0 + x[k] * hv, 1));
                         let mut area = 0.0;
                         let mut normal = Vector::ZERO;
-                        for (xi, wi) in x.iter().zip(w) {
-                            for (xj, wj) in x.iter().zip(w) {
-                                let [_, su, sv, ..] = patch.eval(u0 + xi * hu, v0 + xj * hv, 1);
+                        for (bui, wi) in bu.iter().zip(w) {
+                            for (bvj, wj) in bv.iter().zip(w) {
+                                let [_, su, sv, ..] = patch.eval_with(bui, bvj, 1);
                                 let n = su.cross(sv);
                                 area += wi * wj * n.length();
                                 normal += wi * wj * n;
                             }
                         }
+                        let bv_mid = patch.basis_v(v0 + 0.5 * hv, 0);
                         out.push(SurfacePatch {
-                            centroid: patch.point(u0 + 0.5 * hu, v0 + 0.5 * hv),
+                            centroid: patch.eval_with(&bu_mid, &bv_mid, 0)[0],
                             normal: normal.normalize_or_zero(),
                             area: area * hu * hv,
                         });
@@ -809,7 +839,9 @@ impl NurbsSurface {
         if CACHED_TOL * self.extent <= tol {
             Ok(0.0)
         } else {
-            Ok(self.plan(tol, None, "surface tessellation")?.points)
+            Ok(self
+                .plan(tol, None, "surface tessellation", SURFACE_BYTES_PER_POINT)?
+                .points)
         }
     }
 
@@ -821,20 +853,30 @@ impl NurbsSurface {
         if cached.tol <= tol {
             return Ok(Arc::clone(cached));
         }
-        let plan = self.plan(tol, None, "surface tessellation")?;
+        let plan = self.plan(tol, None, "surface tessellation", SURFACE_BYTES_PER_POINT)?;
         Ok(Arc::new(self.tessellate_with(&plan, tol)))
     }
 
     /// How many samples [`NurbsSurface::spaced_samples`] takes.
     pub(crate) fn spaced_sample_count(&self, spacing: Real) -> Result<Real, ShapeError> {
         Ok(self
-            .plan(Real::INFINITY, Some(spacing), "shell samples")?
+            .plan(
+                Real::INFINITY,
+                Some(spacing),
+                "shell samples",
+                SURFACE_BYTES_PER_POINT,
+            )?
             .points)
     }
 
     /// Surface samples no more than `spacing` apart along either parameter (the classic shell).
     pub(crate) fn spaced_samples(&self, spacing: Real) -> Result<Vec<Vector>, ShapeError> {
-        let plan = self.plan(Real::INFINITY, Some(spacing), "shell samples")?;
+        let plan = self.plan(
+            Real::INFINITY,
+            Some(spacing),
+            "shell samples",
+            SURFACE_BYTES_PER_POINT,
+        )?;
         Ok(self
             .tessellate_with(&plan, Real::INFINITY)
             .mesh
@@ -853,6 +895,7 @@ impl NurbsSurface {
         tol: Real,
         spacing: Option<Real>,
         what: &'static str,
+        per_point: usize,
     ) -> Result<TessellationPlan, ShapeError> {
         let mut need = Vec::with_capacity(self.patches.len());
         for p in &self.patches {
@@ -886,7 +929,7 @@ impl NurbsSurface {
         if points.is_nan() {
             return Err(bound_overflow("patches"));
         }
-        check(what, bytes_of(points, SURFACE_BYTES_PER_POINT))?;
+        check(what, bytes_of(points, per_point))?;
         Ok(TessellationPlan {
             need: need
                 .into_iter()
@@ -1015,7 +1058,12 @@ impl NurbsSurface {
     /// most extreme per axis and direction refined by Newton on the coordinate (never shrunk
     /// below the vertices').
     fn refined_aabb(&self) -> Result<(Vector, Vector), ShapeError> {
-        let plan = self.plan(1e-2 * self.extent, None, "surface tessellation")?;
+        let plan = self.plan(
+            1e-2 * self.extent,
+            None,
+            "surface tessellation",
+            SURFACE_BYTES_PER_POINT,
+        )?;
         let t = self.tessellate_with(&plan, 1e-2 * self.extent);
         let v = t.mesh.vertices();
         let (mut lo, mut hi) = t.mesh.aabb();
@@ -1154,7 +1202,7 @@ mod tests {
     fn tessellation_is_closed_and_within_tolerance() {
         let s = NurbsSurface::sphere(Vector::ZERO, 1.0).unwrap();
         for tol in [1e-2, 1e-3] {
-            let plan = s.plan(tol, None, "test").unwrap();
+            let plan = s.plan(tol, None, "test", 0).unwrap();
             let t = s.tessellate_with(&plan, tol);
             check_topology(t.mesh.vertices().len(), t.mesh.triangles()).unwrap();
             // Worst deviation of a triangle from the sphere: at its centroid (inside).
@@ -1253,6 +1301,43 @@ mod tests {
         // The same sphere twice: each seam side is met by three others, one of them running the
         // same way (reported first, as an orientation error).
         assert!(NurbsSurface::new(vec![p.clone(), p.clone()]).is_err());
+    }
+
+    /// The pieces reuse each row's bases; they must equal, bit for bit, the pieces evaluated
+    /// point by point.
+    #[test]
+    fn pieces_with_shared_bases_equal_pointwise_evaluation() {
+        let s = NurbsSurface::egg(Vector::new(0.1, 0.2, 0.3), 1.0, 1.4).unwrap();
+        let (pieces, _) = s.patch_counts(0.2).unwrap();
+        let fast = s.surface_patches(0.2).unwrap();
+        let (x, w) = gauss2();
+        let mut slow = Vec::new();
+        for (patch, refined) in s.patches.iter().zip(&pieces) {
+            for &((a, b), (c, d), (mu, mv)) in refined {
+                let (mu, mv) = (mu as usize, mv as usize);
+                let (hu, hv) = ((b - a) / mu as Real, (d - c) / mv as Real);
+                for i in 0..mu {
+                    for j in 0..mv {
+                        let (u0, v0) = (a + i as Real * hu, c + j as Real * hv);
+                        let (mut area, mut normal) = (0.0, Vector::ZERO);
+                        for (xi, wi) in x.iter().zip(w) {
+                            for (xj, wj) in x.iter().zip(w) {
+                                let [_, su, sv, ..] = patch.eval(u0 + xi * hu, v0 + xj * hv, 1);
+                                let n = su.cross(sv);
+                                area += wi * wj * n.length();
+                                normal += wi * wj * n;
+                            }
+                        }
+                        slow.push(SurfacePatch {
+                            centroid: patch.point(u0 + 0.5 * hu, v0 + 0.5 * hv),
+                            normal: normal.normalize_or_zero(),
+                            area: area * hu * hv,
+                        });
+                    }
+                }
+            }
+        }
+        assert_eq!(fast, slow);
     }
 
     #[test]
