@@ -543,6 +543,48 @@ mod tests {
         assert!((s / (2.0 * g / (y * l)).sqrt() - 1.0).abs() < 1e-12);
     }
 
+    /// Issue 14: an energy-based fracture threshold below the dent strain was accepted
+    /// silently; on a known lattice it is now `FractureNotAboveDent` with the derived strain.
+    #[test]
+    fn energy_fracture_below_the_dent_strain_is_rejected_on_a_lattice() {
+        let (g, y, l) = (1.0, 1e6, 0.01);
+        let m = rubber()
+            .young_modulus(y)
+            .dent(DentThreshold::YieldStress(1e4))
+            .fracture(FractureThreshold::Energy(g))
+            .build()
+            .unwrap();
+        let s0 = (g / (1.8 * y * l)).sqrt();
+        match m.check_thresholds(Stencil::FaceDiagonal, Dim::Three, l) {
+            Err(CoreError::FractureNotAboveDent { dent, fracture }) => {
+                assert_eq!(dent, 1e4 / y);
+                assert!((fracture / s0 - 1.0).abs() < 1e-12);
+            }
+            other => panic!("{other:?}"),
+        }
+        // Finer cells raise the breaking strain above the dent strain.
+        assert!(
+            m.check_thresholds(Stencil::FaceDiagonal, Dim::Three, 1e-4)
+                .is_ok()
+        );
+        // Without a dent there is nothing to exceed.
+        let plain = rubber()
+            .fracture(FractureThreshold::Energy(g))
+            .build()
+            .unwrap();
+        assert!(plain.check_thresholds(Stencil::Axis, Dim::Two, l).is_ok());
+        // A fracture energy that makes the strain overflow is named.
+        let huge = rubber()
+            .young_modulus(1e-300)
+            .fracture(FractureThreshold::Energy(1e300))
+            .build()
+            .unwrap();
+        assert!(matches!(
+            huge.check_thresholds(Stencil::Axis, Dim::Three, 1.0),
+            Err(CoreError::NotFinite { .. } | CoreError::NotPositive { .. })
+        ));
+    }
+
     #[test]
     fn serde_round_trip_validates() {
         let m = rubber().restitution(0.8).build().unwrap();

@@ -55,6 +55,8 @@ mod polygon;
 pub mod proptest;
 mod quadrature;
 mod raster;
+#[cfg(test)]
+mod regressions;
 mod shell;
 mod solid;
 mod surface;

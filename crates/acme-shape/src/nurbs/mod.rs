@@ -14,6 +14,8 @@ pub(crate) use bounds::RefinedSpan;
 pub(crate) use curve::CURVE_BYTES_PER_SAMPLE;
 pub(crate) use curve::CurveTessellation;
 pub use curve::MAX_WEIGHT_RATIO;
+#[cfg(test)]
+pub(crate) use curve::unit_circle as curve_unit_circle;
 pub use curve::{NurbsCurve, NurbsProfile};
 pub(crate) use surface::SURFACE_BYTES_PER_POINT;
 pub(crate) use surface::SurfaceTessellation;
