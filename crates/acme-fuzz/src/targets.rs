@@ -61,6 +61,13 @@ pub fn variant(e: &impl Debug) -> String {
     }
 }
 
+/// Prints what an input does when the driver replays it.
+fn trace(what: &str) {
+    if crate::alloc::VERBOSE.load(std::sync::atomic::Ordering::Relaxed) {
+        eprintln!("  {what}");
+    }
+}
+
 fn outcome<T, E: Debug>(r: &Result<T, E>) -> Outcome {
     match r {
         Ok(_) => Ok(()),
@@ -480,7 +487,11 @@ fn exercise_solid(src: &mut Source, solid: &Solid) {
                 cells: src.cells(),
                 fill,
             };
-            let _ = solid.estimate_raster_bytes(&opts);
+            let estimate = solid.estimate_raster_bytes(&opts);
+            trace(&format!(
+                "rasterize {opts:?} {:?}: estimate {estimate:?}",
+                solid.aabb()
+            ));
             request(|| solid.rasterize(&opts))
         }
         2 => {
@@ -490,7 +501,11 @@ fn exercise_solid(src: &mut Source, solid: &Solid) {
             } else {
                 (hi - lo).max_element() / src.uniform(1.0, 40.0)
             };
-            let _ = solid.estimate_raster_bytes_with_cell_size(l, fill);
+            let estimate = solid.estimate_raster_bytes_with_cell_size(l, fill);
+            trace(&format!(
+                "rasterize l = {l} {fill:?} {:?}: estimate {estimate:?}",
+                solid.aabb()
+            ));
             request(|| solid.rasterize_with_cell_size(l, fill))
         }
         3 => {

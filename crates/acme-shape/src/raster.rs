@@ -465,6 +465,16 @@ impl<'a> ScanShell<'a> {
         })
     }
 
+    /// At most how many toggles this shell puts on all rows together (what the seed fill keeps
+    /// for its parity tests).
+    pub(crate) fn row_toggles_bound(&self, lat: &Lattice) -> Real {
+        match self {
+            ScanShell::Circle(_) | ScanShell::Sphere(_) => 2.0 * lat.lines(0),
+            ScanShell::Segments { buckets, .. } => buckets[0].items.len() as Real,
+            ScanShell::Triangles { buckets, .. } => buckets[0].items.len() as Real,
+        }
+    }
+
     /// Appends this shell's toggles on `line`: for each crossing, the index of the first cell
     /// whose centre lies past it (the line's length when none does).
     pub(crate) fn toggles(&self, lat: &Lattice, line: &Line, out: &mut Vec<u32>) {
@@ -675,8 +685,8 @@ pub(crate) fn rasterize(lat: &Lattice, shells: &[ScanShell<'_>], fill: FillMetho
         }
         FillMethod::SeedFill => {
             // The shell: ends of inside runs on rows, columns and depth lines.
-            let mut row_offsets = vec![0u32];
-            let mut row_toggles: Vec<u32> = Vec::new();
+            // Exact capacities: what the budget was told (no doubling past it).
+            let (mut row_offsets, mut row_toggles) = row_toggle_lists(lat, shells);
             for axis in 0..lat.axes() {
                 let n = lat.dims[axis];
                 for line in lines(lat, axis) {
@@ -744,8 +754,7 @@ pub(crate) fn rasterize_sampled(
         let index = grid.index(c[0], c[1], c[2]);
         grid.states[index] = CellState::Peripheral;
     }
-    let mut row_offsets = vec![0u32];
-    let mut row_toggles: Vec<u32> = Vec::new();
+    let (mut row_offsets, mut row_toggles) = row_toggle_lists(lat, shells);
     for line in lines(lat, 0) {
         line_toggles(lat, shells, &line, &mut buf);
         row_toggles.extend_from_slice(&buf);
@@ -759,6 +768,15 @@ pub(crate) fn rasterize_sampled(
     };
     flood_regions(&mut grid, parity);
     grid
+}
+
+/// The seed fill's row offsets (starting at 0) and row toggles, empty, with the capacity
+/// they will need.
+fn row_toggle_lists(lat: &Lattice, shells: &[ScanShell<'_>]) -> (Vec<u32>, Vec<u32>) {
+    let toggles: Real = shells.iter().map(|s| s.row_toggles_bound(lat)).sum();
+    let mut offsets = Vec::with_capacity(lat.lines(0) as usize + 1);
+    offsets.push(0);
+    (offsets, Vec::with_capacity(toggles as usize))
 }
 
 /// Filled cells with an empty (or missing) axis neighbour become peripheral.

@@ -407,6 +407,9 @@ impl Solid {
         budget.add(Self::grid_bytes(&lat, fill == FillMethod::SeedFill))?;
         let tess = self.tessellations(&lat, &mut budget)?;
         let scan = self.scan_shells(&lat, &tess, &axes, &mut budget)?;
+        if fill == FillMethod::SeedFill {
+            budget.add(Self::row_toggle_bytes(&lat, &scan))?;
+        }
         Ok(rasterize(&lat, &scan, fill))
     }
 
@@ -430,6 +433,7 @@ impl Solid {
         budget.add(Self::grid_bytes(&lat, true))?;
         let tess = self.tessellations(&lat, &mut budget)?;
         let scan = self.scan_shells(&lat, &tess, &axes, &mut budget)?;
+        budget.add(Self::row_toggle_bytes(&lat, &scan))?;
         let spacing = 0.5 * lat.l;
         for s in &self.shells {
             match s {
@@ -464,6 +468,12 @@ impl Solid {
             }
         }
         Ok(rasterize_sampled(&lat, &scan, &sampled, &samples))
+    }
+
+    /// Bytes of the row toggles and their offsets the seed fill keeps for its parity tests.
+    fn row_toggle_bytes(lat: &Lattice, scan: &[ScanShell<'_>]) -> u64 {
+        let toggles: Real = scan.iter().map(|s| s.row_toggles_bound(lat)).sum();
+        bytes_of(toggles + lat.lines(0) + 1.0, size_of::<u32>())
     }
 
     /// Tessellations of the NURBS shells fine enough for this lattice.
