@@ -17,7 +17,11 @@ pub struct Counting;
 
 fn grew(n: usize) {
     let now = CURRENT.fetch_add(n, Ordering::Relaxed) + n;
-    PEAK.fetch_max(now, Ordering::Relaxed);
+    // A plain load first: the peak rarely moves, and a read-modify-write on every
+    // allocation doubles the cost of allocation-heavy code.
+    if now > PEAK.load(Ordering::Relaxed) {
+        PEAK.fetch_max(now, Ordering::Relaxed);
+    }
 }
 
 fn shrank(n: usize) {

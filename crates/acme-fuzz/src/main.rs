@@ -8,7 +8,7 @@
 //!
 //! `run` starts `--jobs` worker processes per target, each under `ulimit -v` of
 //! `--memory-limit` (default 1024 MiB) and watched by a per-input timer of `--time-limit`
-//! (default 1 s). A worker runs a range of inputs and reports each before and after; a panic
+//! (default 1 s) of the worker's CPU time (wall time at ten times the limit backs it up). A worker runs a range of inputs and reports each before and after; a panic
 //! is caught in the worker, an abort (a signal: out of memory, stack overflow) or a hang (the
 //! timer ran out, the worker is killed) is seen by the driver, which records the input and
 //! restarts the worker after it. Exit status 1 when any input panicked, aborted or hung.
@@ -264,11 +264,15 @@ fn run_range(c: &Config, target: usize, from: u64, to: u64) -> Stats {
                 }
             }
         });
-        let mut running: Option<(u64, Instant)> = None;
+        let pid = child.id();
+        // The input running: its index, when it started, and the worker's CPU time then.
+        let mut running: Option<(u64, Instant, Option<u64>)> = None;
+        let startup = Instant::now();
         loop {
-            let wait = match running {
-                Some((_, since)) => c.time_limit.saturating_sub(since.elapsed()),
-                None => Duration::from_secs(30),
+            let wait = if running.is_some() {
+                Duration::from_millis(50).min(c.time_limit)
+            } else {
+                Duration::from_secs(30).saturating_sub(startup.elapsed())
             };
             match rx.recv_timeout(wait) {
                 Ok(line) => {
@@ -276,7 +280,7 @@ fn run_range(c: &Config, target: usize, from: u64, to: u64) -> Stats {
                     let tag = parts.next().unwrap_or("");
                     let i: u64 = parts.next().and_then(|s| s.parse().ok()).unwrap_or(next);
                     if tag == "S" {
-                        running = Some((i, Instant::now()));
+                        running = Some((i, Instant::now(), cpu_ticks(pid)));
                         continue;
                     }
                     running = None;
@@ -298,10 +302,24 @@ fn run_range(c: &Config, target: usize, from: u64, to: u64) -> Stats {
                     stats.slowest = stats.slowest.max((micros, i));
                 }
                 Err(RecvTimeoutError::Timeout) => {
+                    if let Some((_, since, cpu0)) = running {
+                        // The worker's own CPU time decides (a loaded machine does not turn a
+                        // slow input into a hang); ten times the limit in wall time backs it.
+                        let cpu = cpu0
+                            .zip(cpu_ticks(pid))
+                            .map(|(a, b)| Duration::from_millis(10 * b.saturating_sub(a)));
+                        let over = match cpu {
+                            Some(cpu) => cpu > c.time_limit,
+                            None => since.elapsed() > c.time_limit,
+                        } || since.elapsed() > 10 * c.time_limit;
+                        if !over {
+                            continue;
+                        }
+                    }
                     let _ = child.kill();
                     let _ = child.wait();
                     match running {
-                        Some((i, _)) => {
+                        Some((i, _, _)) => {
                             stats.inputs += 1;
                             stats.hangs.push(i);
                             next = i + 1;
@@ -316,7 +334,7 @@ fn run_range(c: &Config, target: usize, from: u64, to: u64) -> Stats {
                 Err(RecvTimeoutError::Disconnected) => {
                     let status = child.wait();
                     let _ = errs.join();
-                    if let Some((i, _)) = running {
+                    if let Some((i, _, _)) = running {
                         let tail = tail.lock().expect("tail lock");
                         let why = format!(
                             "{}; {}",
@@ -336,6 +354,18 @@ fn run_range(c: &Config, target: usize, from: u64, to: u64) -> Stats {
         }
     }
     stats
+}
+
+/// User plus system CPU time of process `pid` in clock ticks (1/100 s on Linux), from
+/// /proc/PID/stat; `None` where that cannot be read.
+fn cpu_ticks(pid: u32) -> Option<u64> {
+    let stat = std::fs::read_to_string(format!("/proc/{pid}/stat")).ok()?;
+    // Fields after the command name (which may hold spaces) in parentheses.
+    let rest = &stat[stat.rfind(')')? + 1..];
+    let mut f = rest.split_whitespace().skip(11);
+    let user: u64 = f.next()?.parse().ok()?;
+    let system: u64 = f.next()?.parse().ok()?;
+    Some(user + system)
 }
 
 fn run(c: &Config) -> ExitCode {

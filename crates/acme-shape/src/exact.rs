@@ -32,37 +32,41 @@ fn two_prod(a: f64, b: f64) -> (f64, f64) {
     (p, a.mul_add(b, -p))
 }
 
-/// Adds `b` to the nonoverlapping expansion `e` (increasing magnitude); Shewchuk's
-/// Grow-Expansion. The result is again nonoverlapping and ordered.
-fn grow(e: &[f64], b: f64) -> Vec<f64> {
-    let mut out = Vec::with_capacity(e.len() + 1);
+/// Adds `b` to the nonoverlapping expansion `e` (increasing magnitude), in place; Shewchuk's
+/// Grow-Expansion. The result is again nonoverlapping and ordered. In place is safe: the k-th
+/// component written never runs ahead of the i-th read.
+fn grow(e: &mut Vec<f64>, b: f64) {
     let mut q = b;
-    for &x in e {
-        let (s, h) = two_sum(q, x);
+    let mut k = 0;
+    for i in 0..e.len() {
+        let (s, h) = two_sum(q, e[i]);
         if h != 0.0 {
-            out.push(h);
+            e[k] = h;
+            k += 1;
         }
         q = s;
     }
-    out.push(q);
-    out
+    e.truncate(k);
+    e.push(q);
 }
 
 fn sum(e: &[f64], f: &[f64]) -> Vec<f64> {
-    let mut out = e.to_vec();
+    let mut out = Vec::with_capacity(e.len() + f.len());
+    out.extend_from_slice(e);
     for &x in f {
-        out = grow(&out, x);
+        grow(&mut out, x);
     }
     out
 }
 
 fn product(e: &[f64], f: &[f64]) -> Vec<f64> {
-    let mut out = vec![0.0];
+    let mut out = Vec::with_capacity(2 * e.len() * f.len() + 1);
+    out.push(0.0);
     for &a in e {
         for &b in f {
             let (p, err) = two_prod(a, b);
-            out = grow(&out, err);
-            out = grow(&out, p);
+            grow(&mut out, err);
+            grow(&mut out, p);
         }
     }
     out
