@@ -126,7 +126,7 @@ impl Body {
                 lo.abs().max(hi.abs())
             })
             .fold(0.0, Real::max);
-        if !(far <= MAX_COORDINATE) {
+        if far.is_nan() || far > MAX_COORDINATE {
             return Err(invalid(format!(
                 "the grid reaches {far:e} m, beyond MAX_COORDINATE = {MAX_COORDINATE:e}"
             )));
