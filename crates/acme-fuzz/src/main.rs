@@ -267,15 +267,17 @@ fn run_range(c: &Config, target: usize, from: u64, to: u64) -> Stats {
         let pid = child.id();
         // The input running: its index, when it started, and the worker's CPU time then.
         let mut running: Option<(u64, Instant, Option<u64>)> = None;
-        let startup = Instant::now();
+        // Between inputs (and at start-up) a worker that says nothing for 30 s is stuck.
+        let mut last_line = Instant::now();
         loop {
             let wait = if running.is_some() {
                 Duration::from_millis(50).min(c.time_limit)
             } else {
-                Duration::from_secs(30).saturating_sub(startup.elapsed())
+                Duration::from_secs(30).saturating_sub(last_line.elapsed())
             };
             match rx.recv_timeout(wait) {
                 Ok(line) => {
+                    last_line = Instant::now();
                     let mut parts = line.splitn(6, ' ');
                     let tag = parts.next().unwrap_or("");
                     let i: u64 = parts.next().and_then(|s| s.parse().ok()).unwrap_or(next);
