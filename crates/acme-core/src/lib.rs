@@ -14,6 +14,8 @@
 //! - [`Body::builder`] ([`BodyBuilder`]): the one way to cut a body from a solid for a run mode.
 //! - [`Scene`], [`BodySet`], [`BodyHandle`], and [`Coarena`] for data kept beside the bodies
 //!   under the same handles.
+//! - [`Body::estimate`] and [`Body::check_grid`]: a body's size ([`BodyEstimate`]) and every
+//!   check before it is built, the memory budget ([`acme_shape::MemoryBudget`]) included.
 //! - [`statics`]: a linear static solver for spring networks (the static response of a body
 //!   to prescribed displacements and loads), and [`statics::block_grid`], a filled box of cells.
 //! - [`Mode`]: classic or modern, shared by every crate.
@@ -51,6 +53,7 @@ mod material;
 mod options;
 mod particles;
 mod scene;
+mod sizing;
 pub mod statics;
 mod stencil;
 mod surface;
@@ -64,5 +67,6 @@ pub use material::{DentThreshold, FractureThreshold, MassSpec, Material, Materia
 pub use options::{LatticeOptions, Mode};
 pub use particles::{ParticleClass, Particles, SpringTable, Springs};
 pub use scene::{BodyHandle, BodySet, Scene};
+pub use sizing::BodyEstimate;
 pub use stencil::{SpringConstants, Stencil, SurfaceFactors};
 pub use surface::{EmbeddedSurface, PatchBinding, corner_offsets, trilinear};

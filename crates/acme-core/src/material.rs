@@ -149,6 +149,34 @@ impl Material {
         })
     }
 
+    /// Checks the thresholds against a lattice of this stencil and cell size: a breaking
+    /// strain derived from a fracture energy must exceed the dent strain (two strains are
+    /// checked by [`MaterialBuilder::build`]; an energy's strain depends on the lattice, so it
+    /// is checked here, before a body is built). A yield stress counts as σ_y / Y, the axis
+    /// springs' dent strain, the largest of the stencil's.
+    ///
+    /// # Errors
+    /// [`CoreError::FractureNotAboveDent`] with the derived breaking strain;
+    /// [`CoreError::NotFinite`] (`fracture strain`) when it overflows; the errors of
+    /// [`fracture_strain`](Self::fracture_strain).
+    pub fn check_thresholds(
+        &self,
+        stencil: Stencil,
+        dim: Dim,
+        cell_size: Real,
+    ) -> Result<(), CoreError> {
+        let Some(fracture) = self.fracture_strain(stencil, dim, cell_size)? else {
+            return Ok(());
+        };
+        let fracture = positive("fracture strain", fracture)?;
+        match self.dent_strain() {
+            Some(dent) if fracture <= dent => {
+                Err(CoreError::FractureNotAboveDent { dent, fracture })
+            }
+            _ => Ok(()),
+        }
+    }
+
     /// Mass of each particle of a body of `particle_count` particles on cells of edge
     /// `cell_size`: M / N for a mass, ρ·l³ for a density (see the module docs).
     #[must_use]
@@ -258,6 +286,9 @@ impl MaterialBuilder {
     }
 
     /// Validates and builds.
+    ///
+    /// An energy-based fracture threshold is checked against the dent strain once the lattice
+    /// is known, by [`Material::check_thresholds`].
     ///
     /// # Errors
     /// [`CoreError::Missing`] without a modulus or without mass and density,
@@ -510,6 +541,48 @@ mod tests {
             .unwrap()
             .unwrap();
         assert!((s / (2.0 * g / (y * l)).sqrt() - 1.0).abs() < 1e-12);
+    }
+
+    /// Issue 14: an energy-based fracture threshold below the dent strain was accepted
+    /// silently; on a known lattice it is now `FractureNotAboveDent` with the derived strain.
+    #[test]
+    fn energy_fracture_below_the_dent_strain_is_rejected_on_a_lattice() {
+        let (g, y, l) = (1.0, 1e6, 0.01);
+        let m = rubber()
+            .young_modulus(y)
+            .dent(DentThreshold::YieldStress(1e4))
+            .fracture(FractureThreshold::Energy(g))
+            .build()
+            .unwrap();
+        let s0 = (g / (1.8 * y * l)).sqrt();
+        match m.check_thresholds(Stencil::FaceDiagonal, Dim::Three, l) {
+            Err(CoreError::FractureNotAboveDent { dent, fracture }) => {
+                assert_eq!(dent, 1e4 / y);
+                assert!((fracture / s0 - 1.0).abs() < 1e-12);
+            }
+            other => panic!("{other:?}"),
+        }
+        // Finer cells raise the breaking strain above the dent strain.
+        assert!(
+            m.check_thresholds(Stencil::FaceDiagonal, Dim::Three, 1e-4)
+                .is_ok()
+        );
+        // Without a dent there is nothing to exceed.
+        let plain = rubber()
+            .fracture(FractureThreshold::Energy(g))
+            .build()
+            .unwrap();
+        assert!(plain.check_thresholds(Stencil::Axis, Dim::Two, l).is_ok());
+        // A fracture energy that makes the strain overflow is named.
+        let huge = rubber()
+            .young_modulus(1e-300)
+            .fracture(FractureThreshold::Energy(1e300))
+            .build()
+            .unwrap();
+        assert!(matches!(
+            huge.check_thresholds(Stencil::Axis, Dim::Three, 1.0),
+            Err(CoreError::NotFinite { .. } | CoreError::NotPositive { .. })
+        ));
     }
 
     #[test]
