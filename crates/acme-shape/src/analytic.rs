@@ -4,8 +4,8 @@ use std::f64::consts::{PI, TAU};
 
 use glam::DVec2;
 
-use crate::budget::{bytes_of, check};
-use crate::error::{ShapeError, check_finite, check_length, check_positive, invalid};
+use crate::budget::budgeted_patches;
+use crate::error::{ShapeError, check_finite, check_length, invalid};
 use crate::{Real, SurfacePatch, Vector};
 
 /// Rejects a radius too small to be told apart from the centre's coordinates (the shape's
@@ -98,14 +98,11 @@ impl Circle {
     /// [`ShapeError::InvalidField`] (`max_size`) unless positive and finite;
     /// [`ShapeError::OverBudget`] for more pieces than the memory budget holds.
     pub fn surface_patches(&self, max_size: Real) -> Result<Vec<SurfacePatch>, ShapeError> {
-        check_positive("max_size", max_size)?;
-        check(
-            "surface patches",
-            bytes_of(self.patch_count(max_size), size_of::<SurfacePatch>()),
-        )?;
-        let mut out = Vec::with_capacity(self.patch_count(max_size) as usize);
-        self.patches_into(max_size, &mut out);
-        Ok(out)
+        budgeted_patches(
+            max_size,
+            |m| self.patch_count(m),
+            |m, out| self.patches_into(m, out),
+        )
     }
 
     /// How many pieces [`Circle::surface_patches`] makes.
@@ -203,14 +200,11 @@ impl Sphere {
     /// # Errors
     /// As [`Circle::surface_patches`].
     pub fn surface_patches(&self, max_size: Real) -> Result<Vec<SurfacePatch>, ShapeError> {
-        check_positive("max_size", max_size)?;
-        check(
-            "surface patches",
-            bytes_of(self.patch_count(max_size), size_of::<SurfacePatch>()),
-        )?;
-        let mut out = Vec::with_capacity(self.patch_count(max_size) as usize);
-        self.patches_into(max_size, &mut out);
-        Ok(out)
+        budgeted_patches(
+            max_size,
+            |m| self.patch_count(m),
+            |m, out| self.patches_into(m, out),
+        )
     }
 
     /// Bands and the sectors of each band of [`Sphere::surface_patches`].

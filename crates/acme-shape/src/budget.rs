@@ -224,6 +224,28 @@ fn address_space_limit() -> Option<u64> {
     line.split_whitespace().nth(3)?.parse().ok()
 }
 
+/// The pieces of a surface at most `max_size` across, as every shape makes them: `count`
+/// pieces (checked against the memory budget before anything is allocated), written by `fill`.
+///
+/// # Errors
+/// [`ShapeError::InvalidField`] (`max_size`) unless positive and finite;
+/// [`ShapeError::OverBudget`] for more pieces than the memory budget holds.
+pub(crate) fn budgeted_patches(
+    max_size: Real,
+    count: impl FnOnce(Real) -> Real,
+    fill: impl FnOnce(Real, &mut Vec<crate::SurfacePatch>),
+) -> Result<Vec<crate::SurfacePatch>, ShapeError> {
+    crate::error::check_positive("max_size", max_size)?;
+    let n = count(max_size);
+    check(
+        "surface patches",
+        bytes_of(n, size_of::<crate::SurfacePatch>()),
+    )?;
+    let mut out = Vec::with_capacity(n as usize);
+    fill(max_size, &mut out);
+    Ok(out)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -4,11 +4,9 @@ use std::collections::HashMap;
 use std::f64::consts::TAU;
 use std::sync::OnceLock;
 
-use crate::budget::{bytes_of, check};
+use crate::budget::{budgeted_patches, bytes_of, check};
 use crate::bvh::{Bvh, closest_point_on_triangle, other_axes};
-use crate::error::{
-    MIN_LENGTH, ShapeError, check_derived, check_finite, check_length, check_positive, invalid,
-};
+use crate::error::{MIN_LENGTH, ShapeError, check_derived, check_finite, check_length, invalid};
 use crate::exact::{orient2d, orient2d_sos, side3d_sos};
 use crate::{Real, SurfacePatch, Vector};
 
@@ -420,14 +418,11 @@ impl PolyMesh {
     /// [`ShapeError::InvalidField`] (`max_size`) unless positive and finite;
     /// [`ShapeError::OverBudget`] for more pieces than the memory budget holds.
     pub fn surface_patches(&self, max_size: Real) -> Result<Vec<SurfacePatch>, ShapeError> {
-        check_positive("max_size", max_size)?;
-        check(
-            "surface patches",
-            bytes_of(self.patch_count(max_size), size_of::<SurfacePatch>()),
-        )?;
-        let mut out = Vec::with_capacity(self.patch_count(max_size) as usize);
-        self.patches_into(max_size, &mut out);
-        Ok(out)
+        budgeted_patches(
+            max_size,
+            |m| self.patch_count(m),
+            |m, out| self.patches_into(m, out),
+        )
     }
 
     pub(crate) fn patch_count(&self, max_size: Real) -> Real {

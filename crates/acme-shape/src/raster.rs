@@ -99,6 +99,52 @@ fn check_cell_size(
     Ok(())
 }
 
+/// The box's extent and its largest side along the dimension's axes, which must be positive
+/// and finite.
+fn extent(dim: Dim, (lo, hi): (Vector, Vector)) -> Result<(Vector, Real), ShapeError> {
+    let ext = hi - lo;
+    let largest = (0..dim.count()).map(|a| ext[a]).fold(0.0, Real::max);
+    if !(largest.is_finite() && largest > 0.0) {
+        return Err(invalid(
+            "aabb",
+            format!("extent must be positive and finite, got {ext:?}"),
+        ));
+    }
+    Ok((ext, largest))
+}
+
+/// Cells of size `l` covering an extent `e`: an extent that is a whole number of cells up to
+/// rounding gets exactly that many, at least one.
+fn cells_along(e: Real, l: Real) -> usize {
+    let n = e / l;
+    let rounded = n.round();
+    let n = if (n - rounded).abs() <= 1e-9 * rounded.max(1.0) {
+        rounded
+    } else {
+        n.ceil()
+    };
+    (n as usize).max(1)
+}
+
+/// Refuses a grid of more than [`MAX_GRID_CELLS`] cells (`field` set its size).
+fn check_total(field: &'static str, dims: [usize; 3]) -> Result<(), ShapeError> {
+    match dims.iter().try_fold(1usize, |acc, &d| acc.checked_mul(d)) {
+        Some(t) if t <= MAX_GRID_CELLS => Ok(()),
+        _ => Err(invalid(
+            field,
+            format!("grid {dims:?} exceeds {MAX_GRID_CELLS} cells"),
+        )),
+    }
+}
+
+/// The lattice's lower corner: the box's, on the plane z = 0 in 2D.
+fn corner(dim: Dim, lo: Vector) -> Vector {
+    match dim {
+        Dim::Two => Vector::new(lo.x, lo.y, 0.0),
+        Dim::Three => lo,
+    }
+}
+
 /// Grid geometry: where cell centres are. `centre` reproduces [`CellGrid::cell_centre`] bit
 /// for bit, so every predicate sees the same points whichever line it walks.
 #[derive(Clone, Copy, Debug)]
@@ -114,47 +160,17 @@ impl Lattice {
         if cells == 0 {
             return Err(invalid("cells", "must be at least 1"));
         }
-        let (lo, hi) = aabb;
-        let ext = hi - lo;
-        let axes = dim.count();
-        let largest = (0..axes).map(|a| ext[a]).fold(0.0, Real::max);
-        if !(largest.is_finite() && largest > 0.0) {
-            return Err(invalid(
-                "aabb",
-                format!("extent must be positive and finite, got {ext:?}"),
-            ));
-        }
+        let (ext, largest) = extent(dim, aabb)?;
         let l = largest / cells as Real;
-        check_cell_size("cells", l, aabb, axes)?;
+        check_cell_size("cells", l, aabb, dim.count())?;
         let mut dims = [1usize; 3];
-        for (a, d) in dims.iter_mut().enumerate().take(axes) {
-            let n = ext[a] / l;
-            // An extent that is a whole number of cells up to rounding gets exactly that many.
-            let rounded = n.round();
-            let n = if (n - rounded).abs() <= 1e-9 * rounded.max(1.0) {
-                rounded
-            } else {
-                n.ceil()
-            };
-            *d = (n as usize).max(1);
+        for (a, d) in dims.iter_mut().enumerate().take(dim.count()) {
+            *d = cells_along(ext[a], l);
         }
-        let total = dims.iter().try_fold(1usize, |acc, &d| acc.checked_mul(d));
-        match total {
-            Some(t) if t <= MAX_GRID_CELLS => {}
-            _ => {
-                return Err(invalid(
-                    "cells",
-                    format!("grid {dims:?} exceeds {MAX_GRID_CELLS} cells"),
-                ));
-            }
-        }
-        let origin = match dim {
-            Dim::Two => Vector::new(lo.x, lo.y, 0.0),
-            Dim::Three => lo,
-        };
+        check_total("cells", dims)?;
         Ok(Self {
             dim,
-            origin,
+            origin: corner(dim, aabb.0),
             l,
             dims,
         })
@@ -174,23 +190,11 @@ impl Lattice {
                 format!("must be positive and finite, got {l}"),
             ));
         }
-        let (lo, hi) = aabb;
-        let ext = hi - lo;
-        let axes = dim.count();
-        let largest = (0..axes).map(|a| ext[a]).fold(0.0, Real::max);
-        if !(largest.is_finite() && largest > 0.0) {
-            return Err(invalid(
-                "aabb",
-                format!("extent must be positive and finite, got {ext:?}"),
-            ));
-        }
-        check_cell_size("cell_size", l, aabb, axes)?;
+        let (ext, _) = extent(dim, aabb)?;
+        check_cell_size("cell_size", l, aabb, dim.count())?;
         let mut dims = [1usize; 3];
-        let mut origin = match dim {
-            Dim::Two => Vector::new(lo.x, lo.y, 0.0),
-            Dim::Three => lo,
-        };
-        for a in 0..axes {
+        let mut origin = corner(dim, aabb.0);
+        for a in 0..dim.count() {
             let n = ext[a] / l;
             if !(n.is_finite() && n < MAX_GRID_CELLS as Real) {
                 return Err(invalid(
@@ -198,25 +202,10 @@ impl Lattice {
                     format!("{l} m is too small for an extent of {} m", ext[a]),
                 ));
             }
-            let rounded = n.round();
-            let n = if (n - rounded).abs() <= 1e-9 * rounded.max(1.0) {
-                rounded
-            } else {
-                n.ceil()
-            };
-            dims[a] = (n as usize).max(1);
+            dims[a] = cells_along(ext[a], l);
             origin[a] -= 0.5 * (dims[a] as Real * l - ext[a]);
         }
-        let total = dims.iter().try_fold(1usize, |acc, &d| acc.checked_mul(d));
-        match total {
-            Some(t) if t <= MAX_GRID_CELLS => {}
-            _ => {
-                return Err(invalid(
-                    "cell_size",
-                    format!("grid {dims:?} exceeds {MAX_GRID_CELLS} cells"),
-                ));
-            }
-        }
+        check_total("cell_size", dims)?;
         Ok(Self {
             dim,
             origin,

@@ -280,11 +280,15 @@ pub(crate) fn centre_damping(lambda: Real, f_line: Real, rate: Real, dt: Real) -
 }
 
 /// Adds `force` to `body`'s particle forces in proportion to their masses (a uniform
-/// acceleration `force / M`).
-pub(crate) fn spread_by_mass(body: &acme_core::Body, force: Vector, into: &mut [Vector]) {
-    let m: Real = body.particles.mass.iter().sum();
+/// acceleration `force / mass`; `mass` is the body's total, which the caller has at hand).
+pub(crate) fn spread_by_mass(
+    body: &acme_core::Body,
+    mass: Real,
+    force: Vector,
+    into: &mut [Vector],
+) {
     for (f, mi) in into.iter_mut().zip(&body.particles.mass) {
-        *f += force * (*mi / m);
+        *f += force * (*mi / mass);
     }
 }
 

@@ -338,8 +338,8 @@ fn surface_contacts(
         let line = (cb - ca).normalize_or_zero();
         let c = centre_damping(lambda, on_a.dot(line), rate, dt);
         if c != 0.0 {
-            spread_by_mass(ba, c * line, &mut sa.force);
-            spread_by_mass(bb, -c * line, &mut sb.force);
+            spread_by_mass(ba, ma, c * line, &mut sa.force);
+            spread_by_mass(bb, mb, -c * line, &mut sb.force);
             on_a += c * line;
             ledger.damping_work += c * rate * dt;
         }

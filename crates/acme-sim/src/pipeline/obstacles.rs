@@ -104,7 +104,7 @@ pub(crate) fn obstacle_contacts(
                 let n = hist.normal;
                 let c = centre_damping(lambda, normal_sum.dot(n), rate, dt);
                 if c != 0.0 {
-                    spread_by_mass(body, c * n, &mut st.force);
+                    spread_by_mass(body, mass, c * n, &mut st.force);
                     total += c * n;
                     ledger.damping_work += -c * rate * dt;
                 }

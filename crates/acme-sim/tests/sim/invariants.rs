@@ -414,6 +414,8 @@ proptest! {
                     e,
                     SimError::InvalidBody { .. }
                         | SimError::InvalidParameter { .. }
+                        | SimError::ModeMismatch { .. }
+                        | SimError::MissingSurface { .. }
                         | SimError::Collide(_)
                 ),
                 "{e}"
