@@ -33,6 +33,47 @@ pub enum TimestepRule {
     FixedUnchecked(Real),
 }
 
+/// The dashpot on every internal spring: `c·(v_b − v_a)·n` along the spring, `c = 2ζ·√(k·m/2)`
+/// with ζ the damping ratio of the spring's own two-particle oscillation. Its force is along
+/// the spring and opposes the ends' relative motion, so it conserves linear and angular momentum
+/// and its work is never positive. It damps a mode of frequency ω by about `ζ·ω/ω₀`
+/// (stiffness-proportional damping, ω₀ = √(2k/m)): the lattice's grid-scale ringing strongly,
+/// a body's slow deformation in an impact hardly (docs/damping.md, "Internal damping").
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub enum InternalDamping {
+    /// No dashpot: a body's vibration rings forever.
+    None,
+    /// The same ratio ζ ≥ 0 for every body.
+    Ratio(Real),
+    /// Each body's ζ from its material's restitution e, `ζ = −ln e/√(π² + ln² e)` (the ratio
+    /// at which a spring–dashpot keeps e of its speed over one half-period: 0.215 for e = 0.5,
+    /// 0 for e = 1), while the contact damping is a dissipative model
+    /// ([`ContactDamping::WaltonBraun`] or [`ContactDamping::Dashpot`]); none when the contact
+    /// damping is off. An elastic material (e = 1) stays exactly elastic, a lossy one loses
+    /// its vibration too, so bodies at rest come to rest (issue 11: without it a pile of discs
+    /// kept 1 % of the energy it released as ringing).
+    FromRestitution,
+}
+
+impl InternalDamping {
+    /// The damping ratio for a body of restitution `e` under contact damping `contact`, or
+    /// `None` when no dashpot acts (ζ = 0 included).
+    #[must_use]
+    pub fn ratio(self, e: Real, contact: ContactDamping) -> Option<Real> {
+        let z = match self {
+            Self::None => return None,
+            Self::Ratio(z) => z,
+            Self::FromRestitution => match contact {
+                ContactDamping::WaltonBraun | ContactDamping::Dashpot if e < 1.0 => {
+                    crate::dissipation::dashpot_ratio(e)
+                }
+                _ => return None,
+            },
+        };
+        (z > 0.0).then_some(z)
+    }
+}
+
 /// How bodies push on each other.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub enum ContactModel {
@@ -67,8 +108,9 @@ pub struct SimConfig {
     pub contact: ContactModel,
     /// Default: Walton–Braun (modern), the thesis's k_comp / k_extn rule (classic).
     pub damping: ContactDamping,
-    /// Damping ratio of an optional dashpot on every internal spring (modern; default none).
-    pub internal_damping: Option<Real>,
+    /// The dashpot on every internal spring, which damps the lattice's own vibration.
+    /// Default: [`InternalDamping::FromRestitution`] (modern), none (classic).
+    pub internal_damping: InternalDamping,
     /// Uniform gravity (m/s²), default zero.
     pub gravity: Vector,
     /// Classic affected-front skipping: particles not yet reached by a collision skip force
@@ -77,6 +119,11 @@ pub struct SimConfig {
     /// The watchdog stops the run when the total energy exceeds this multiple of its largest
     /// earlier value plus the work of gravity (default 10).
     pub energy_blowup: Real,
+    /// The watchdog stops the run when the energy account's residual (energy no force accounts
+    /// for, [`WorkAccount::residual`](crate::WorkAccount::residual)) exceeds this fraction of
+    /// the energy in play, checked every 16 steps. Default 0.5 (modern); none in classic mode,
+    /// whose update and affected-front skipping make energy by design (docs/time-stepping.md).
+    pub energy_balance: Option<Real>,
     /// Voxels per axis of the classic broadphase (thesis: 8).
     pub voxels_per_axis: usize,
 }
@@ -94,10 +141,11 @@ impl SimConfig {
             },
             contact: ContactModel::Surface { beta: 1.0 },
             damping: ContactDamping::WaltonBraun,
-            internal_damping: None,
+            internal_damping: InternalDamping::FromRestitution,
             gravity: Vector::ZERO,
             skip_unaffected: false,
             energy_blowup: 10.0,
+            energy_balance: Some(0.5),
             voxels_per_axis: 8,
         }
     }
@@ -114,10 +162,11 @@ impl SimConfig {
             },
             contact: ContactModel::Bumper { tolerance: None },
             damping: ContactDamping::ClassicSpring,
-            internal_damping: None,
+            internal_damping: InternalDamping::None,
             gravity: Vector::ZERO,
             skip_unaffected: true,
             energy_blowup: 10.0,
+            energy_balance: None,
             voxels_per_axis: 8,
         }
     }

@@ -4,6 +4,7 @@ use std::fmt;
 
 use acme_core::BodyHandle;
 use acme_shape::Real;
+use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
 /// The part of a body that an [`SimError::InvalidBody`] is about.
@@ -67,6 +68,27 @@ pub enum SimError {
         /// What was seen (NaN, energy blow-up).
         reason: String,
     },
+    /// The energy balance broke: a stage made energy (see [`WorkAccount`](crate::WorkAccount)).
+    #[error(
+        "energy made at step {step} (t = {time:e} s) by {stage}: {gained:e} J, against {scale:e} J \
+         in play (limit {limit} of it)"
+    )]
+    EnergyGain {
+        /// What made it.
+        stage: EnergySource,
+        /// The energy made (J): the positive work of a dissipative force in the step, or the
+        /// account's residual (or its damage term) since the start.
+        gained: Real,
+        /// The energy in play so far ([`WorkAccount::scale`](crate::WorkAccount::scale)).
+        scale: Real,
+        /// The limit as a fraction of the scale ([`SimConfig::energy_balance`](
+        /// crate::SimConfig::energy_balance); 0 for a dissipative force).
+        limit: Real,
+        /// The step number.
+        step: u64,
+        /// Simulated time.
+        time: Real,
+    },
     /// A body breaks an invariant the step relies on (checked at
     /// [`Simulation::new`](crate::Simulation::new) and at the first step after
     /// [`Simulation::scene_mut`](crate::Simulation::scene_mut)).
@@ -125,4 +147,32 @@ pub enum SimError {
     /// A model error (bodies, materials).
     #[error(transparent)]
     Core(#[from] acme_core::CoreError),
+}
+
+/// What made energy, in a [`SimError::EnergyGain`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum EnergySource {
+    /// The contact damping did positive work in a step.
+    ContactDamping,
+    /// The internal springs' dashpots did positive work in a step.
+    InternalDamping,
+    /// Dents and fractures raised the springs' energy.
+    Damage,
+    /// The elastic forces (springs and contact layers) as integrated: energy no force accounts
+    /// for. A step too long for the stiffest spring or contact, or a contact force that jumps.
+    Integration,
+}
+
+impl std::fmt::Display for EnergySource {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            Self::ContactDamping => "the contact damping",
+            Self::InternalDamping => "the internal springs' dashpots",
+            Self::Damage => "dents and fractures",
+            Self::Integration => {
+                "the integration of the elastic forces (springs and contact layers: a step too \
+                 long for them, or a contact force that jumps)"
+            }
+        })
+    }
 }

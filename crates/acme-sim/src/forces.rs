@@ -41,12 +41,16 @@ pub(crate) struct SpringLaw {
     pub dashpot: Option<Real>,
 }
 
-/// Smallest and largest current spring length, and largest spring constant in use.
+/// Smallest and largest current spring length, largest spring constant in use, and the power
+/// of the spring dashpots.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) struct SpringExtremes {
     pub d_min: Real,
     pub d_max: Real,
     pub k_max: Real,
+    /// `−Σ c·ḋ²` over the springs (W, never positive): the dashpots' power at the velocities
+    /// they were evaluated with.
+    pub dashpot_power: Real,
 }
 
 impl SpringExtremes {
@@ -54,15 +58,18 @@ impl SpringExtremes {
         d_min: Real::INFINITY,
         d_max: 0.0,
         k_max: 0.0,
+        dashpot_power: 0.0,
     };
 
-    /// min / max are exact and order-free, so the merged extremes do not depend on how the
-    /// springs were split between threads.
+    /// min / max are exact and order-free; the power is a sum, merged chunk by chunk in spring
+    /// order (see `spring_forces_in`), so nothing depends on how the springs were split
+    /// between threads.
     fn merge(self, o: Self) -> Self {
         Self {
             d_min: self.d_min.min(o.d_min),
             d_max: self.d_max.max(o.d_max),
             k_max: self.k_max.max(o.k_max),
+            dashpot_power: self.dashpot_power + o.dashpot_power,
         }
     }
 
@@ -85,6 +92,8 @@ pub(crate) struct SpringScratch {
     neighbours: Vec<u32>,
     /// The table `neighbours` was derived from.
     built_for: Option<TableKey>,
+    /// Pass 1's result per chunk, merged in chunk order.
+    chunks: Vec<SpringExtremes>,
 }
 
 /// Identifies a spring table and the spring ends it indexes: their buffers' addresses and
@@ -220,7 +229,9 @@ fn spring_scales<const PLANAR: bool>(
                 // c = 2ζ·√(k·m/2): the reduced mass of two equal particles.
                 let m = 0.5 * (mass[a] + mass[b]);
                 let c = 2.0 * zeta * (k0 * 0.5 * m).sqrt();
-                mag += c * dot::<PLANAR>(velocity[b] - velocity[a], d) / len;
+                let rate = dot::<PLANAR>(velocity[b] - velocity[a], d) / len;
+                mag += c * rate;
+                ext.dashpot_power -= c * rate * rate;
             }
             mag / len
         } else {
@@ -313,6 +324,7 @@ fn spring_scales_fast<const PLANAR: bool, const CLASSIC: bool>(
         d_min: lo.iter().copied().fold(Real::INFINITY, Real::min),
         d_max: hi.iter().copied().fold(0.0, Real::max),
         k_max: k_hi.iter().copied().fold(0.0, Real::max),
+        dashpot_power: 0.0,
     }
 }
 
@@ -375,26 +387,26 @@ fn spring_forces_in<const PLANAR: bool>(
         (true, Some(_)) => spring_scales_fast::<PLANAR, true>(body, e2, c * CHUNK, chunk),
         (false, _) => spring_scales::<PLANAR>(body, velocity, law, affected, c * CHUNK, chunk),
     };
+    let chunks = &mut scratch.chunks;
     #[cfg(feature = "parallel")]
-    let ext = if scale.len() > CHUNK {
+    if scale.len() > CHUNK {
         scale
             .par_chunks_mut(CHUNK)
             .enumerate()
             .map(pass1)
-            .reduce(|| SpringExtremes::EMPTY, SpringExtremes::merge)
+            .collect_into_vec(chunks);
     } else {
-        scale
-            .chunks_mut(CHUNK)
-            .enumerate()
-            .map(pass1)
-            .fold(SpringExtremes::EMPTY, SpringExtremes::merge)
-    };
+        chunks.clear();
+        chunks.extend(scale.chunks_mut(CHUNK).enumerate().map(pass1));
+    }
     #[cfg(not(feature = "parallel"))]
-    let ext = scale
-        .chunks_mut(CHUNK)
-        .enumerate()
-        .map(pass1)
-        .fold(SpringExtremes::EMPTY, SpringExtremes::merge);
+    {
+        chunks.clear();
+        chunks.extend(scale.chunks_mut(CHUNK).enumerate().map(pass1));
+    }
+    let ext = chunks
+        .iter()
+        .fold(SpringExtremes::EMPTY, |a, b| a.merge(*b));
 
     scratch.refresh_neighbours(body);
     let (scale, neighbours) = (&scratch.scale[..], &scratch.neighbours[..]);

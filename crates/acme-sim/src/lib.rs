@@ -89,10 +89,10 @@ mod validate;
 mod world;
 
 pub use analysis::AnalysisError;
-pub use config::{ContactModel, SimConfig, TimestepRule};
+pub use config::{ContactModel, InternalDamping, SimConfig, TimestepRule};
 pub use dissipation::ContactDamping;
-pub use error::{BodyItem, SimError};
+pub use error::{BodyItem, EnergySource, SimError};
 pub use events::{Event, Partner};
 pub use integrate::Integrator;
-pub use report::{ContactForce, Energy, StepReport};
+pub use report::{ContactForce, Energy, StepReport, WorkAccount};
 pub use world::Simulation;

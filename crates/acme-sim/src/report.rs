@@ -49,6 +49,57 @@ pub struct StepReport {
     /// on the centres of mass times their approach over the step (see
     /// [`ContactDamping`](crate::ContactDamping)).
     pub damping_work: Real,
+    /// Work of the internal springs' dashpots in this step (J), never positive: `−Σ c·ḋ²·dt`
+    /// at the half-step velocities the dashpots saw (see
+    /// [`InternalDamping`](crate::InternalDamping)).
+    pub internal_damping_work: Real,
+    /// The change of the springs' elastic energy that dents and fractures made in this step
+    /// (J): minus the energy the broken springs held, plus the change the dented springs'
+    /// new rest lengths made.
+    pub damage_work: Real,
+}
+
+/// The energy account of a run from its first step (J): the mechanical energy then, the work
+/// of each force that is not conservative since, and what is left over.
+///
+/// `residual = now − start − (contact_damping + internal_damping + damage)` is the energy no
+/// force accounts for: the integrator's error on the elastic forces (springs and contact
+/// layers), which oscillates about zero for a stable step, plus any energy a stage made. It is
+/// what the watchdog checks ([`SimConfig::energy_balance`](crate::SimConfig::energy_balance)).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct WorkAccount {
+    /// [`Energy::total`] before the first step.
+    pub start: Real,
+    /// [`Energy::total`] now.
+    pub now: Real,
+    /// Σ [`StepReport::damping_work`]: the contact damping (≤ 0).
+    pub contact_damping: Real,
+    /// Σ [`StepReport::internal_damping_work`]: the springs' dashpots (≤ 0).
+    pub internal_damping: Real,
+    /// Σ [`StepReport::damage_work`]: dents and fractures.
+    pub damage: Real,
+    /// The largest mechanical energy in play so far: kinetic + springs + contact layers, plus
+    /// the work gravity has done since the start (the scale the residual is judged against).
+    pub scale: Real,
+}
+
+impl WorkAccount {
+    /// The energy no force accounts for: `now − start − (contact_damping + internal_damping +
+    /// damage)`.
+    #[must_use]
+    pub fn residual(&self) -> Real {
+        self.now - self.start - (self.contact_damping + self.internal_damping + self.damage)
+    }
+
+    /// The residual as a fraction of [`scale`](Self::scale) (0 when the scale is 0).
+    #[must_use]
+    pub fn relative_residual(&self) -> Real {
+        if self.scale > 0.0 {
+            self.residual() / self.scale
+        } else {
+            0.0
+        }
+    }
 }
 
 /// The contact force between one body and one partner (another body or an obstacle) in a

@@ -30,6 +30,9 @@ pub(crate) struct BodyState {
     pub(crate) affected: Vec<bool>,
     /// Largest ω² of the lattice alone.
     pub(crate) lattice_omega_sq: Real,
+    /// The largest damping ratio per unit ζ the internal dashpot gives a particle's fastest
+    /// motion (see `lattice_omega_sq`).
+    pub(crate) dashpot_zeta_per_zeta: Real,
     /// Peripheral particles.
     pub(crate) peripheral: Vec<u32>,
     /// Current surface patches.

@@ -7,7 +7,7 @@ use acme_core::{BodyBuilder, BodyHandle, Mode, Scene};
 use acme_shape::{Dim, Real};
 
 use crate::SimError;
-use crate::config::{ContactModel, SimConfig, TimestepRule};
+use crate::config::{ContactModel, InternalDamping, SimConfig, TimestepRule};
 use crate::dissipation::ContactDamping;
 use crate::events::Event;
 use crate::pipeline::contact::Touching;
@@ -17,7 +17,7 @@ use crate::pipeline::watchdog::{Watchdog, scene_energy};
 use crate::pipeline::{
     Pipeline, affected, contact, damage, events, motion, obstacles, prepare, springs, timestep,
 };
-use crate::report::{ContactForce, Energy, StepReport};
+use crate::report::{ContactForce, Energy, StepReport, WorkAccount};
 use crate::state::{BodyStates, ContactState};
 use crate::validate;
 
@@ -39,6 +39,8 @@ pub struct Simulation {
     pieces_named: PieceNames,
     pipeline: Pipeline,
     watchdog: Watchdog,
+    /// The springs' dashpot power of the last force pass (W, ≤ 0).
+    dashpot_power: Real,
     events: Vec<Event>,
 }
 
@@ -77,6 +79,7 @@ impl Simulation {
             contacts: ContactState::default(),
             pieces_named: PieceNames::new(),
             watchdog: Watchdog::default(),
+            dashpot_power: 0.0,
             events: Vec::new(),
         })
     }
@@ -200,8 +203,9 @@ impl Simulation {
         }
     }
 
-    /// The stability bound 2/ω_max now, with the contacts of the last force evaluation (NaN
-    /// while an edit breaks an invariant, as for [`energy`](Self::energy)).
+    /// The stability bound now: 2/ω_max, with the contacts of the last force evaluation, and
+    /// shortened by `√(1 + ζ²) − ζ` for the damping ratio ζ the internal dashpot gives ω_max
+    /// (NaN while an edit breaks an invariant, as for [`energy`](Self::energy)).
     #[must_use]
     pub fn stability_bound(&self) -> Real {
         let lattice = if self.started {
@@ -214,7 +218,7 @@ impl Simulation {
                 classic: self.classic_extension_law(),
             }
         };
-        2.0 / timestep::omega_max_sq(self.scene.bodies(), &self.states, lattice).sqrt()
+        timestep::stability_bound(self.scene.bodies(), &self.states, lattice, &self.config)
     }
 
     fn classic_extension_law(&self) -> bool {
@@ -246,7 +250,7 @@ impl Simulation {
         motion::kick(&mut self.scene, &self.states, self.config.integrator, dt);
         self.time += dt;
         self.step += 1;
-        damage::damage_and_split(
+        let damage_work = damage::damage_and_split(
             &mut self.scene,
             &mut self.states,
             &mut self.contacts,
@@ -255,16 +259,41 @@ impl Simulation {
             self.step,
             self.config.skip_unaffected,
         )?;
-        self.watchdog
-            .check(self.scene.bodies(), &self.config, self.step, self.time)?;
-        Ok(StepReport {
+        let report = StepReport {
             dt,
             time: self.time,
             step: self.step,
             contact_force: self.contacts.ledger.body_total,
             obstacle_force: self.contacts.ledger.obstacle_total,
             damping_work: self.contacts.ledger.damping_work,
-        })
+            internal_damping_work: self.dashpot_power * dt,
+            damage_work,
+        };
+        self.watchdog.check(
+            self.scene.bodies(),
+            &self.config,
+            &report,
+            self.contacts.ledger.contact_energy,
+        )?;
+        Ok(report)
+    }
+
+    /// The energy account since the first step: the energy then and now, the work of the
+    /// contact damping, the springs' dashpots and damage, and the residual no force accounts
+    /// for ([`WorkAccount::residual`]). Before the first step, every work is zero. NaN while an
+    /// edit breaks an invariant, as for [`energy`](Self::energy).
+    #[must_use]
+    pub fn work(&self) -> WorkAccount {
+        let now = self.energy();
+        if !self.started {
+            return WorkAccount {
+                start: now.total(),
+                now: now.total(),
+                scale: now.kinetic + now.spring + now.contact,
+                ..WorkAccount::default()
+            };
+        }
+        self.watchdog.account(now)
     }
 
     /// Steps until `time` is reached or passed; returns the number of steps.
@@ -298,8 +327,10 @@ impl Simulation {
             affected::advance_front(self.scene.bodies(), &mut self.states);
         }
         self.force_pass(0.0)?;
-        self.watchdog
-            .reset(scene_energy(self.scene.bodies(), &self.config).total());
+        self.watchdog.reset(Energy {
+            contact: self.contacts.ledger.contact_energy,
+            ..scene_energy(self.scene.bodies(), &self.config)
+        });
         self.started = true;
         Ok(())
     }
@@ -328,7 +359,7 @@ impl Simulation {
     fn force_pass(&mut self, dt: Real) -> Result<(), SimError> {
         let bodies = self.scene.bodies();
         let c = &mut self.contacts;
-        springs::spring_pass(bodies, &mut self.states, &self.config, dt);
+        self.dashpot_power = springs::spring_pass(bodies, &mut self.states, &self.config, dt);
         c.ledger.begin();
         let mut touching = Touching::new();
         contact::body_contacts(
@@ -417,12 +448,12 @@ fn validate_config(c: &SimConfig) -> Result<(), SimError> {
         }
         _ => {}
     }
-    if let Some(z) = c.internal_damping
+    if let InternalDamping::Ratio(z) = c.internal_damping
         && !(z.is_finite() && z >= 0.0)
     {
         return bad(
             "internal_damping",
-            format!("must be ≥ 0 and finite, got {z}"),
+            format!("the ratio must be ≥ 0 and finite, got {z}"),
         );
     }
     if !c.gravity.is_finite() {
@@ -432,6 +463,14 @@ fn validate_config(c: &SimConfig) -> Result<(), SimError> {
         return bad(
             "energy_blowup",
             format!("must be > 1, got {}", c.energy_blowup),
+        );
+    }
+    if let Some(b) = c.energy_balance
+        && !(b.is_finite() && b > 0.0)
+    {
+        return bad(
+            "energy_balance",
+            format!("must be positive and finite, got {b}"),
         );
     }
     if c.voxels_per_axis == 0 {

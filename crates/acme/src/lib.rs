@@ -57,8 +57,8 @@ pub mod prelude {
         ElasticSphere, HertzReference, ImpactMeasurement, ImpactMeter, Piece, Tally, pieces,
     };
     pub use acme_sim::{
-        ContactDamping, ContactModel, Energy, Event, Integrator, Partner, SimConfig, SimError,
-        Simulation, StepReport, TimestepRule,
+        ContactDamping, ContactModel, Energy, EnergySource, Event, Integrator, InternalDamping,
+        Partner, SimConfig, SimError, Simulation, StepReport, TimestepRule, WorkAccount,
     };
     pub use glam::{DMat3, DQuat, DVec2, DVec3};
 

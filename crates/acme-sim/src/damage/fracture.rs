@@ -119,6 +119,10 @@ pub struct DamageReport {
     /// Embedded-surface patches whose dual cell the broken springs cut, tied again to an
     /// intact cell (those with none left around them keep their tie).
     pub retied_patches: usize,
+    /// The change of the springs' elastic energy the pass made (J, at the current lengths):
+    /// minus what the broken springs held, plus what the new rest lengths of the dented ones
+    /// changed (a dent moves the rest length toward the length, which releases energy).
+    pub spring_energy_change: Real,
 }
 
 /// Checks every spring of `body` against `thresholds` at the current positions: a spring past
@@ -148,8 +152,10 @@ pub fn damage_body(
     let l = body.cell_size;
     let (x, site) = (&body.particles.position, &body.particles.site);
     let ends = &body.springs.ends;
+    let stiffness = &body.springs.stiffness;
     // Each spring is judged on its own, so the parallel path gives the serial result exactly.
-    let judge = |(s, rest): (usize, &mut Real)| -> Option<(u32, bool)> {
+    // A verdict carries the change of the spring's energy ½·k·(length − rest)².
+    let judge = |(s, rest): (usize, &mut Real)| -> Option<(u32, bool, Real)> {
         let [a, b] = ends[s];
         let (a, b) = (a as usize, b as usize);
         if affected.is_some_and(|f| !f[a] && !f[b]) {
@@ -159,27 +165,30 @@ pub fn damage_body(
         let family = (0..3).map(|i| (sb[i] - sa[i]).pow(2)).sum::<i32>() as usize;
         let built = (family as Real).sqrt() * l;
         let length = (x[b] - x[a]).length();
+        let energy = |r: Real| 0.5 * stiffness[s] * (length - r) * (length - r);
         match thresholds.judge(length, *rest, built, family.clamp(1, 3) - 1) {
             Verdict::Keep => None,
             Verdict::Dent(new) => {
+                let change = energy(new) - energy(*rest);
                 *rest = new;
-                Some((s as u32, false))
+                Some((s as u32, false, change))
             }
-            Verdict::Break => Some((s as u32, true)),
+            Verdict::Break => Some((s as u32, true, -energy(*rest))),
         }
     };
     let rest = &mut body.springs.rest_length;
     #[cfg(feature = "parallel")]
-    let changed: Vec<(u32, bool)> = if rest.len() >= PARALLEL_MIN_SPRINGS {
+    let changed: Vec<(u32, bool, Real)> = if rest.len() >= PARALLEL_MIN_SPRINGS {
         rest.par_iter_mut().enumerate().filter_map(judge).collect()
     } else {
         rest.iter_mut().enumerate().filter_map(judge).collect()
     };
     #[cfg(not(feature = "parallel"))]
-    let changed: Vec<(u32, bool)> = rest.iter_mut().enumerate().filter_map(judge).collect();
+    let changed: Vec<(u32, bool, Real)> = rest.iter_mut().enumerate().filter_map(judge).collect();
 
     let mut report = DamageReport::default();
-    for (s, broke) in changed {
+    for (s, broke, change) in changed {
+        report.spring_energy_change += change;
         if broke {
             report.broken.push(s);
             report.broken_ends.push(body.springs.ends[s as usize]);

@@ -337,7 +337,9 @@ fn surface_contacts(
         }
         let line = (cb - ca).normalize_or_zero();
         let c = centre_damping(lambda, on_a.dot(line), rate, dt);
-        if c != 0.0 {
+        // Its power on A relative to B is c·rate: it must never be positive (an elastic force
+        // with a component toward B would make it so).
+        if c != 0.0 && c * rate <= 0.0 {
             spread_by_mass(ba, ma, c * line, &mut sa.force);
             spread_by_mass(bb, mb, -c * line, &mut sb.force);
             on_a += c * line;

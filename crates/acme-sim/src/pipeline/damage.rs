@@ -4,6 +4,7 @@
 use std::collections::HashMap;
 
 use acme_core::{BodyHandle, Scene};
+use acme_shape::Real;
 
 use crate::SimError;
 use crate::damage::{Piece, Thresholds, components, damage_body, split_body};
@@ -16,7 +17,8 @@ pub(crate) type PieceNames = HashMap<String, u32>;
 /// Stage: every body whose material sets a dent or fracture threshold is judged spring by
 /// spring; a body that lost springs and fell apart is replaced by its pieces, which inherit
 /// its state particle by particle (everything else it owned is forgotten). Writes the bodies,
-/// the states, the contact histories of split bodies, the piece names and the events.
+/// the states, the contact histories of split bodies, the piece names and the events. Returns
+/// the change of the springs' elastic energy the dents and fractures made (J).
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn damage_and_split(
     bodies: &mut Scene,
@@ -26,8 +28,9 @@ pub(crate) fn damage_and_split(
     events: &mut Vec<Event>,
     step: u64,
     skip_unaffected: bool,
-) -> Result<(), SimError> {
+) -> Result<Real, SimError> {
     let mut cracked: Vec<BodyHandle> = Vec::new();
+    let mut energy_change = 0.0;
     for (h, body) in bodies.iter_mut() {
         let Some(th) = Thresholds::for_body(body)? else {
             continue;
@@ -37,6 +40,7 @@ pub(crate) fn damage_and_split(
         };
         let affected = skip_unaffected.then_some(st.affected.as_slice());
         let report = damage_body(body, &th, affected)?;
+        energy_change += report.spring_energy_change;
         if report.dented > 0 {
             events.push(Event::Dented {
                 body: h,
@@ -62,7 +66,7 @@ pub(crate) fn damage_and_split(
     for h in cracked {
         split_if_apart(bodies, states, contacts, names, events, step, h)?;
     }
-    Ok(())
+    Ok(energy_change)
 }
 
 /// Replaces body `h` by its pieces if it has fallen apart.
@@ -148,6 +152,7 @@ fn piece_state(parent: &BodyState, piece: &Piece) -> BodyState {
         contact_k: ids.iter().map(|&p| parent.contact_k[p as usize]).collect(),
         affected: ids.iter().map(|&p| parent.affected[p as usize]).collect(),
         lattice_omega_sq: parent.lattice_omega_sq,
+        dashpot_zeta_per_zeta: parent.dashpot_zeta_per_zeta,
         peripheral: piece.body.peripheral_indices(),
         extremes: parent.extremes,
         // Patches and scratch are rebuilt by the next force pass.

@@ -103,7 +103,8 @@ pub(crate) fn obstacle_contacts(
                 }
                 let n = hist.normal;
                 let c = centre_damping(lambda, normal_sum.dot(n), rate, dt);
-                if c != 0.0 {
+                // Its power is −c·rate (the body moves along n at −rate): never positive.
+                if c != 0.0 && c * rate >= 0.0 {
                     spread_by_mass(body, mass, c * n, &mut st.force);
                     total += c * n;
                     ledger.damping_work += -c * rate * dt;

@@ -62,6 +62,7 @@ pub(crate) fn sync_states(
         // The scene may have been edited: derive the neighbour table afresh.
         st.spring_scratch.invalidate();
         let e = body.material.restitution();
-        st.lattice_omega_sq = lattice_omega_sq(body, classic.then_some(e));
+        (st.lattice_omega_sq, st.dashpot_zeta_per_zeta) =
+            lattice_omega_sq(body, classic.then_some(e));
     }
 }

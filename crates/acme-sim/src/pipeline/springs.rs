@@ -12,13 +12,22 @@ use crate::state::BodyStates;
 /// Stage: every body's spring forces at the current positions (overwriting the states'
 /// forces), with the spring dashpot on the half-step velocity `v + ½·a·dt` when `dt` > 0.
 /// Clears the contact stiffnesses and the patches of the last pass. Reads the bodies and
-/// the configuration; writes the states (forces, spring extremes, scratch).
-pub(crate) fn spring_pass(bodies: &BodySet, states: &mut BodyStates, config: &SimConfig, dt: Real) {
+/// the configuration; writes the states (forces, spring extremes, scratch). Returns the
+/// dashpots' power `−Σ c·ḋ²` (W, ≤ 0), summed body by body in handle order.
+pub(crate) fn spring_pass(
+    bodies: &BodySet,
+    states: &mut BodyStates,
+    config: &SimConfig,
+    dt: Real,
+) -> Real {
+    let mut power = 0.0;
     let classic = config.damping == ContactDamping::ClassicSpring;
-    let zeta = config.internal_damping;
     let skip = config.skip_unaffected;
     for (h, body) in bodies.iter() {
         let st = states.get_mut(h).expect("state of a live body");
+        let zeta = config
+            .internal_damping
+            .ratio(body.material.restitution(), config.damping);
         let law = SpringLaw {
             classic_extension: classic.then(|| body.material.restitution()),
             dashpot: zeta,
@@ -37,19 +46,22 @@ pub(crate) fn spring_pass(bodies: &BodySet, states: &mut BodyStates, config: &Si
             &body.particles.velocity
         };
         let affected = skip.then_some(st.affected.as_slice());
-        st.extremes = Some(spring_forces(
+        let extremes = spring_forces(
             body,
             velocity,
             law,
             affected,
             &mut st.spring_scratch,
             &mut st.force,
-        ));
+        );
+        power += extremes.dashpot_power;
+        st.extremes = Some(extremes);
         st.contact_k.iter_mut().for_each(|k| *k = 0.0);
         // The patches of the last pass are stale: the body-pair stage or the obstacle stage
         // (for a body that meets no other) computes them afresh (tests/single_body_wall.rs).
         st.patch_pos.clear();
     }
+    power
 }
 
 /// Stage: `a = f/m + g` for every particle. Reads the masses and the states' forces; writes

@@ -23,17 +23,26 @@ pub(crate) enum Lattice {
     },
 }
 
-/// Largest ω² over all particles: lattice plus the contact stiffness of the last pass. Reads
-/// the bodies and their states.
-pub(crate) fn omega_max_sq(bodies: &BodySet, states: &BodyStates, lattice: Lattice) -> Real {
-    let mut w2: Real = 0.0;
+/// The stability bound over all bodies: per body `(2/ω)·(√(1 + ζ²) − ζ)`, with ω² its lattice
+/// part plus the contact stiffness of the last pass and ζ the largest damping ratio the
+/// internal dashpot gives a particle's fastest motion (`ζ = 0` without the dashpot: the bound
+/// 2/ω). Contact stiffness raises ω and lowers the ratio a dashpot gives, so the lattice's ζ
+/// is an upper bound. The minimum over bodies; infinite when
+/// nothing bounds the step. Reads the bodies, their states and the configuration.
+pub(crate) fn stability_bound(
+    bodies: &BodySet,
+    states: &BodyStates,
+    lattice: Lattice,
+    config: &SimConfig,
+) -> Real {
+    let mut bound = Real::INFINITY;
     for (h, body) in bodies.iter() {
         let st = states.get(h);
-        let lattice_w2 = match (lattice, st) {
+        let (lattice_w2, zeta_per_zeta) = match (lattice, st) {
             (Lattice::Fresh { classic }, _) => {
                 lattice_omega_sq(body, classic.then(|| body.material.restitution()))
             }
-            (Lattice::Stored, Some(st)) => st.lattice_omega_sq,
+            (Lattice::Stored, Some(st)) => (st.lattice_omega_sq, st.dashpot_zeta_per_zeta),
             (Lattice::Stored, None) => continue,
         };
         let mut contact: Real = 0.0;
@@ -45,9 +54,17 @@ pub(crate) fn omega_max_sq(bodies: &BodySet, states: &BodyStates, lattice: Latti
                 }
             }
         }
-        w2 = w2.max(lattice_w2 + contact);
+        let w2 = lattice_w2 + contact;
+        if w2 > 0.0 {
+            let omega = w2.sqrt();
+            let zeta = config
+                .internal_damping
+                .ratio(body.material.restitution(), config.damping)
+                .map_or(0.0, |z| z * zeta_per_zeta);
+            bound = bound.min(2.0 / omega * ((1.0 + zeta * zeta).sqrt() - zeta));
+        }
     }
-    w2
+    bound
 }
 
 /// Stage: the step length for the next step. Reads the configuration, the bodies and their
@@ -62,12 +79,7 @@ pub(crate) fn choose_dt(
     states: &BodyStates,
     obstacles: bool,
 ) -> Result<Real, SimError> {
-    let w2 = omega_max_sq(bodies, states, Lattice::Stored);
-    let bound = if w2 > 0.0 {
-        2.0 / w2.sqrt()
-    } else {
-        Real::INFINITY
-    };
+    let bound = stability_bound(bodies, states, Lattice::Stored, config);
     match config.timestep {
         TimestepRule::Fixed(dt) => {
             if dt > bound {
@@ -129,24 +141,36 @@ fn displacement_bound(bodies: &BodySet, states: &BodyStates, obstacles: bool) ->
     }
 }
 
-/// Largest ω² of a body's lattice, `2·λ_max(Σ k n nᵀ)/m` per particle.
-pub(crate) fn lattice_omega_sq(body: &Body, classic_extension: Option<Real>) -> Real {
+/// Largest ω² of a body's lattice, `2·λ_max(Σ k n nᵀ)/m` per particle, and the largest damping
+/// ratio per unit ζ that the internal dashpot (`c = 2ζ·√(k·m/2)` per spring) gives a
+/// particle's fastest motion, `λ_max(Σ c n nᵀ)/(m·ω)` with its neighbours moving against it.
+pub(crate) fn lattice_omega_sq(body: &Body, classic_extension: Option<Real>) -> (Real, Real) {
     let p = &body.particles;
     let s = &body.springs;
-    let mut w2: Real = 0.0;
+    let (mut w2, mut zeta): (Real, Real) = (0.0, 0.0);
     for i in 0..p.len() {
-        let mut m = [0.0; 6];
+        let mut k_mat = [0.0; 6];
+        let mut c_mat = [0.0; 6];
         for &sp in body.spring_table.of(i as u32) {
             let sp = sp as usize;
             let [a, b] = s.ends[sp];
             let d = p.position[b as usize] - p.position[a as usize];
-            let mut k = s.stiffness[sp];
+            let n = d.normalize_or_zero();
+            let k0 = s.stiffness[sp];
+            let mut k = k0;
             if let Some(e) = classic_extension {
                 k /= e * e;
             }
-            add_outer(&mut m, k, d.normalize_or_zero());
+            add_outer(&mut k_mat, k, n);
+            let m = 0.5 * (p.mass[a as usize] + p.mass[b as usize]);
+            add_outer(&mut c_mat, 2.0 * (k0 * 0.5 * m).sqrt(), n);
         }
-        w2 = w2.max(omega_sq(m, p.mass[i]));
+        let wi2 = omega_sq(k_mat, p.mass[i]);
+        w2 = w2.max(wi2);
+        if wi2 > 0.0 {
+            // omega_sq gives 2·λ_max/m: λ_max(C)/(m·ω) is half of it (m = 1) over m·ω.
+            zeta = zeta.max(0.5 * omega_sq(c_mat, 1.0) / (p.mass[i] * wi2.sqrt()));
+        }
     }
-    w2
+    (w2, zeta)
 }

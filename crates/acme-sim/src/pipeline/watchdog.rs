@@ -6,8 +6,9 @@ use acme_shape::Real;
 use crate::SimError;
 use crate::config::SimConfig;
 use crate::dissipation::ContactDamping;
+use crate::error::EnergySource;
 use crate::forces::spring_energy;
-use crate::report::Energy;
+use crate::report::{Energy, StepReport, WorkAccount};
 
 /// Energy of the bodies now under `config` (its gravity, and the thesis's extension rule for
 /// the springs when its damping is [`ContactDamping::ClassicSpring`]).
@@ -26,31 +27,59 @@ pub(crate) fn scene_energy(bodies: &BodySet, config: &SimConfig) -> Energy {
     e
 }
 
-/// The watchdog's memory: the largest energy seen.
+/// The watchdog's memory: the largest energy seen and the energy account.
 #[derive(Clone, Copy, Debug, Default)]
 pub(crate) struct Watchdog {
     energy_peak: f64,
+    gravity_start: f64,
+    account: WorkAccount,
 }
 
 impl Watchdog {
-    /// Starts (or restarts) the account at energy `total`.
-    pub(crate) fn reset(&mut self, total: f64) {
+    /// Starts (or restarts) the account at `energy`.
+    pub(crate) fn reset(&mut self, energy: Energy) {
+        let total = energy.total();
         self.energy_peak = total.abs();
+        self.gravity_start = energy.gravity;
+        self.account = WorkAccount {
+            start: total,
+            now: total,
+            scale: energy.kinetic + energy.spring + energy.contact,
+            ..WorkAccount::default()
+        };
     }
 
-    /// Stage: stops the run at a non-finite position or velocity, or (every 16 steps) at an
-    /// energy above `energy_blowup` times the peak so far plus the work of gravity. Reads the
-    /// bodies; updates the peak.
+    /// The account with `now` set to the energy `now`.
+    pub(crate) fn account(&self, now: Energy) -> WorkAccount {
+        WorkAccount {
+            now: now.total(),
+            scale: self.account.scale.max(self.in_play(now)),
+            ..self.account
+        }
+    }
+
+    /// Kinetic + springs + contact layers + the work gravity did since the start.
+    fn in_play(&self, e: Energy) -> f64 {
+        e.kinetic + e.spring + e.contact + (e.gravity - self.gravity_start).abs()
+    }
+
+    /// Stage: books the step's work, then stops the run at a non-finite position or velocity,
+    /// at a dissipative force that did positive work, or (every 16 steps) at an energy above
+    /// `energy_blowup` times the peak so far plus the work of gravity, or at an energy balance
+    /// whose residual exceeds `energy_balance` of the energy in play. Reads the bodies and the
+    /// step's report; updates the peak and the account.
     ///
     /// # Errors
-    /// [`SimError::Unstable`] naming the body, the particle, the step and the time.
+    /// [`SimError::Unstable`] naming the body, the particle, the step and the time;
+    /// [`SimError::EnergyGain`] naming what made the energy.
     pub(crate) fn check(
         &mut self,
         bodies: &BodySet,
         config: &SimConfig,
-        step: u64,
-        time: Real,
+        report: &StepReport,
+        contact_energy: Real,
     ) -> Result<(), SimError> {
+        let (step, time) = (report.step, report.time);
         for (_, body) in bodies.iter() {
             let p = &body.particles;
             if let Some(i) =
@@ -65,8 +94,30 @@ impl Watchdog {
                 });
             }
         }
+        let a = &mut self.account;
+        a.contact_damping += report.damping_work;
+        a.internal_damping += report.internal_damping_work;
+        a.damage += report.damage_work;
+        for (work, stage) in [
+            (report.damping_work, EnergySource::ContactDamping),
+            (report.internal_damping_work, EnergySource::InternalDamping),
+        ] {
+            if work > 0.0 {
+                return Err(SimError::EnergyGain {
+                    stage,
+                    gained: work,
+                    scale: a.scale,
+                    limit: 0.0,
+                    step,
+                    time,
+                });
+            }
+        }
         if step.is_multiple_of(16) {
-            let e = scene_energy(bodies, config);
+            let e = Energy {
+                contact: contact_energy,
+                ..scene_energy(bodies, config)
+            };
             let total = e.kinetic + e.spring;
             let limit = config.energy_blowup * (self.energy_peak + e.gravity.abs()).max(1e-300);
             if total > limit {
@@ -80,6 +131,29 @@ impl Watchdog {
                 });
             }
             self.energy_peak = self.energy_peak.max(total);
+            let in_play = self.in_play(e);
+            let a = &mut self.account;
+            a.now = e.total();
+            a.scale = a.scale.max(in_play);
+            let Some(balance) = config.energy_balance else {
+                return Ok(());
+            };
+            let limit = balance * a.scale;
+            for (gained, stage) in [
+                (a.residual(), EnergySource::Integration),
+                (a.damage, EnergySource::Damage),
+            ] {
+                if gained > limit {
+                    return Err(SimError::EnergyGain {
+                        stage,
+                        gained,
+                        scale: a.scale,
+                        limit: balance,
+                        step,
+                        time,
+                    });
+                }
+            }
         }
         Ok(())
     }

@@ -6,7 +6,9 @@ use acme_collide::Obstacle;
 use acme_core::statics::block_grid;
 use acme_core::{Body, BodyHandle, LatticeOptions, Material, Mode, Scene};
 use acme_shape::{Dim, PolyMesh, RasterOptions, Solid, Sphere, Vector};
-use acme_sim::{ContactDamping, Integrator, Partner, SimConfig, Simulation, TimestepRule};
+use acme_sim::{
+    ContactDamping, Integrator, InternalDamping, Partner, SimConfig, Simulation, TimestepRule,
+};
 
 fn rubber(e: f64) -> Material {
     Material::builder("rubber")
@@ -153,7 +155,7 @@ fn resting(block: bool, steps: usize) -> (f64, Vector, Vector, Vector) {
     let config = SimConfig {
         gravity: g,
         damping: ContactDamping::Dashpot,
-        internal_damping: Some(0.2),
+        internal_damping: InternalDamping::Ratio(0.2),
         timestep: TimestepRule::Fixed(2e-5),
         // At rest the energy is tiny, and gravity does the work: no blow-up to watch for.
         energy_blowup: 1e300,

@@ -6,7 +6,7 @@
 
 use acme_core::{Body, FractureThreshold, LatticeOptions, Material, Mode, Scene};
 use acme_shape::{Dim, PolyMesh, RasterOptions, Solid, Sphere, Vector};
-use acme_sim::{Event, Integrator, SimConfig, Simulation};
+use acme_sim::{Event, Integrator, InternalDamping, SimConfig, Simulation};
 
 /// FNV-1a over the bits of every position and velocity, in body then particle order.
 fn state_hash(sim: &Simulation) -> u64 {
@@ -198,7 +198,13 @@ fn modern_pair_on_the_parallel_paths_is_unchanged() {
             .unwrap();
         scene.insert(b).unwrap();
     }
-    let mut sim = Simulation::new(scene, SimConfig::modern()).unwrap();
+    // Pinned before the springs' dashpot became the modern default (issue 11): the hash is of
+    // the undamped lattice, which this configuration still runs.
+    let config = SimConfig {
+        internal_damping: InternalDamping::None,
+        ..SimConfig::modern()
+    };
+    let mut sim = Simulation::new(scene, config).unwrap();
     let mut force: f64 = 0.0;
     for _ in 0..150 {
         force = force.max(sim.step().unwrap().contact_force);

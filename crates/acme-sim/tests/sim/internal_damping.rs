@@ -5,7 +5,7 @@
 
 use acme_core::statics::block_grid;
 use acme_core::{Body, Dim, LatticeOptions, Material, Mode, Scene, Vector};
-use acme_sim::{SimConfig, Simulation, TimestepRule};
+use acme_sim::{InternalDamping, SimConfig, Simulation, TimestepRule};
 
 /// Measured ζ (from the mean log decrement over the first `periods` peaks) at ω0·dt = `wdt`.
 fn measured_zeta(zeta: f64, wdt: f64, periods: usize) -> f64 {
@@ -32,7 +32,7 @@ fn measured_zeta(zeta: f64, wdt: f64, periods: usize) -> f64 {
     let h = scene.insert(body).unwrap();
     let config = SimConfig {
         gravity: Vector::ZERO,
-        internal_damping: Some(zeta),
+        internal_damping: InternalDamping::Ratio(zeta),
         timestep: TimestepRule::Fixed(wdt / w0),
         ..SimConfig::modern()
     };

@@ -4,6 +4,7 @@
 mod affected;
 mod contact_2d;
 mod contact_forces;
+mod energy_account;
 mod fracture_energy;
 mod fracture_props;
 mod golden;

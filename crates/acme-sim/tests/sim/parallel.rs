@@ -5,7 +5,7 @@
 use acme_core::statics::block_grid;
 use acme_core::{Body, LatticeOptions, Material, Mode, Scene, Stencil};
 use acme_shape::{Dim, Vector};
-use acme_sim::{ContactModel, SimConfig, Simulation, TimestepRule};
+use acme_sim::{ContactModel, InternalDamping, SimConfig, Simulation, TimestepRule};
 
 /// A block of `cells` with a deterministic disturbance of positions and velocities.
 fn disturbed_block(dim: Dim, cells: [usize; 3], stencil: Stencil, mode: Mode) -> Body {
@@ -96,7 +96,7 @@ fn modern_3d_steps_are_bit_identical_at_one_and_two_threads() {
             rho: 0.5,
             safety: 0.5,
         },
-        internal_damping: Some(0.05),
+        internal_damping: InternalDamping::Ratio(0.05),
         // A block has no exact surface: its particles would meet through bumpers.
         contact: ContactModel::Bumper { tolerance: None },
         ..SimConfig::modern()

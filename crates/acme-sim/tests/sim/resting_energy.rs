@@ -6,7 +6,10 @@
 //!
 //! Checked: the total energy (kinetic + springs + gravity + contact layers) never rises above
 //! its running minimum by more than 1e-3 of the potential energy the drop releases, and at
-//! least half of the drop energy is gone by the end (the bounces dissipate).
+//! least half of the drop energy is gone by the end (the bounces dissipate); the contact
+//! damping and the springs' dashpots (on by default for e < 1) never do positive work in a
+//! step; the energy account closes: what the dissipative forces booked is what the energy lost,
+//! to 1 % of the energy in play (the rest is the integrator's error on the elastic forces).
 
 use acme_collide::Obstacle;
 use acme_core::{Body, LatticeOptions, Material, Scene};
@@ -53,13 +56,27 @@ fn drop_on_floor(dim: Dim, cells: usize, until: f64) -> (f64, f64, f64) {
     let released = mass * g * drop;
     let e0 = sim.energy().total();
     let (mut low, mut worst_rise) = (e0, 0.0_f64);
+    let mut booked = 0.0;
     while sim.time() < until {
-        sim.step().unwrap();
+        let report = sim.step().unwrap();
+        assert!(report.damping_work <= 0.0, "{report:?}");
+        assert!(report.internal_damping_work <= 0.0, "{report:?}");
+        booked += report.damping_work + report.internal_damping_work;
         let e = sim.energy().total();
         low = low.min(e);
         worst_rise = worst_rise.max(e - low);
     }
     let lost = e0 - sim.energy().total();
+    let work = sim.work();
+    println!("{dim:?}: {work:?}, residual {:e}", work.residual());
+    assert!(booked < 0.0, "the dissipative forces did no work");
+    assert!((work.contact_damping + work.internal_damping - booked).abs() <= 1e-12 * lost);
+    assert!(
+        work.residual().abs() <= 1e-2 * work.scale,
+        "residual {:e} J of {:e} J in play",
+        work.residual(),
+        work.scale
+    );
     (released, worst_rise, lost)
 }
 
