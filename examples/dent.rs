@@ -147,7 +147,6 @@ fn main() -> Result<(), Box<dyn Error>> {
         }
         rim / nr.max(1) as f64 - centre / nc.max(1) as f64
     };
-    let e_start = sim.energy();
     let started = Instant::now();
     let (mut deepest, mut late) = (0.0f64, Vec::new());
     let tally = common::run(&mut sim, end, &mut recorder, false, |sim, rep| {
@@ -189,7 +188,7 @@ fn main() -> Result<(), Box<dyn Error>> {
         1e3 * sim.time(),
         wall
     );
-    common::print_energy(e_start.total(), sim.energy().total());
+    common::print_energy(&sim);
     println!(
         "  {} dent events ({} spring dents); {plastic} of {} plate springs keep a plastic rest \
          length",

@@ -148,7 +148,6 @@ fn main() -> Result<(), Box<dyn Error>> {
     let mut options = RecorderOptions::new(FrameSchedule::evenly(end, 31));
     options.overwrite = true;
     let mut recorder = Recorder::open(args.frames.then_some(args.out.as_path()), options)?;
-    let e_start = sim.energy();
     let started = Instant::now();
     let tally = common::run(&mut sim, end, &mut recorder, args.verbose, |_, _| {})?;
     let wall_s = started.elapsed().as_secs_f64();
@@ -170,7 +169,7 @@ fn main() -> Result<(), Box<dyn Error>> {
         1e3 * sim.time(),
         wall_s
     );
-    common::print_energy(e_start.total(), sim.energy().total());
+    common::print_energy(&sim);
     println!(
         "  {} springs broke (first at {:.3} ms), {} splits: {} {}, {} the whole egg",
         tally.broken,

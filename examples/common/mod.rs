@@ -42,10 +42,23 @@ pub fn run(
     Ok(tally)
 }
 
-/// The energy line, and a warning when the run gained more than 1 %.
-pub fn print_energy(start: f64, end: f64) {
+/// The energy line, the energy account (what the dissipative forces and damage took, and the
+/// residual no force explains), and a warning when the run gained more than 1 %.
+pub fn print_energy(sim: &Simulation) {
+    let w = sim.work();
+    let (start, end) = (w.start, w.now);
     println!(
         "  energy (kinetic + springs + gravity + contact): {start:.4} J at the start, {end:.4} J at the end"
+    );
+    println!(
+        "  energy account: contact damping {:.4e} J, springs' dashpots {:.4e} J, damage {:.4e} J, \
+         residual {:+.4e} J ({:+.2} % of the {:.4} J in play)",
+        w.contact_damping,
+        w.internal_damping,
+        w.damage,
+        w.residual(),
+        100.0 * w.relative_residual(),
+        w.scale
     );
     if end > 1.01 * start {
         println!(

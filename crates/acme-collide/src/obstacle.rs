@@ -190,6 +190,50 @@ impl Obstacle {
         }
     }
 
+    /// The same obstacle moved by `offset` (a moving wall is its first placement translated).
+    #[must_use]
+    pub fn translated(&self, offset: Vector) -> Self {
+        match self {
+            Obstacle::HalfSpace { point, normal } => Obstacle::HalfSpace {
+                point: *point + offset,
+                normal: *normal,
+            },
+            Obstacle::Cuboid {
+                centre,
+                half_extents,
+                rotation,
+            } => Obstacle::Cuboid {
+                centre: *centre + offset,
+                half_extents: *half_extents,
+                rotation: *rotation,
+            },
+            Obstacle::Ball { centre, radius } => Obstacle::Ball {
+                centre: *centre + offset,
+                radius: *radius,
+            },
+            Obstacle::TriMesh(mesh) => {
+                let mut m = mesh.clone();
+                m.origin += offset;
+                m.bounds = Box64 {
+                    min: m.bounds.min + offset,
+                    max: m.bounds.max + offset,
+                };
+                Obstacle::TriMesh(m)
+            }
+        }
+    }
+
+    /// The point torques on the obstacle are taken about: the half-space's point, the box's
+    /// or ball's centre, the mesh's origin.
+    #[must_use]
+    pub fn reference_point(&self) -> Vector {
+        match self {
+            Obstacle::HalfSpace { point, .. } => *point,
+            Obstacle::Cuboid { centre, .. } | Obstacle::Ball { centre, .. } => *centre,
+            Obstacle::TriMesh(mesh) => mesh.origin,
+        }
+    }
+
     /// Checks the parameters.
     ///
     /// # Errors
@@ -419,5 +463,53 @@ mod tests {
         let (d, n) = cuboid_local(Vector::new(2.0, -3.0, 0.0), Vector::ONE);
         assert!((d - (1.0f64 + 4.0).sqrt()).abs() < 1e-15);
         assert!((n - Vector::new(1.0, -2.0, 0.0) / 5.0f64.sqrt()).length() < 1e-15);
+    }
+
+    #[test]
+    fn a_translated_obstacle_measures_the_shifted_point_alike() {
+        let cube: Vec<Vector> = (0..8)
+            .map(|i| Vector::new((i & 1) as Real, ((i >> 1) & 1) as Real, (i >> 2) as Real))
+            .collect();
+        let faces: [[u32; 3]; 12] = [
+            [0, 2, 1],
+            [1, 2, 3],
+            [4, 5, 6],
+            [5, 7, 6],
+            [0, 1, 4],
+            [1, 5, 4],
+            [2, 6, 3],
+            [3, 6, 7],
+            [0, 4, 2],
+            [2, 4, 6],
+            [1, 3, 5],
+            [3, 7, 5],
+        ];
+        let shapes = [
+            Obstacle::HalfSpace {
+                point: Vector::new(0.0, 1.0, 0.0),
+                normal: Vector::new(0.0, 1.0, 1.0),
+            },
+            Obstacle::Cuboid {
+                centre: Vector::ONE,
+                half_extents: Vector::new(0.5, 1.0, 2.0),
+                rotation: DQuat::from_rotation_z(0.3),
+            },
+            Obstacle::Ball {
+                centre: Vector::new(1.0, -1.0, 0.5),
+                radius: 0.7,
+            },
+            Obstacle::TriMesh(Box::new(MeshObstacle::new(&cube, &faces).unwrap())),
+        ];
+        let d = Vector::new(0.25, -1.5, 0.125);
+        for shape in &shapes {
+            let moved = shape.translated(d);
+            assert_eq!(moved.reference_point(), shape.reference_point() + d);
+            for p in [Vector::ZERO, Vector::new(0.3, 0.6, 0.2), Vector::splat(2.0)] {
+                let (d0, n0) = shape.signed_distance(p).unwrap();
+                let (d1, n1) = moved.signed_distance(p + d).unwrap();
+                assert!((d0 - d1).abs() < 1e-6, "{shape:?}: {d0} vs {d1}");
+                assert!((n0 - n1).length() < 1e-6, "{shape:?}: {n0} vs {n1}");
+            }
+        }
     }
 }

@@ -1,9 +1,10 @@
 //! # acme-sim
 //!
-//! Time for acme: a [`Simulation`] steps a scene of bodies (and static obstacles) through
-//! timestep rules, spring and contact forces, integrators, contact damping, denting and
-//! fracture, and reports what each step did (its [`StepReport`], the [`Event`]s, the
-//! per-contact [`ContactForce`]s and the [`Energy`] account); [`analysis`] measures runs
+//! Time for acme: a [`Simulation`] steps a scene of bodies (and obstacles, static or on a
+//! [`PrescribedMotion`], and held particles) through timestep rules, spring and contact
+//! forces, integrators, contact and internal damping, denting and fracture, and reports what
+//! each step did (its [`StepReport`], the [`Event`]s, the per-contact [`ContactForce`]s, the
+//! [`Reaction`]s on obstacles and holds, the [`Energy`] and its [`WorkAccount`]); [`analysis`] measures runs
 //! (Hertz's reference, impacts, pieces). What a run writes out (frames, the progress bar)
 //! lives in the `acme-io` crate.
 //!
@@ -53,16 +54,16 @@
 //! |---|---|---|---|
 //! | 0 | **start** (first step, and the first after [`Simulation::scene_mut`]): check the invariants ([`Simulation::validate`]), bring the states in line with the bodies (forget removed ones), run stages 2a–7 with `dt = 0`, reset the watchdog | bodies | states, contact histories, forces, accelerations |
 //! | 1 | **timestep**: the configured rule against 2/ω_max of the lattices and the last pass's contacts | config, bodies (velocities, masses), states (ω², contact stiffness, spring extremes) | — |
-//! | 2 | **drift**: `x += v·dt + ½·a·dt²`, the accelerations kept as the step's start | velocities, accelerations | positions, `accel_old` |
+//! | 2 | **drift**: `x += v·dt + ½·a·dt²`, the accelerations kept as the step's start; moving obstacles and held particles go where their motion puts them | velocities, accelerations, motions | positions, `accel_old`, obstacles |
 //! | 2a | **affected front** (classic `skip_unaffected`): neighbours of affected particles join | springs | affected masks |
 //! | 3 | **springs**: internal forces (spring dashpot on the half-step velocity) | positions, velocities, springs, masks | forces, spring extremes; clears contact stiffness and patches |
 //! | 4 | **body contacts**: bumper springs between peripheral particles, then the embedded-surface traction with pair damping | positions, velocities, `accel_old`, surfaces | forces, contact stiffness, bumper histories and offsets, patch offsets, pair histories, contact ledger |
 //! | 5 | **obstacle contacts**: every body against every obstacle (patches or bumpers) | as 4, obstacles | as 4 (obstacle histories) |
 //! | 6 | **touching**: contact began/ended events; the ledger closes the pass (impulses) | contacts of the pass | events, touching set, pair histories, [`Simulation::contact_forces`] |
-//! | 7 | **accelerations**: `a = f/m + g` | forces, masses | accelerations |
+//! | 7 | **accelerations**: `a = f/m + g`; held particles' cancelled, the holds take their forces | forces, masses | accelerations, hold reactions |
 //! | 8 | **kick**: `v += ½(a_start + a)·dt` (velocity Verlet) or `a_start·dt` (classic) | accelerations | velocities |
 //! | 9 | **damage**: dents, fractures, splits into pieces (see [`damage`]) | positions, springs, masks | springs, rest lengths, classes, surfaces, bodies, states, events |
-//! | 10 | **watchdog**: non-finite values; every 16 steps, energy blow-up | bodies | the energy peak |
+//! | 10 | **watchdog**: non-finite values, dissipative work > 0; every 16 steps, energy blow-up and the energy balance ([`WorkAccount`]) | bodies, the step's report | the energy peak, the account |
 //!
 //! A body's fields are public: an edit through [`Simulation::scene_mut`] that breaks what the
 //! stages index or divide by (a popped position, a spring end out of range, a zero or NaN
@@ -81,6 +82,7 @@ mod error;
 mod events;
 mod forces;
 pub mod integrate;
+pub mod kinematics;
 mod pipeline;
 mod report;
 mod state;
@@ -94,5 +96,6 @@ pub use dissipation::ContactDamping;
 pub use error::{BodyItem, EnergySource, SimError};
 pub use events::{Event, Partner};
 pub use integrate::Integrator;
+pub use kinematics::{HoldId, PrescribedMotion, Reaction};
 pub use report::{ContactForce, Energy, StepReport, WorkAccount};
 pub use world::Simulation;

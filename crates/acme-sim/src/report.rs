@@ -57,12 +57,16 @@ pub struct StepReport {
     /// (J): minus the energy the broken springs held, plus the change the dented springs'
     /// new rest lengths made.
     pub damage_work: Real,
+    /// Work the moving obstacles did on the bodies in this step (J): each one's force on the
+    /// bodies times its velocity, averaged over the step's two ends.
+    pub external_work: Real,
 }
 
 /// The energy account of a run from its first step (J): the mechanical energy then, the work
 /// of each force that is not conservative since, and what is left over.
 ///
-/// `residual = now − start − (contact_damping + internal_damping + damage)` is the energy no
+/// `residual = now − start − (contact_damping + internal_damping + damage + external)` is the
+/// energy no
 /// force accounts for: the integrator's error on the elastic forces (springs and contact
 /// layers), which oscillates about zero for a stable step, plus any energy a stage made. It is
 /// what the watchdog checks ([`SimConfig::energy_balance`](crate::SimConfig::energy_balance)).
@@ -78,6 +82,8 @@ pub struct WorkAccount {
     pub internal_damping: Real,
     /// Σ [`StepReport::damage_work`]: dents and fractures.
     pub damage: Real,
+    /// Σ [`StepReport::external_work`]: the moving obstacles.
+    pub external: Real,
     /// The largest mechanical energy in play so far: kinetic + springs + contact layers, plus
     /// the work gravity has done since the start (the scale the residual is judged against).
     pub scale: Real,
@@ -85,10 +91,12 @@ pub struct WorkAccount {
 
 impl WorkAccount {
     /// The energy no force accounts for: `now − start − (contact_damping + internal_damping +
-    /// damage)`.
+    /// damage + external)`.
     #[must_use]
     pub fn residual(&self) -> Real {
-        self.now - self.start - (self.contact_damping + self.internal_damping + self.damage)
+        self.now
+            - self.start
+            - (self.contact_damping + self.internal_damping + self.damage + self.external)
     }
 
     /// The residual as a fraction of [`scale`](Self::scale) (0 when the scale is 0).

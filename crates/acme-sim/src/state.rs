@@ -13,6 +13,7 @@ use crate::dissipation::WaltonBraun;
 use crate::events::Partner;
 use crate::forces::{SpringExtremes, SpringScratch};
 use crate::integrate::Integrator;
+use crate::kinematics::Reaction;
 use crate::report::ContactForce;
 
 /// Per-body state the simulation keeps beside the body.
@@ -144,6 +145,8 @@ pub(crate) struct ContactLedger {
     pub(crate) damping_work: Real,
     /// Elastic energy of the contact layers at this pass (Energy.contact).
     pub(crate) contact_energy: Real,
+    /// The bodies' load on each obstacle at this pass, by obstacle index.
+    pub(crate) obstacle_loads: Vec<Reaction>,
 }
 
 impl ContactLedger {
@@ -154,6 +157,9 @@ impl ContactLedger {
         self.obstacle_total = 0.0;
         self.damping_work = 0.0;
         self.contact_energy = 0.0;
+        self.obstacle_loads
+            .iter_mut()
+            .for_each(|l| *l = Reaction::default());
     }
 
     /// The force `force` (and normal magnitude `normal`) on `body` from `partner` this pass.

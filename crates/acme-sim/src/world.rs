@@ -4,14 +4,16 @@
 
 use acme_collide::{Obstacle, SceneExtents, VoxelBroadphase};
 use acme_core::{BodyBuilder, BodyHandle, Mode, Scene};
-use acme_shape::{Dim, Real};
+use acme_shape::{Dim, Real, Vector};
 
 use crate::SimError;
 use crate::config::{ContactModel, InternalDamping, SimConfig, TimestepRule};
 use crate::dissipation::ContactDamping;
 use crate::events::Event;
+use crate::kinematics::{HoldId, Holds, Obstacles, PrescribedMotion, Reaction};
 use crate::pipeline::contact::Touching;
 use crate::pipeline::damage::PieceNames;
+use crate::pipeline::damage::Split;
 use crate::pipeline::timestep::Lattice;
 use crate::pipeline::watchdog::{Watchdog, scene_energy};
 use crate::pipeline::{
@@ -25,7 +27,7 @@ use crate::validate;
 pub struct Simulation {
     scene: Scene,
     config: SimConfig,
-    obstacles: Vec<Obstacle>,
+    obstacles: Obstacles,
     /// The dimension the broadphases were made for.
     dim: Dim,
     time: Real,
@@ -41,6 +43,11 @@ pub struct Simulation {
     watchdog: Watchdog,
     /// The springs' dashpot power of the last force pass (W, ≤ 0).
     dashpot_power: Real,
+    holds: Holds,
+    /// The holds' power on the bodies at the last force pass (W).
+    hold_power: Real,
+    /// Scratch: the bodies that split in the last step.
+    splits: Vec<Split>,
     events: Vec<Event>,
 }
 
@@ -69,7 +76,7 @@ impl Simulation {
             pipeline: Pipeline::new(dim, voxels)?,
             scene,
             config,
-            obstacles: Vec::new(),
+            obstacles: Obstacles::default(),
             dim,
             time: 0.0,
             step: 0,
@@ -80,6 +87,9 @@ impl Simulation {
             pieces_named: PieceNames::new(),
             watchdog: Watchdog::default(),
             dashpot_power: 0.0,
+            holds: Holds::default(),
+            hold_power: 0.0,
+            splits: Vec::new(),
             events: Vec::new(),
         })
     }
@@ -90,8 +100,117 @@ impl Simulation {
     /// [`SimError::Collide`] when the obstacle is invalid (named field).
     pub fn add_obstacle(&mut self, obstacle: Obstacle) -> Result<usize, SimError> {
         obstacle.validate()?;
-        self.obstacles.push(obstacle);
-        Ok(self.obstacles.len() - 1)
+        Ok(self.obstacles.push(obstacle))
+    }
+
+    /// Adds an obstacle that moves on a prescribed path from now; returns its index.
+    ///
+    /// # Errors
+    /// As [`add_obstacle`](Self::add_obstacle), and [`SimError::InvalidParameter`] for a
+    /// velocity that is not finite.
+    pub fn add_moving_obstacle(
+        &mut self,
+        obstacle: Obstacle,
+        motion: PrescribedMotion,
+    ) -> Result<usize, SimError> {
+        let i = self.add_obstacle(obstacle)?;
+        self.obstacles.set_motion(i, motion, self.time)?;
+        Ok(i)
+    }
+
+    /// Sets how obstacle `i` moves from now on, from where it is now (a wall can stop, reverse
+    /// or start moving mid-run).
+    ///
+    /// # Errors
+    /// [`SimError::InvalidParameter`] for no obstacle `i` or a velocity that is not finite.
+    pub fn set_obstacle_motion(
+        &mut self,
+        i: usize,
+        motion: PrescribedMotion,
+    ) -> Result<(), SimError> {
+        self.obstacles.set_motion(i, motion, self.time)
+    }
+
+    /// How obstacle `i` moves (`None` for no such obstacle).
+    #[must_use]
+    pub fn obstacle_motion(&self, i: usize) -> Option<&PrescribedMotion> {
+        self.obstacles.motion(i)
+    }
+
+    /// How far obstacle `i` has travelled since it was added (m), and its velocity over the
+    /// last step (m/s); `None` for no such obstacle.
+    #[must_use]
+    pub fn obstacle_travel(&self, i: usize) -> Option<(Vector, Vector)> {
+        (i < self.obstacles.len()).then(|| (self.obstacles.travel(i), self.obstacles.velocity(i)))
+    }
+
+    /// Holds `particles` of body `body` on a prescribed motion from now (a clamp with
+    /// [`PrescribedMotion::Static`], a grip moving at a velocity or on a path): they follow it
+    /// from where they are, whatever the forces on them, and the hold takes those forces (see
+    /// [`hold_reactions`](Self::hold_reactions)). They take the motion's velocity at once. A
+    /// hold follows its particles into the pieces when the body breaks.
+    ///
+    /// # Errors
+    /// [`SimError::InvalidParameter`] (field `hold`) for no such body, no particle or one out
+    /// of range; (field `hold motion`) for a velocity that is not finite.
+    pub fn hold(
+        &mut self,
+        body: BodyHandle,
+        particles: &[u32],
+        motion: PrescribedMotion,
+    ) -> Result<HoldId, SimError> {
+        let id = self
+            .holds
+            .add(&mut self.scene, body, particles, motion, self.time)?;
+        self.rehold();
+        Ok(id)
+    }
+
+    /// Sets how hold `id` moves from now on, from where its particles are.
+    ///
+    /// # Errors
+    /// [`SimError::InvalidParameter`] for no such hold (or a released one) and a velocity that
+    /// is not finite.
+    pub fn set_hold_motion(
+        &mut self,
+        id: HoldId,
+        motion: PrescribedMotion,
+    ) -> Result<(), SimError> {
+        self.holds
+            .set_motion(&mut self.scene, id, motion, self.time)?;
+        self.rehold();
+        Ok(())
+    }
+
+    /// Lets hold `id`'s particles go.
+    ///
+    /// # Errors
+    /// [`SimError::InvalidParameter`] for no such hold or one released already.
+    pub fn release(&mut self, id: HoldId) -> Result<(), SimError> {
+        self.holds.release(id)?;
+        Ok(())
+    }
+
+    /// After a hold changed mid-run: its reactions from the last forces, its particles'
+    /// accelerations cancelled (before the first step, the first force pass does it).
+    fn rehold(&mut self) {
+        if self.started {
+            self.hold_power = self.holds.react(&self.scene, &mut self.states);
+        }
+    }
+
+    /// Each hold's load from the bodies at the last force evaluation (force on the grip, and
+    /// torque about its particles' centroid), by [`HoldId`] (zero for a released hold).
+    #[must_use]
+    pub fn hold_reactions(&self) -> &[Reaction] {
+        &self.holds.reactions
+    }
+
+    /// The load of the bodies on each obstacle at the last force evaluation (force, and torque
+    /// about its [`reference_point`](Obstacle::reference_point)), by obstacle index.
+    #[must_use]
+    pub fn obstacle_loads(&self) -> &[Reaction] {
+        &self.contacts.ledger.obstacle_loads
     }
 
     /// The scene.
@@ -153,7 +272,7 @@ impl Simulation {
     /// The obstacles.
     #[must_use]
     pub fn obstacles(&self) -> &[Obstacle] {
-        &self.obstacles
+        &self.obstacles.current
     }
 
     /// Simulated time (s).
@@ -240,9 +359,14 @@ impl Simulation {
             &self.config,
             self.scene.bodies(),
             &self.states,
-            !self.obstacles.is_empty(),
+            &self.obstacles.velocities(),
         )?;
         motion::drift(&mut self.scene, &mut self.states, dt);
+        self.obstacles.advance(self.time + dt, dt)?;
+        let hold_start = self.hold_power;
+        self.holds.advance(&mut self.scene, self.time + dt, dt)?;
+        // The walls' power with the loads of the step's start, at this step's velocities.
+        let external_start = self.external_power();
         if self.config.skip_unaffected {
             affected::advance_front(self.scene.bodies(), &mut self.states);
         }
@@ -258,7 +382,13 @@ impl Simulation {
             &mut self.events,
             self.step,
             self.config.skip_unaffected,
+            &mut self.splits,
         )?;
+        for (parent, pieces) in &self.splits {
+            self.holds.follow_split(*parent, pieces);
+        }
+        let hold_work = 0.5 * (hold_start + self.hold_power) * dt
+            + std::mem::take(&mut self.holds.pending_work);
         let report = StepReport {
             dt,
             time: self.time,
@@ -267,6 +397,7 @@ impl Simulation {
             obstacle_force: self.contacts.ledger.obstacle_total,
             damping_work: self.contacts.ledger.damping_work,
             internal_damping_work: self.dashpot_power * dt,
+            external_work: 0.5 * (external_start + self.external_power()) * dt + hold_work,
             damage_work,
         };
         self.watchdog.check(
@@ -296,6 +427,18 @@ impl Simulation {
         self.watchdog.account(now)
     }
 
+    /// The power of the moving obstacles on the bodies at the last force evaluation (W): each
+    /// obstacle's force on the bodies times its velocity.
+    fn external_power(&self) -> Real {
+        self.contacts
+            .ledger
+            .obstacle_loads
+            .iter()
+            .enumerate()
+            .map(|(i, load)| -load.force.dot(self.obstacles.velocity(i)))
+            .sum()
+    }
+
     /// Steps until `time` is reached or passed; returns the number of steps.
     ///
     /// # Errors
@@ -313,6 +456,7 @@ impl Simulation {
     fn start(&mut self) -> Result<(), SimError> {
         if !self.checked {
             self.validate()?;
+            self.holds.check(&self.scene)?;
             self.match_extents()?;
             self.checked = true;
         }
@@ -327,10 +471,13 @@ impl Simulation {
             affected::advance_front(self.scene.bodies(), &mut self.states);
         }
         self.force_pass(0.0)?;
-        self.watchdog.reset(Energy {
-            contact: self.contacts.ledger.contact_energy,
-            ..scene_energy(self.scene.bodies(), &self.config)
-        });
+        self.watchdog.reset(
+            Energy {
+                contact: self.contacts.ledger.contact_energy,
+                ..scene_energy(self.scene.bodies(), &self.config)
+            },
+            self.scene.bodies(),
+        );
         self.started = true;
         Ok(())
     }
@@ -394,6 +541,7 @@ impl Simulation {
         );
         c.ledger.close(dt, self.config.integrator);
         springs::accelerations(bodies, &mut self.states, self.config.gravity);
+        self.hold_power = self.holds.react(&self.scene, &mut self.states);
         Ok(())
     }
 }

@@ -57,8 +57,9 @@ pub mod prelude {
         ElasticSphere, HertzReference, ImpactMeasurement, ImpactMeter, Piece, Tally, pieces,
     };
     pub use acme_sim::{
-        ContactDamping, ContactModel, Energy, EnergySource, Event, Integrator, InternalDamping,
-        Partner, SimConfig, SimError, Simulation, StepReport, TimestepRule, WorkAccount,
+        ContactDamping, ContactModel, Energy, EnergySource, Event, HoldId, Integrator,
+        InternalDamping, Partner, PrescribedMotion, Reaction, SimConfig, SimError, Simulation,
+        StepReport, TimestepRule, WorkAccount,
     };
     pub use glam::{DMat3, DQuat, DVec2, DVec3};
 

@@ -11,6 +11,10 @@ use crate::damage::{Piece, Thresholds, components, damage_body, split_body};
 use crate::events::Event;
 use crate::state::{BodyState, BodyStates, ContactState, forget};
 
+/// A body that fell apart in the stage: its handle, and each piece's handle with the parent's
+/// index of each of its particles (ascending).
+pub(crate) type Split = (BodyHandle, Vec<(BodyHandle, Vec<u32>)>);
+
 /// Pieces named so far per root name ("plate" → 7 after "plate/1" … "plate/7").
 pub(crate) type PieceNames = HashMap<String, u32>;
 
@@ -18,7 +22,8 @@ pub(crate) type PieceNames = HashMap<String, u32>;
 /// spring; a body that lost springs and fell apart is replaced by its pieces, which inherit
 /// its state particle by particle (everything else it owned is forgotten). Writes the bodies,
 /// the states, the contact histories of split bodies, the piece names and the events. Returns
-/// the change of the springs' elastic energy the dents and fractures made (J).
+/// the change of the springs' elastic energy the dents and fractures made (J), and the bodies
+/// that split (`splits`, cleared first).
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn damage_and_split(
     bodies: &mut Scene,
@@ -28,7 +33,9 @@ pub(crate) fn damage_and_split(
     events: &mut Vec<Event>,
     step: u64,
     skip_unaffected: bool,
+    splits: &mut Vec<Split>,
 ) -> Result<Real, SimError> {
+    splits.clear();
     let mut cracked: Vec<BodyHandle> = Vec::new();
     let mut energy_change = 0.0;
     for (h, body) in bodies.iter_mut() {
@@ -64,12 +71,14 @@ pub(crate) fn damage_and_split(
         }
     }
     for h in cracked {
-        split_if_apart(bodies, states, contacts, names, events, step, h)?;
+        if let Some(split) = split_if_apart(bodies, states, contacts, names, events, step, h)? {
+            splits.push(split);
+        }
     }
     Ok(energy_change)
 }
 
-/// Replaces body `h` by its pieces if it has fallen apart.
+/// Replaces body `h` by its pieces if it has fallen apart; returns the split.
 fn split_if_apart(
     bodies: &mut Scene,
     states: &mut BodyStates,
@@ -78,13 +87,13 @@ fn split_if_apart(
     events: &mut Vec<Event>,
     step: u64,
     h: BodyHandle,
-) -> Result<(), SimError> {
+) -> Result<Option<Split>, SimError> {
     let Some(body) = bodies.get(h) else {
-        return Ok(());
+        return Ok(None);
     };
     let parts = components(body);
     if parts.count < 2 {
-        return Ok(());
+        return Ok(None);
     }
     let pieces = split_body(body, &parts)?;
     let body_name = body.name.clone();
@@ -93,22 +102,25 @@ fn split_if_apart(
     let sizes: Vec<usize> = pieces.iter().map(|p| p.body.particle_count()).collect();
     let piece_names = piece_names(names, &body_name, &sizes);
     let mut handles = Vec::with_capacity(pieces.len());
+    let mut mapping = Vec::with_capacity(pieces.len());
     for (mut piece, name) in pieces.into_iter().zip(piece_names) {
         piece.body.name = name;
         let state = parent_state
             .as_ref()
             .map(|st| piece_state(st, &piece))
             .unwrap_or_default();
+        let ids = piece.parent_particles.clone();
         let hp = bodies.insert(piece.body)?;
         states.insert(hp, state);
         handles.push(hp);
+        mapping.push((hp, ids));
     }
     events.push(Event::Split {
         parent: h,
         pieces: handles,
         step,
     });
-    Ok(())
+    Ok(Some((h, mapping)))
 }
 
 /// Names for the pieces (of `sizes` particles) of body `parent`, flat and unique: a whole

@@ -3,7 +3,7 @@
 
 use std::collections::{BTreeMap, HashMap, HashSet};
 
-use acme_collide::{Obstacle, PointCloud, obstacle_contacts as find_obstacle_contacts};
+use acme_collide::{PointCloud, obstacle_contacts as find_obstacle_contacts};
 use acme_core::{BodyHandle, BodySet, Mode};
 use acme_shape::{Real, Vector};
 
@@ -14,6 +14,7 @@ use crate::contact::{
     PairHistory, bumper_force, centre_damping, grown_offset, spread_by_mass, step_allowance,
 };
 use crate::events::Partner;
+use crate::kinematics::{Obstacles, Reaction};
 use crate::state::{BodyStates, BumperMaps, ContactLedger, ObstacleKey};
 
 /// Stage: every body against every obstacle at the current positions. Reads the bodies and
@@ -24,7 +25,7 @@ use crate::state::{BodyStates, BumperMaps, ContactLedger, ObstacleKey};
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn obstacle_contacts(
     bodies: &BodySet,
-    obstacles: &[Obstacle],
+    obstacles: &Obstacles,
     states: &mut BodyStates,
     bumpers: &mut BumperMaps<ObstacleKey>,
     pair_history: &mut BTreeMap<(BodyHandle, Partner), PairHistory>,
@@ -33,6 +34,9 @@ pub(crate) fn obstacle_contacts(
     dt: Real,
     touching: &mut Touching,
 ) -> Result<(), SimError> {
+    ledger
+        .obstacle_loads
+        .resize(obstacles.len(), Reaction::default());
     if obstacles.is_empty() {
         return Ok(());
     }
@@ -49,8 +53,12 @@ pub(crate) fn obstacle_contacts(
         let surface = beta.is_some() && !body.surface.is_empty();
         let st = states.get_mut(h).expect("state of a live body");
         let e = body.material.restitution();
-        for (oi, obstacle) in obstacles.iter().enumerate() {
+        for (oi, obstacle) in obstacles.current.iter().enumerate() {
             let key = (h, Partner::Obstacle(oi));
+            // A moving obstacle: the approach is relative to it.
+            let (wall_v, wall_travel) = (obstacles.velocity(oi), obstacles.travel(oi));
+            let reference = obstacle.reference_point();
+            let mut load = Reaction::default();
             if surface {
                 let kappa = beta.unwrap_or(1.0) * body.material.young_modulus() / body.cell_size;
                 if st.patches.len() != body.surface.len() || st.patch_pos.is_empty() {
@@ -71,6 +79,7 @@ pub(crate) fn obstacle_contacts(
                         let area = contact_area(body, patch.area);
                         let mag = kappa * area * overlap;
                         ledger.contact_energy += 0.5 * mag * overlap;
+                        load.react(n * mag, patch.centroid, reference);
                         pushes.push((pi, n * mag, kappa * area));
                         f_el += mag;
                         normal_sum += n * mag;
@@ -81,6 +90,8 @@ pub(crate) fn obstacle_contacts(
                 }
                 touching.insert(key);
                 let (mass, com, momentum) = motion(body);
+                let com = com - wall_travel;
+                let momentum = momentum - mass * wall_v;
                 let hist = pair_history.entry(key).or_insert_with(|| {
                     let n = normal_sum.normalize_or_zero();
                     PairHistory::new(n, com.dot(n))
@@ -106,11 +117,13 @@ pub(crate) fn obstacle_contacts(
                 // Its power is −c·rate (the body moves along n at −rate): never positive.
                 if c != 0.0 && c * rate >= 0.0 {
                     spread_by_mass(body, mass, c * n, &mut st.force);
+                    load.react(c * n, com + wall_travel, reference);
                     total += c * n;
                     ledger.damping_work += -c * rate * dt;
                 }
                 ledger.obstacle_total += f_el * lambda;
                 ledger.record(h, Partner::Obstacle(oi), total, f_el * lambda);
+                ledger.obstacle_loads[oi].add(load);
             } else {
                 let cloud = PointCloud::new(h.index, &body.particles.position, &st.peripheral);
                 let contacts = find_obstacle_contacts(obstacle, &cloud, 0.5 * d_t)?;
@@ -124,7 +137,7 @@ pub(crate) fn obstacle_contacts(
                     let i = c.point as usize;
                     let overlap = 0.5 * d_t - c.distance;
                     // At the new positions, as for body pairs.
-                    let v = body.particles.velocity[i] + st.accel_old[i] * dt;
+                    let v = body.particles.velocity[i] + st.accel_old[i] * dt - wall_v;
                     let rate = -v.dot(c.normal);
                     let hkey = (h, c.point, oi);
                     live.insert(hkey);
@@ -147,6 +160,7 @@ pub(crate) fn obstacle_contacts(
                     any = true;
                     ledger.contact_energy += 0.5 * k * overlap * overlap;
                     st.force[i] += c.normal * mag;
+                    load.react(c.normal * mag, body.particles.position[i], reference);
                     st.contact_k[i] += k;
                     if config.skip_unaffected {
                         st.affected[i] = true;
@@ -155,6 +169,7 @@ pub(crate) fn obstacle_contacts(
                     normal += mag;
                 }
                 if any {
+                    ledger.obstacle_loads[oi].add(load);
                     touching.insert(key);
                     ledger.obstacle_total += normal;
                     ledger.record(h, Partner::Obstacle(oi), total, normal);

@@ -68,7 +68,7 @@ pub(crate) fn stability_bound(
 }
 
 /// Stage: the step length for the next step. Reads the configuration, the bodies and their
-/// states (contact stiffness, spring extremes); `obstacles` says whether any obstacle exists.
+/// states (contact stiffness, spring extremes) and the obstacles' velocities.
 ///
 /// # Errors
 /// [`SimError::UnstableTimestep`] for a fixed step above the bound;
@@ -77,7 +77,7 @@ pub(crate) fn choose_dt(
     config: &SimConfig,
     bodies: &BodySet,
     states: &BodyStates,
-    obstacles: bool,
+    obstacles: &[Vector],
 ) -> Result<Real, SimError> {
     let bound = stability_bound(bodies, states, Lattice::Stored, config);
     match config.timestep {
@@ -105,7 +105,11 @@ pub(crate) fn choose_dt(
 }
 
 /// The inputs of the thesis's rule over the whole scene.
-fn displacement_bound(bodies: &BodySet, states: &BodyStates, obstacles: bool) -> DisplacementBound {
+fn displacement_bound(
+    bodies: &BodySet,
+    states: &BodyStates,
+    obstacles: &[Vector],
+) -> DisplacementBound {
     let mut k_max: Real = 0.0;
     let mut d_min = Real::INFINITY;
     let mut d_max: Real = 0.0;
@@ -128,9 +132,9 @@ fn displacement_bound(bodies: &BodySet, states: &BodyStates, obstacles: bool) ->
             }
         }
     }
-    // Obstacles do not move: a lone body's speed relative to them counts too.
-    if obstacles {
-        velocities.add(Vector::ZERO);
+    // A lone body's speed relative to the obstacles counts too.
+    for v in obstacles {
+        velocities.add(*v);
     }
     DisplacementBound {
         s_max: velocities.max_relative_speed(),

@@ -31,14 +31,21 @@ pub(crate) fn scene_energy(bodies: &BodySet, config: &SimConfig) -> Energy {
 #[derive(Clone, Copy, Debug, Default)]
 pub(crate) struct Watchdog {
     energy_peak: f64,
+    /// Below this energy in play (J) the balance is not judged: a strain of 1e-6 in one cell
+    /// of the stiffest body, `½·E·l³·10⁻¹²`, round-off for a body at rest.
+    floor: f64,
     gravity_start: f64,
     account: WorkAccount,
 }
 
 impl Watchdog {
-    /// Starts (or restarts) the account at `energy`.
-    pub(crate) fn reset(&mut self, energy: Energy) {
+    /// Starts (or restarts) the account at `energy` of `bodies`.
+    pub(crate) fn reset(&mut self, energy: Energy, bodies: &BodySet) {
         let total = energy.total();
+        self.floor = bodies
+            .iter()
+            .map(|(_, b)| 0.5e-12 * b.material.young_modulus() * b.cell_size.powi(3))
+            .fold(0.0, f64::max);
         self.energy_peak = total.abs();
         self.gravity_start = energy.gravity;
         self.account = WorkAccount {
@@ -65,7 +72,8 @@ impl Watchdog {
 
     /// Stage: books the step's work, then stops the run at a non-finite position or velocity,
     /// at a dissipative force that did positive work, or (every 16 steps) at an energy above
-    /// `energy_blowup` times the peak so far plus the work of gravity, or at an energy balance
+    /// `energy_blowup` times the peak so far plus the work of gravity and of the moving
+    /// obstacles, or at an energy balance
     /// whose residual exceeds `energy_balance` of the energy in play. Reads the bodies and the
     /// step's report; updates the peak and the account.
     ///
@@ -98,6 +106,7 @@ impl Watchdog {
         a.contact_damping += report.damping_work;
         a.internal_damping += report.internal_damping_work;
         a.damage += report.damage_work;
+        a.external += report.external_work;
         for (work, stage) in [
             (report.damping_work, EnergySource::ContactDamping),
             (report.internal_damping_work, EnergySource::InternalDamping),
@@ -119,7 +128,10 @@ impl Watchdog {
                 ..scene_energy(bodies, config)
             };
             let total = e.kinetic + e.spring;
-            let limit = config.energy_blowup * (self.energy_peak + e.gravity.abs()).max(1e-300);
+            // The moving obstacles' work is energy the bodies may gain.
+            let external = self.account.external.abs();
+            let limit = config.energy_blowup
+                * (self.energy_peak + e.gravity.abs() + external).max(self.floor.max(1e-300));
             if total > limit {
                 let (name, particle) = fastest_particle(bodies);
                 return Err(SimError::Unstable {
@@ -138,7 +150,7 @@ impl Watchdog {
             let Some(balance) = config.energy_balance else {
                 return Ok(());
             };
-            let limit = balance * a.scale;
+            let limit = balance * a.scale.max(self.floor);
             for (gained, stage) in [
                 (a.residual(), EnergySource::Integration),
                 (a.damage, EnergySource::Damage),

@@ -8,8 +8,10 @@ mod energy_account;
 mod fracture_energy;
 mod fracture_props;
 mod golden;
+mod holds;
 mod internal_damping;
 mod invariants;
+mod moving_walls;
 mod overlap_offsets;
 #[cfg(feature = "parallel")]
 mod parallel;
