@@ -63,7 +63,9 @@ pub use body::Body;
 pub use builder::{BodyBuilder, PATCH_SPACING, Resolution};
 pub use coarena::Coarena;
 pub use error::CoreError;
-pub use material::{DentThreshold, FractureThreshold, MassSpec, Material, MaterialBuilder};
+pub use material::{
+    DentThreshold, FractureThreshold, Friction, MassSpec, Material, MaterialBuilder,
+};
 pub use options::{LatticeOptions, Mode};
 pub use particles::{ParticleClass, Particles, SpringTable, Springs};
 pub use scene::{BodyHandle, BodySet, Scene};

@@ -63,8 +63,78 @@ pub struct Material {
     mass: MassSpec,
     young_modulus: Real,
     restitution: Real,
+    friction: Friction,
     dent: DentThreshold,
     fracture: FractureThreshold,
+}
+
+/// Coulomb friction coefficients: a contact sticks while its tangential force stays within
+/// `static_coefficient` times its normal force, and slides at `kinetic_coefficient` times it.
+/// The default is frictionless.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Friction {
+    /// μ_s ≥ 0.
+    pub static_coefficient: Real,
+    /// μ_k, 0 ≤ μ_k ≤ μ_s.
+    pub kinetic_coefficient: Real,
+}
+
+impl Friction {
+    /// No friction.
+    pub const NONE: Self = Self {
+        static_coefficient: 0.0,
+        kinetic_coefficient: 0.0,
+    };
+
+    /// μ_s and μ_k.
+    #[must_use]
+    pub fn new(static_coefficient: Real, kinetic_coefficient: Real) -> Self {
+        Self {
+            static_coefficient,
+            kinetic_coefficient,
+        }
+    }
+
+    /// True when both coefficients are zero.
+    #[must_use]
+    pub fn is_none(&self) -> bool {
+        self.static_coefficient == 0.0 && self.kinetic_coefficient == 0.0
+    }
+
+    /// The pair's friction by the default mixing rule: the geometric mean of each coefficient
+    /// (so a frictionless surface makes a frictionless pair).
+    #[must_use]
+    pub fn mix(self, other: Self) -> Self {
+        Self {
+            static_coefficient: (self.static_coefficient * other.static_coefficient).sqrt(),
+            kinetic_coefficient: (self.kinetic_coefficient * other.kinetic_coefficient).sqrt(),
+        }
+    }
+
+    /// Checks the coefficients.
+    ///
+    /// # Errors
+    /// [`CoreError::NotFinite`] or [`CoreError::OutOfRange`] (field `friction.static` or
+    /// `friction.kinetic`) for a NaN, infinite or negative coefficient, or μ_k > μ_s.
+    pub fn validate(&self) -> Result<(), CoreError> {
+        let s = finite("friction.static", self.static_coefficient)?;
+        let k = finite("friction.kinetic", self.kinetic_coefficient)?;
+        if s < 0.0 {
+            return Err(CoreError::OutOfRange {
+                field: "friction.static",
+                value: s,
+                expected: "μ_s >= 0",
+            });
+        }
+        if !(0.0..=s).contains(&k) {
+            return Err(CoreError::OutOfRange {
+                field: "friction.kinetic",
+                value: k,
+                expected: "0 <= μ_k <= μ_s",
+            });
+        }
+        Ok(())
+    }
 }
 
 impl Material {
@@ -102,6 +172,12 @@ impl Material {
     #[must_use]
     pub fn restitution(&self) -> Real {
         self.restitution
+    }
+
+    /// Coulomb friction of the material's surface (default none).
+    #[must_use]
+    pub fn friction(&self) -> Friction {
+        self.friction
     }
 
     /// The dent threshold as given.
@@ -212,6 +288,9 @@ pub struct MaterialBuilder {
     /// Coefficient of restitution in (0, 1]. Default 1.
     #[serde(default = "default_restitution")]
     pub restitution: Real,
+    /// Coulomb friction. Default none.
+    #[serde(default)]
+    pub friction: Friction,
     /// Dent threshold. Default none.
     #[serde(default)]
     pub dent: DentThreshold,
@@ -238,6 +317,7 @@ impl MaterialBuilder {
             density: None,
             young_modulus: None,
             restitution: default_restitution(),
+            friction: Friction::NONE,
             dent: DentThreshold::None,
             fracture: FractureThreshold::None,
         }
@@ -273,6 +353,12 @@ impl MaterialBuilder {
         self
     }
 
+    /// Coulomb friction: static and kinetic coefficients (μ_k ≤ μ_s).
+    pub fn friction(mut self, static_coefficient: Real, kinetic_coefficient: Real) -> Self {
+        self.friction = Friction::new(static_coefficient, kinetic_coefficient);
+        self
+    }
+
     /// Dent threshold.
     pub fn dent(mut self, dent: DentThreshold) -> Self {
         self.dent = dent;
@@ -294,7 +380,8 @@ impl MaterialBuilder {
     /// [`CoreError::Missing`] without a modulus or without mass and density,
     /// [`CoreError::MassAndDensity`] with both, [`CoreError::NotFinite`] /
     /// [`CoreError::NotPositive`] for NaN, infinite, zero or negative numbers,
-    /// [`CoreError::OutOfRange`] for a restitution outside (0, 1], and
+    /// [`CoreError::OutOfRange`] for a restitution outside (0, 1] or a friction coefficient
+    /// below zero or μ_k > μ_s, and
     /// [`CoreError::FractureNotAboveDent`] when both thresholds are strains (a yield stress
     /// counts as the strain σ_y / Y) and the fracture strain is not larger.
     pub fn build(self) -> Result<Material, CoreError> {
@@ -318,6 +405,7 @@ impl MaterialBuilder {
                 expected: "0 < e <= 1",
             });
         }
+        self.friction.validate()?;
         match self.dent {
             DentThreshold::None => {}
             DentThreshold::Strain(s) => {
@@ -342,6 +430,7 @@ impl MaterialBuilder {
             mass,
             young_modulus,
             restitution: e,
+            friction: self.friction,
             dent: self.dent,
             fracture: self.fracture,
         };
@@ -376,6 +465,7 @@ impl From<Material> for MaterialBuilder {
             density,
             young_modulus: Some(m.young_modulus),
             restitution: m.restitution,
+            friction: m.friction,
             dent: m.dent,
             fracture: m.fracture,
         }

@@ -74,6 +74,18 @@ impl InternalDamping {
     }
 }
 
+/// The friction of one pair of materials (by name, in either order), overriding the mixing
+/// rule ([`Friction::mix`](acme_core::Friction::mix), the geometric mean of each coefficient).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct FrictionPair {
+    /// One material's name.
+    pub a: String,
+    /// The other's (the same name for a material against itself).
+    pub b: String,
+    /// Their friction.
+    pub friction: acme_core::Friction,
+}
+
 /// How bodies push on each other.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub enum ContactModel {
@@ -111,6 +123,10 @@ pub struct SimConfig {
     /// The dashpot on every internal spring, which damps the lattice's own vibration.
     /// Default: [`InternalDamping::FromRestitution`] (modern), none (classic).
     pub internal_damping: InternalDamping,
+    /// Friction of material pairs that the mixing rule should not decide (default none).
+    /// Friction acts in modern mode on the embedded-surface contact; classic mode is
+    /// frictionless, as the thesis.
+    pub friction_pairs: Vec<FrictionPair>,
     /// Uniform gravity (m/s²), default zero.
     pub gravity: Vector,
     /// Classic affected-front skipping: particles not yet reached by a collision skip force
@@ -129,6 +145,24 @@ pub struct SimConfig {
 }
 
 impl SimConfig {
+    /// The friction between materials `a` and `b`: a [`FrictionPair`] that names them, else
+    /// the mixing rule; none in classic mode.
+    #[must_use]
+    pub fn friction_between(
+        &self,
+        a: &acme_core::Material,
+        b: &acme_core::Material,
+    ) -> acme_core::Friction {
+        if self.mode == Mode::Classic {
+            return acme_core::Friction::NONE;
+        }
+        let (na, nb) = (a.name(), b.name());
+        self.friction_pairs
+            .iter()
+            .find(|p| (p.a == na && p.b == nb) || (p.a == nb && p.b == na))
+            .map_or_else(|| a.friction().mix(b.friction()), |p| p.friction)
+    }
+
     /// The corrected model (the default).
     #[must_use]
     pub fn modern() -> Self {
@@ -142,6 +176,7 @@ impl SimConfig {
             contact: ContactModel::Surface { beta: 1.0 },
             damping: ContactDamping::WaltonBraun,
             internal_damping: InternalDamping::FromRestitution,
+            friction_pairs: Vec::new(),
             gravity: Vector::ZERO,
             skip_unaffected: false,
             energy_blowup: 10.0,
@@ -163,6 +198,7 @@ impl SimConfig {
             contact: ContactModel::Bumper { tolerance: None },
             damping: ContactDamping::ClassicSpring,
             internal_damping: InternalDamping::None,
+            friction_pairs: Vec::new(),
             gravity: Vector::ZERO,
             skip_unaffected: true,
             energy_blowup: 10.0,

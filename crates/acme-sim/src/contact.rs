@@ -57,12 +57,15 @@ use glam::DMat3;
 use crate::dissipation::{ContactDamping, WaltonBraun, dashpot_ratio};
 
 /// History of one body pair (or body–obstacle) contact for pair-level damping.
-#[derive(Clone, Debug, Default)]
+#[derive(Clone, Debug)]
 pub(crate) struct PairHistory {
-    /// Unit normal from A to B (or out of the obstacle) at first touch.
-    pub normal: Vector,
-    /// Separation of the centres of mass along `normal` at first touch.
-    pub touch: Real,
+    /// The approach δ so far: the shortening of the centres' separation along the contact
+    /// normal, summed pass by pass since first touch (so motion along the contact, a slide or
+    /// a roll, is no approach).
+    pub approach: Real,
+    /// The centres' separation at the last pass (B's centre less A's; for an obstacle, the
+    /// wall's travel less the body's centre).
+    pub separation: Option<Vector>,
     /// Largest approach so far.
     pub delta_max: Real,
     /// The loading curve (δ, F), δ increasing.
@@ -73,11 +76,27 @@ pub(crate) struct PairHistory {
     pub dashpot: Option<(Real, Real)>,
 }
 
+impl Default for PairHistory {
+    /// A contact that has just begun: the loading curve starts at (0, 0).
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
 impl PairHistory {
-    pub fn new(normal: Vector, touch: Real) -> Self {
+    /// Adds the step's approach along `normal` for the centres' separation `now`; returns δ.
+    pub fn advance(&mut self, now: Vector, normal: Vector) -> Real {
+        if let Some(before) = self.separation {
+            self.approach -= (now - before).dot(normal);
+        }
+        self.separation = Some(now);
+        self.approach
+    }
+
+    pub fn new() -> Self {
         Self {
-            normal,
-            touch,
+            approach: 0.0,
+            separation: None,
             delta_max: 0.0,
             load: vec![(0.0, 0.0)],
             speed_in: 0.0,
@@ -256,22 +275,27 @@ pub(crate) fn step_allowance(v: Vector, a: Vector, normal: Vector, dt: Real, l: 
     2.0 * (v.dot(normal).abs() * dt + 0.5 * a.length() * dt * dt) + 1e-6 * l
 }
 
-/// The damping force of a pair along the line of its centres, on the body whose elastic
-/// contact force along that line is `f_line`: `(λ − 1)·f_line`, the part of the contact force
-/// the pair model takes away. It acts on the body's centre of mass (every particle in
-/// proportion to its mass, [`spread_by_mass`]), and only while the pair separates (`rate` < 0,
-/// the approach rate of the centres); zero in the first force pass (`dt` = 0).
+/// The damping force of a pair along its contact normal, on the body whose elastic contact
+/// force along the normal is `f_line`: `(λ − 1)·f_line`, the part of the contact force the pair
+/// model takes away. It acts as a rigid wrench at the contact point ([`spread_rigid`]: every
+/// particle accelerated as the body would be, rigid, under that force there), and only while
+/// the pair separates (`rate` < 0, the rigid approach rate at the contact point); zero in the
+/// first force pass (`dt` = 0).
 ///
-/// Why on the centres and not on the patches: the pair model's λ follows the approach of the
-/// centres, but the surfaces in contact do not move with them. At the start of every rebound
-/// the bulk behind the contact still compresses it, and a body resting on a support vibrates
-/// against it while its centre stands still. A factor λ < 1 on the patch forces while the
-/// surfaces close in brakes them less than the elastic force would, and pumps energy into the
-/// vibration (issue 11: a disc dropped on the floor climbed back above its drop energy while
-/// resting, a pile of 25 discs to +1405 %). On the centres the damping force sees exactly the
-/// motion it opposes, so its power `(λ − 1)·f_line·rate` is never positive, and the centres
-/// move as under the scaled force, so the pair's restitution is what the model sets. A
-/// uniform force (the same acceleration for every particle) excites no vibration.
+/// Why not on the patches: the pair model's λ follows the approach of the bodies, but the
+/// surfaces in contact do not move with them. At the start of every rebound the bulk behind
+/// the contact still compresses it, and a body resting on a support vibrates against it while
+/// it stands still. A factor λ < 1 on the patch forces while the surfaces close in brakes them
+/// less than the elastic force would, and pumps energy into the vibration (issue 11: a disc
+/// dropped on the floor climbed back above its drop energy while resting, a pile of 25 discs
+/// to +1405 %). As a rigid wrench the damping force sees exactly the motion it opposes, so its
+/// power `(λ − 1)·f_line·rate` is never positive, it excites no vibration, and, applied to both
+/// bodies at the same point, it keeps momentum and angular momentum.
+///
+/// Why at the contact point along the contact normal, not along the line of the centres: a
+/// block sliding on a long slab moves its centre along the slab, and the line of the centres
+/// turns; damping along it acted as friction on a frictionless pair (measured: a block
+/// launched at 0.2 m/s stopped within 11 mm).
 pub(crate) fn centre_damping(lambda: Real, f_line: Real, rate: Real, dt: Real) -> Real {
     if lambda >= 1.0 || rate >= 0.0 || dt <= 0.0 {
         return 0.0;
@@ -279,16 +303,80 @@ pub(crate) fn centre_damping(lambda: Real, f_line: Real, rate: Real, dt: Real) -
     (lambda - 1.0) * f_line
 }
 
-/// Adds `force` to `body`'s particle forces in proportion to their masses (a uniform
-/// acceleration `force / mass`; `mass` is the body's total, which the caller has at hand).
-pub(crate) fn spread_by_mass(
+/// A body's rigid motion: its mass, centre of mass, velocity and the angular velocity
+/// `ω = I⁻¹·L` about the centre (I the inertia tensor there, L the angular momentum). A force
+/// spread over the body as a rigid wrench ([`spread_rigid`]) does the power `F·u(P)` on it,
+/// `u(P) = v + ω × (P − c)` the rigid velocity at its point P.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Rigid {
+    pub mass: Real,
+    pub com: Vector,
+    pub velocity: Vector,
+    pub omega: Vector,
+    /// I⁻¹, or `None` when I is singular (one particle, or all on a line).
+    pub inertia_inv: Option<DMat3>,
+}
+
+impl Rigid {
+    /// Two passes over `body`'s particles.
+    pub(crate) fn of(body: &acme_core::Body) -> Self {
+        let p = &body.particles;
+        let (mut m, mut moment, mut momentum) = (0.0, Vector::ZERO, Vector::ZERO);
+        for ((&x, &v), &mi) in p.position.iter().zip(&p.velocity).zip(&p.mass) {
+            m += mi;
+            moment += mi * x;
+            momentum += mi * v;
+        }
+        let (com, velocity) = (moment / m, momentum / m);
+        let mut inertia = DMat3::ZERO;
+        let mut l = Vector::ZERO;
+        for ((&x, &v), &mi) in p.position.iter().zip(&p.velocity).zip(&p.mass) {
+            let r = x - com;
+            inertia += mi
+                * (DMat3::from_diagonal(Vector::splat(r.length_squared()))
+                    - DMat3::from_cols(r * r.x, r * r.y, r * r.z));
+            l += mi * r.cross(v - velocity);
+        }
+        let scale = inertia.x_axis.x + inertia.y_axis.y + inertia.z_axis.z;
+        let det = inertia.determinant();
+        let inertia_inv =
+            (scale > 0.0 && det.abs() > 1e-12 * scale.powi(3)).then(|| inertia.inverse());
+        let omega = inertia_inv.map_or(Vector::ZERO, |inv| inv * l);
+        Self {
+            mass: m,
+            com,
+            velocity,
+            omega,
+            inertia_inv,
+        }
+    }
+
+    /// The rigid velocity at `point`.
+    pub(crate) fn velocity_at(&self, point: Vector) -> Vector {
+        self.velocity + self.omega.cross(point - self.com)
+    }
+}
+
+/// Adds `force`, acting at `point`, to `body`'s particle forces as a rigid wrench: each particle
+/// gets `mᵢ·(F/M + α × (xᵢ − c))` with `α = I⁻¹·((P − c) × F)`, so the body's momentum and
+/// angular momentum change as under the force at P, and the distribution excites no vibration.
+pub(crate) fn spread_rigid(
     body: &acme_core::Body,
-    mass: Real,
+    rigid: &Rigid,
+    point: Vector,
     force: Vector,
     into: &mut [Vector],
 ) {
-    for (f, mi) in into.iter_mut().zip(&body.particles.mass) {
-        *f += force * (*mi / mass);
+    let a = force / rigid.mass;
+    let alpha = rigid
+        .inertia_inv
+        .map_or(Vector::ZERO, |inv| inv * (point - rigid.com).cross(force));
+    for ((f, mi), x) in into
+        .iter_mut()
+        .zip(&body.particles.mass)
+        .zip(&body.particles.position)
+    {
+        *f += *mi * (a + alpha.cross(*x - rigid.com));
     }
 }
 
@@ -368,7 +456,7 @@ mod tests {
 
     #[test]
     fn elastic_pair_is_not_scaled() {
-        let mut h = PairHistory::new(Vector::X, 1.0);
+        let mut h = PairHistory::new();
         for damping in [ContactDamping::WaltonBraun, ContactDamping::Dashpot] {
             assert_eq!(h.scale(damping, 1.0, 1.0, 0.1, 1.0, 5.0), 1.0);
             assert_eq!(h.scale(damping, 1.0, 1.0, 0.05, -1.0, 2.0), 1.0);
@@ -377,7 +465,7 @@ mod tests {
 
     #[test]
     fn dashpot_loads_elastically_and_never_pulls() {
-        let mut h = PairHistory::new(Vector::X, 1.0);
+        let mut h = PairHistory::new();
         let d = ContactDamping::Dashpot;
         // Loading at 2 m/s records the curve F = 10⁴ N/m · δ and is not scaled.
         for i in 1..=10 {

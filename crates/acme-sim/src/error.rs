@@ -154,6 +154,8 @@ pub enum SimError {
 pub enum EnergySource {
     /// The contact damping did positive work in a step.
     ContactDamping,
+    /// Friction did positive work in a step.
+    Friction,
     /// The internal springs' dashpots did positive work in a step.
     InternalDamping,
     /// Dents and fractures raised the springs' energy.
@@ -167,6 +169,7 @@ impl std::fmt::Display for EnergySource {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.write_str(match self {
             Self::ContactDamping => "the contact damping",
+            Self::Friction => "friction",
             Self::InternalDamping => "the internal springs' dashpots",
             Self::Damage => "dents and fractures",
             Self::Integration => {

@@ -101,6 +101,8 @@ struct Placed {
 #[derive(Clone, Debug, Default)]
 pub(crate) struct Obstacles {
     placed: Vec<Placed>,
+    /// Friction set for an obstacle (else a body's own material's against it).
+    friction: Vec<Option<acme_core::Friction>>,
     /// Each obstacle where it is now.
     pub(crate) current: Vec<Obstacle>,
 }
@@ -117,6 +119,7 @@ impl Obstacles {
             velocity: Vector::ZERO,
         });
         self.current.push(obstacle);
+        self.friction.push(None);
         self.current.len() - 1
     }
 
@@ -201,6 +204,30 @@ impl Obstacles {
     /// body's approach to the obstacle relative to it.
     pub(crate) fn travel(&self, i: usize) -> Vector {
         self.placed[i].travel_to_base + self.placed[i].offset
+    }
+
+    /// The friction set for obstacle `i`, if any.
+    pub(crate) fn friction(&self, i: usize) -> Option<acme_core::Friction> {
+        self.friction.get(i).copied().flatten()
+    }
+
+    /// Sets obstacle `i`'s friction against every body.
+    pub(crate) fn set_friction(
+        &mut self,
+        i: usize,
+        friction: acme_core::Friction,
+    ) -> Result<(), SimError> {
+        friction.validate()?;
+        let count = self.len();
+        let slot = self
+            .friction
+            .get_mut(i)
+            .ok_or_else(|| SimError::InvalidParameter {
+                field: "obstacle",
+                reason: format!("no obstacle {i} (there are {count})"),
+            })?;
+        *slot = Some(friction);
+        Ok(())
     }
 
     /// Motion of obstacle `i`.

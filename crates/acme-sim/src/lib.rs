@@ -81,6 +81,7 @@ pub mod dissipation;
 mod error;
 mod events;
 mod forces;
+mod friction;
 pub mod integrate;
 pub mod kinematics;
 mod pipeline;
@@ -91,7 +92,7 @@ mod validate;
 mod world;
 
 pub use analysis::AnalysisError;
-pub use config::{ContactModel, InternalDamping, SimConfig, TimestepRule};
+pub use config::{ContactModel, FrictionPair, InternalDamping, SimConfig, TimestepRule};
 pub use dissipation::ContactDamping;
 pub use error::{BodyItem, EnergySource, SimError};
 pub use events::{Event, Partner};

@@ -49,6 +49,9 @@ pub struct StepReport {
     /// on the centres of mass times their approach over the step (see
     /// [`ContactDamping`](crate::ContactDamping)).
     pub damping_work: Real,
+    /// Work of friction in this step (J), never positive: the energy the sliding contacts'
+    /// spring–sliders gave up (see `Friction` in acme-core and docs/contact.md).
+    pub friction_work: Real,
     /// Work of the internal springs' dashpots in this step (J), never positive: `−Σ c·ḋ²·dt`
     /// at the half-step velocities the dashpots saw (see
     /// [`InternalDamping`](crate::InternalDamping)).
@@ -65,8 +68,8 @@ pub struct StepReport {
 /// The energy account of a run from its first step (J): the mechanical energy then, the work
 /// of each force that is not conservative since, and what is left over.
 ///
-/// `residual = now − start − (contact_damping + internal_damping + damage + external)` is the
-/// energy no
+/// `residual = now − start − (contact_damping + friction + internal_damping + damage +
+/// external)` is the energy no
 /// force accounts for: the integrator's error on the elastic forces (springs and contact
 /// layers), which oscillates about zero for a stable step, plus any energy a stage made. It is
 /// what the watchdog checks ([`SimConfig::energy_balance`](crate::SimConfig::energy_balance)).
@@ -80,6 +83,8 @@ pub struct WorkAccount {
     pub contact_damping: Real,
     /// Σ [`StepReport::internal_damping_work`]: the springs' dashpots (≤ 0).
     pub internal_damping: Real,
+    /// Σ [`StepReport::friction_work`]: friction (≤ 0).
+    pub friction: Real,
     /// Σ [`StepReport::damage_work`]: dents and fractures.
     pub damage: Real,
     /// Σ [`StepReport::external_work`]: the moving obstacles.
@@ -90,13 +95,17 @@ pub struct WorkAccount {
 }
 
 impl WorkAccount {
-    /// The energy no force accounts for: `now − start − (contact_damping + internal_damping +
-    /// damage + external)`.
+    /// The energy no force accounts for: `now − start − (contact_damping + friction +
+    /// internal_damping + damage + external)`.
     #[must_use]
     pub fn residual(&self) -> Real {
         self.now
             - self.start
-            - (self.contact_damping + self.internal_damping + self.damage + self.external)
+            - (self.contact_damping
+                + self.friction
+                + self.internal_damping
+                + self.damage
+                + self.external)
     }
 
     /// The residual as a fraction of [`scale`](Self::scale) (0 when the scale is 0).

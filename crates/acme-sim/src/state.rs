@@ -12,6 +12,7 @@ use crate::contact::PairHistory;
 use crate::dissipation::WaltonBraun;
 use crate::events::Partner;
 use crate::forces::{SpringExtremes, SpringScratch};
+use crate::friction::Slider;
 use crate::integrate::Integrator;
 use crate::kinematics::Reaction;
 use crate::report::ContactForce;
@@ -78,6 +79,9 @@ impl<K> Default for BumperMaps<K> {
     }
 }
 
+/// A friction slider: the patch's body, its partner, the patch.
+pub(crate) type SliderKey = (BodyHandle, Partner, u32);
+
 /// What the contact stages remember from one force pass to the next.
 #[derive(Clone, Debug, Default)]
 pub(crate) struct ContactState {
@@ -92,6 +96,8 @@ pub(crate) struct ContactState {
     pub(crate) patch_offsets: HashMap<PatchKey, (Real, Real)>,
     /// Pair-level damping history per body pair or body–obstacle contact.
     pub(crate) pair_history: BTreeMap<(BodyHandle, Partner), PairHistory>,
+    /// Friction sliders per patch in contact: (the patch's body, its partner, the patch).
+    pub(crate) sliders: HashMap<SliderKey, Slider>,
     /// The contact forces of the last pass.
     pub(crate) ledger: ContactLedger,
 }
@@ -110,6 +116,8 @@ impl ContactState {
         self.obstacle_bumpers.history.retain(|&(a, _, _), _| a != h);
         self.obstacle_bumpers.offsets.retain(|&(a, _, _), _| a != h);
         self.patch_offsets.retain(|&(a, b, _), _| a != h && b != h);
+        self.sliders
+            .retain(|&(a, p, _), _| a != h && p != Partner::Body(h));
         self.pair_history
             .retain(|&(a, p), _| a != h && p != Partner::Body(h));
     }
@@ -143,6 +151,8 @@ pub(crate) struct ContactLedger {
     pub(crate) obstacle_total: Real,
     /// Work of the contact damping this pass (StepReport.damping_work, ≤ 0).
     pub(crate) damping_work: Real,
+    /// Work of friction this pass (StepReport.friction_work, ≤ 0).
+    pub(crate) friction_work: Real,
     /// Elastic energy of the contact layers at this pass (Energy.contact).
     pub(crate) contact_energy: Real,
     /// The bodies' load on each obstacle at this pass, by obstacle index.
@@ -156,6 +166,7 @@ impl ContactLedger {
         self.body_total = 0.0;
         self.obstacle_total = 0.0;
         self.damping_work = 0.0;
+        self.friction_work = 0.0;
         self.contact_energy = 0.0;
         self.obstacle_loads
             .iter_mut()

@@ -3,7 +3,7 @@
 //! and writes); the state they carry from step to step lives in `state.rs`.
 
 use acme_collide::{Obstacle, SceneExtents, VoxelBroadphase};
-use acme_core::{BodyBuilder, BodyHandle, Mode, Scene};
+use acme_core::{BodyBuilder, BodyHandle, Friction, Mode, Scene};
 use acme_shape::{Dim, Real, Vector};
 
 use crate::SimError;
@@ -129,6 +129,16 @@ impl Simulation {
         motion: PrescribedMotion,
     ) -> Result<(), SimError> {
         self.obstacles.set_motion(i, motion, self.time)
+    }
+
+    /// Sets the friction between obstacle `i` and every body (by default a body meets an
+    /// obstacle with its own material's friction; friction acts in modern mode only).
+    ///
+    /// # Errors
+    /// [`SimError::InvalidParameter`] for no obstacle `i`; [`SimError::Core`] for a bad
+    /// coefficient (named).
+    pub fn set_obstacle_friction(&mut self, i: usize, friction: Friction) -> Result<(), SimError> {
+        self.obstacles.set_friction(i, friction)
     }
 
     /// How obstacle `i` moves (`None` for no such obstacle).
@@ -396,6 +406,7 @@ impl Simulation {
             contact_force: self.contacts.ledger.body_total,
             obstacle_force: self.contacts.ledger.obstacle_total,
             damping_work: self.contacts.ledger.damping_work,
+            friction_work: self.contacts.ledger.friction_work,
             internal_damping_work: self.dashpot_power * dt,
             external_work: 0.5 * (external_start + self.external_power()) * dt + hold_work,
             damage_work,
@@ -509,12 +520,14 @@ impl Simulation {
         self.dashpot_power = springs::spring_pass(bodies, &mut self.states, &self.config, dt);
         c.ledger.begin();
         let mut touching = Touching::new();
+        let sliders_then = std::mem::take(&mut c.sliders);
         contact::body_contacts(
             bodies,
             &mut self.states,
             &mut c.bumpers,
             &mut c.patch_offsets,
             &mut c.pair_history,
+            (&sliders_then, &mut c.sliders),
             &mut c.ledger,
             &mut self.pipeline.broadphase,
             &self.config,
@@ -527,6 +540,7 @@ impl Simulation {
             &mut self.states,
             &mut c.obstacle_bumpers,
             &mut c.pair_history,
+            (&sliders_then, &mut c.sliders),
             &mut c.ledger,
             &self.config,
             dt,
@@ -603,6 +617,9 @@ fn validate_config(c: &SimConfig) -> Result<(), SimError> {
             "internal_damping",
             format!("the ratio must be ≥ 0 and finite, got {z}"),
         );
+    }
+    for pair in &c.friction_pairs {
+        pair.friction.validate()?;
     }
     if !c.gravity.is_finite() {
         return bad("gravity", "must be finite".into());

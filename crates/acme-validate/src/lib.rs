@@ -28,6 +28,7 @@ pub mod damping;
 pub mod dynamics;
 mod error;
 pub mod fracture;
+pub mod friction;
 pub mod hertz;
 pub mod lattice;
 pub mod runner;

@@ -24,7 +24,7 @@ use crate::{CaseResult, Fallible, Size, Status, ValidateError, markdown_table};
 type Group = fn(Size) -> (Vec<CaseResult>, Vec<String>);
 
 /// Every group, in the order of the table: one module of acme-validate each.
-const TABLE: [(&str, Group); 5] = [
+const TABLE: [(&str, Group); 6] = [
     ("lattice", crate::lattice::cases),
     ("dynamics", crate::dynamics::cases),
     ("damping", crate::damping::cases),
@@ -32,10 +32,13 @@ const TABLE: [(&str, Group); 5] = [
     ("fracture", |size| {
         (crate::fracture::cases(size), Vec::new())
     }),
+    ("friction", |size| {
+        (crate::friction::cases(size), Vec::new())
+    }),
 ];
 
 /// The groups' names, in the order they run: `lattice`, `dynamics`, `damping`, `hertz`,
-/// `fracture`.
+/// `fracture`, `friction`.
 pub fn groups() -> impl Iterator<Item = &'static str> {
     TABLE.iter().map(|(name, _)| *name)
 }

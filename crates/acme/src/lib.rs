@@ -46,8 +46,8 @@ pub use glam;
 pub mod prelude {
     pub use acme_collide::Obstacle;
     pub use acme_core::{
-        Body, BodyBuilder, BodyHandle, CoreError, DentThreshold, FractureThreshold, LatticeOptions,
-        Material, MaterialBuilder, Mode, Resolution, Scene, Stencil,
+        Body, BodyBuilder, BodyHandle, CoreError, DentThreshold, FractureThreshold, Friction,
+        LatticeOptions, Material, MaterialBuilder, Mode, Resolution, Scene, Stencil,
     };
     pub use acme_shape::{
         CellGrid, CellState, Circle, Dim, FillMethod, NurbsCurve, NurbsSurface, PolyMesh, Polygon,
@@ -57,9 +57,9 @@ pub mod prelude {
         ElasticSphere, HertzReference, ImpactMeasurement, ImpactMeter, Piece, Tally, pieces,
     };
     pub use acme_sim::{
-        ContactDamping, ContactModel, Energy, EnergySource, Event, HoldId, Integrator,
-        InternalDamping, Partner, PrescribedMotion, Reaction, SimConfig, SimError, Simulation,
-        StepReport, TimestepRule, WorkAccount,
+        ContactDamping, ContactModel, Energy, EnergySource, Event, FrictionPair, HoldId,
+        Integrator, InternalDamping, Partner, PrescribedMotion, Reaction, SimConfig, SimError,
+        Simulation, StepReport, TimestepRule, WorkAccount,
     };
     pub use glam::{DMat3, DQuat, DVec2, DVec3};
 

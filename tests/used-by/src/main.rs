@@ -63,6 +63,67 @@ fn collide(restitution: f64) -> Result<Outcome, Box<dyn std::error::Error>> {
     })
 }
 
+/// A 1 cm square block (2D) with μ = 0.3 resting on a floor is launched at `v0`; returns how
+/// far it slides and the floor's mean vertical load over its weight while it rests first.
+fn slide(v0: f64) -> Result<(f64, f64), Box<dyn std::error::Error>> {
+    let g = 9.81;
+    let block = Material::builder("block")
+        .density(1000.0)
+        .young_modulus(1e6)
+        .restitution(0.5)
+        .friction(0.3, 0.3)
+        .build()?;
+    let square = Polygon::new(vec![
+        DVec2::new(-0.005, 1e-4),
+        DVec2::new(0.005, 1e-4),
+        DVec2::new(0.005, 0.0101),
+        DVec2::new(-0.005, 0.0101),
+    ])?;
+    let config = SimConfig {
+        gravity: Vector::new(0.0, -g, 0.0),
+        ..SimConfig::modern()
+    };
+    let mut sim = Simulation::new(Scene::new(Dim::Two), config)?;
+    let h = sim.add_body(&Body::builder(&Solid::from_shell(square), &block).cells(16))?;
+    let floor = sim.add_obstacle(Obstacle::HalfSpace {
+        point: Vector::ZERO,
+        normal: Vector::Y,
+    })?;
+    sim.run_until(0.02)?;
+    let (mut impulse, mut time) = (0.0, 0.0);
+    while sim.time() < 0.04 {
+        let r = sim.step()?;
+        impulse += sim.obstacle_loads()[floor].force.y * r.dt;
+        time += r.dt;
+    }
+    let weight = sim.scene().get(h).ok_or("no block")?.total_mass() * g;
+    let centre = |sim: &Simulation| -> Result<(f64, f64), Box<dyn std::error::Error>> {
+        let b = sim.scene().get(h).ok_or("no block")?;
+        let m = b.total_mass();
+        let x: f64 = b
+            .particles
+            .position
+            .iter()
+            .zip(&b.particles.mass)
+            .map(|(x, m)| x.x * m)
+            .sum();
+        Ok((x / m, b.momentum().x / m))
+    };
+    let x0 = centre(&sim)?.0;
+    sim.scene_mut()
+        .get_mut(h)
+        .ok_or("no block")?
+        .set_velocity(Vector::new(v0, 0.0, 0.0), Vector::ZERO)?;
+    let t0 = sim.time();
+    while sim.time() < t0 + 0.5 {
+        sim.step()?;
+        if centre(&sim)?.1 <= 0.0 && sim.time() > t0 + 0.01 {
+            break;
+        }
+    }
+    Ok((centre(&sim)?.0 - x0, -impulse / time / weight))
+}
+
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut failed = Vec::new();
     let (mut passed, mut checks) = (0, 0);
@@ -74,6 +135,20 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             failed.push(what);
         }
     };
+    {
+        let v0: f64 = 0.3;
+        let (d, load) = slide(v0)?;
+        let expected = v0 * v0 / (2.0 * 0.3 * 9.81);
+        println!(
+            "used-by: block slid {d:.6} m (v0²/(2μg) = {expected:.6} m), floor load {load:.4} W"
+        );
+        // docs/contact.md §8c: within 2 % of Coulomb; §8b: the floor carries the weight.
+        check(
+            (d / expected - 1.0).abs() <= 0.02,
+            format!("slid {d} m against {expected} m"),
+        );
+        check((load - 1.0).abs() <= 0.01, format!("floor load {load} W"));
+    }
     for e_set in [1.0, 0.8] {
         let o = collide(e_set)?;
         let tc = o

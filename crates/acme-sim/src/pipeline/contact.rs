@@ -11,12 +11,15 @@ use acme_shape::{Real, Vector};
 use crate::SimError;
 use crate::config::{ContactModel, SimConfig};
 use crate::contact::{
-    PairHistory, bumper_force, centre_damping, grown_offset, linearised_weights, solve,
-    spread_by_mass, step_allowance,
+    PairHistory, Rigid, bumper_force, centre_damping, grown_offset, linearised_weights, solve,
+    spread_rigid, step_allowance,
 };
 use crate::dissipation::WaltonBraun;
 use crate::events::Partner;
-use crate::state::{BodyState, BodyStates, BumperKey, BumperMaps, ContactLedger, PatchKey};
+use crate::friction::{Slider, TANGENTIAL_RATIO, slide};
+use crate::state::{
+    BodyState, BodyStates, BumperKey, BumperMaps, ContactLedger, PatchKey, SliderKey,
+};
 
 /// The broadphases' scratch memory, kept between passes.
 pub(crate) struct Broadphases {
@@ -66,6 +69,7 @@ pub(crate) fn body_contacts(
     bumpers: &mut BumperMaps<BumperKey>,
     patch_offsets: &mut HashMap<PatchKey, (Real, Real)>,
     pair_history: &mut BTreeMap<(BodyHandle, Partner), PairHistory>,
+    sliders: (&HashMap<SliderKey, Slider>, &mut HashMap<SliderKey, Slider>),
     ledger: &mut ContactLedger,
     broadphase: &mut Broadphases,
     config: &SimConfig,
@@ -84,6 +88,7 @@ pub(crate) fn body_contacts(
             states,
             patch_offsets,
             pair_history,
+            sliders,
             ledger,
             &mut broadphase.patch_grid,
             config,
@@ -202,6 +207,7 @@ fn surface_contacts(
     states: &mut BodyStates,
     patch_offsets: &mut HashMap<PatchKey, (Real, Real)>,
     pair_history: &mut BTreeMap<(BodyHandle, Partner), PairHistory>,
+    sliders: (&HashMap<SliderKey, Slider>, &mut HashMap<SliderKey, Slider>),
     ledger: &mut ContactLedger,
     patch_grid: &mut GridBroadphase,
     config: &SimConfig,
@@ -238,6 +244,7 @@ fn surface_contacts(
     };
     let by_index: HashMap<u32, BodyHandle> = handles.iter().map(|h| (h.index, *h)).collect();
     let mut offsets_now: HashMap<PatchKey, (Real, Real)> = HashMap::new();
+    let (sliders_then, sliders_now) = sliders;
     for bc in &list.contacts {
         let (ha, hb) = (by_index[&bc.a], by_index[&bc.b]);
         // Nearest partner of each patch on either side.
@@ -300,22 +307,76 @@ fn surface_contacts(
         }
         let key = (ha, Partner::Body(hb));
         touching.insert(key);
-        let ((ma, ca, pa), (mb, cb, pb)) = (motion(ba), motion(bb));
-        let hist = pair_history.entry(key).or_insert_with(|| {
-            let d = cb - ca;
-            let n = d.normalize_or_zero();
-            PairHistory::new(n, d.dot(n))
-        });
-        let delta = hist.touch - (cb - ca).dot(hist.normal);
-        let rate = -(pb / mb - pa / ma).dot(hist.normal);
-        let f_el: Real = pushes.iter().map(|p| p.force.dot(hist.normal).abs()).sum();
+        // The pair's damping works on the contact as a whole (contact.rs, `centre_damping`):
+        // along the contact normal n (the elastic force on A, reversed), on the rigid
+        // approach of the two bodies at the contact point P (the force-weighted centroid of
+        // the pushing patches).
+        let (ra, rb) = (Rigid::of(ba), Rigid::of(bb));
+        let (ma, mb) = (ra.mass, rb.mass);
+        let mut elastic_on_a = Vector::ZERO;
+        let (mut point, mut weight) = (Vector::ZERO, 0.0);
+        for push in &pushes {
+            let f = push.force.length();
+            point += f * push.point;
+            weight += f;
+            elastic_on_a += match push.side {
+                Side::A => push.force,
+                Side::B => -push.force,
+            };
+        }
+        let point = if weight > 0.0 {
+            point / weight
+        } else {
+            0.5 * (ra.com + rb.com)
+        };
+        let n = (-elastic_on_a).normalize_or_zero();
+        let rate = (ra.velocity - rb.velocity).dot(n);
+        let hist = pair_history.entry(key).or_default();
+        let delta = hist.advance(rb.com - ra.com, n);
+        let f_el: Real = pushes.iter().map(|p| p.force.dot(n).abs()).sum();
         let e = ba.material.restitution().min(bb.material.restitution());
         let lambda = hist.scale(config.damping, e, ma * mb / (ma + mb), delta, rate, f_el);
         // The patches feel the elastic force; the pair's damping acts on the centres of mass
         // (contact.rs, `centre_damping`).
+        let friction = config.friction_between(&ba.material, &bb.material);
+        // The normal force a patch carries is its elastic one times the factor the pair
+        // damping leaves of it (`centre_damping`: λ while the pair separates).
+        let c = centre_damping(lambda, elastic_on_a.dot(n), rate, dt);
+        // Its power on the pair is c·w, w the rigid approach at P (a rigid wrench at P does
+        // F·u(P)): applied only where that is never positive.
+        let w = (ra.velocity_at(point) - rb.velocity_at(point)).dot(n);
+        let damped = c != 0.0 && c * w <= 0.0;
+        let factor = if damped { lambda.max(0.0) } else { 1.0 };
         let mut on_a = Vector::ZERO;
         for push in &pushes {
-            let f = push.force;
+            let mut f = push.force;
+            let mut k_extra = 0.0;
+            // Friction: a spring–slider per patch (friction.rs), on the motion of the own
+            // patch against the other surface at the same point, at the new positions.
+            let f_el_patch = f.length();
+            if !friction.is_none() && dt > 0.0 && f_el_patch > 0.0 {
+                let f_n = factor * f_el_patch;
+                let (own_b, own_s, other_b, other_s, own_h, other_h) = match push.side {
+                    Side::A => (ba, &*sa, bb, &*sb, ha, hb),
+                    Side::B => (bb, &*sb, ba, &*sa, hb, ha),
+                };
+                let at = |b: &Body, st: &BodyState, w: &[(u32, Real)]| {
+                    w.iter().fold(Vector::ZERO, |v, (c, wi)| {
+                        let i = *c as usize;
+                        v + *wi * (b.particles.velocity[i] + st.accel_old[i] * dt)
+                    })
+                };
+                let v_rel = at(own_b, own_s, &push.own) - at(other_b, other_s, &push.other);
+                let skey = (own_h, Partner::Body(other_h), push.patch);
+                let mut slider = sliders_then.get(&skey).copied().unwrap_or_default();
+                let k_t = TANGENTIAL_RATIO * push.stiffness;
+                let step = slide(&mut slider, v_rel, f / f_el_patch, dt, k_t, f_n, friction);
+                sliders_now.insert(skey, slider);
+                f += step.force;
+                k_extra = k_t;
+                ledger.friction_work += step.work;
+                ledger.contact_energy += step.stored;
+            }
             let (on, other) = match push.side {
                 Side::A => {
                     on_a += f;
@@ -328,22 +389,18 @@ fn surface_contacts(
             };
             for (c, w) in push.own.iter() {
                 on.force[*c as usize] += *w * f;
-                on.contact_k[*c as usize] += w.abs() * push.stiffness;
+                on.contact_k[*c as usize] += w.abs() * (push.stiffness + k_extra);
             }
             for (c, w) in push.other.iter() {
                 other.force[*c as usize] -= *w * f;
-                other.contact_k[*c as usize] += w.abs() * push.stiffness;
+                other.contact_k[*c as usize] += w.abs() * (push.stiffness + k_extra);
             }
         }
-        let line = (cb - ca).normalize_or_zero();
-        let c = centre_damping(lambda, on_a.dot(line), rate, dt);
-        // Its power on A relative to B is c·rate: it must never be positive (an elastic force
-        // with a component toward B would make it so).
-        if c != 0.0 && c * rate <= 0.0 {
-            spread_by_mass(ba, ma, c * line, &mut sa.force);
-            spread_by_mass(bb, mb, -c * line, &mut sb.force);
-            on_a += c * line;
-            ledger.damping_work += c * rate * dt;
+        if damped {
+            spread_rigid(ba, &ra, point, c * n, &mut sa.force);
+            spread_rigid(bb, &rb, point, -c * n, &mut sb.force);
+            on_a += c * n;
+            ledger.damping_work += c * w * dt;
         }
         ledger.contact_energy += pushes
             .iter()
@@ -375,6 +432,8 @@ struct Push {
     /// Its overlap.
     overlap: Real,
     force: Vector,
+    /// Where it acts: the own patch's centroid.
+    point: Vector,
     stiffness: Real,
     own: Vec<(u32, Real)>,
     other: Vec<(u32, Real)>,
@@ -463,6 +522,7 @@ fn collect_pushes(
             offset,
             overlap,
             force,
+            point: pp.centroid,
             stiffness,
             own: own_w,
             other: other_w,
@@ -481,22 +541,9 @@ pub(super) fn contact_area(body: &Body, area: Real) -> Real {
     }
 }
 
-/// A body's mass, centre of mass and linear momentum in one pass over its particles (the pair
-/// damping needs all three every step; separate calls walked the particles ten times a pair).
-pub(super) fn motion(body: &Body) -> (Real, Vector, Vector) {
-    let p = &body.particles;
-    let (mut m, mut moment, mut momentum) = (0.0, Vector::ZERO, Vector::ZERO);
-    for ((&x, &v), &mi) in p.position.iter().zip(&p.velocity).zip(&p.mass) {
-        m += mi;
-        moment += mi * x;
-        momentum += mi * v;
-    }
-    (m, moment / m, momentum)
-}
-
 /// Velocity and acceleration of patch `p` of `body` at the start of the step: its weights
 /// applied to the particle velocities and to the accelerations that moved them.
-fn patch_motion(body: &Body, state: &BodyState, p: usize) -> (Vector, Vector) {
+pub(super) fn patch_motion(body: &Body, state: &BodyState, p: usize) -> (Vector, Vector) {
     let s = &body.surface;
     let mut v = Vector::ZERO;
     let mut a = Vector::ZERO;

@@ -4,18 +4,19 @@
 use std::collections::{BTreeMap, HashMap, HashSet};
 
 use acme_collide::{PointCloud, obstacle_contacts as find_obstacle_contacts};
-use acme_core::{BodyHandle, BodySet, Mode};
+use acme_core::{BodyHandle, BodySet, Friction, Mode};
 use acme_shape::{Real, Vector};
 
-use super::contact::{Touching, bumper_stiffness, contact_area, motion, tolerance};
+use super::contact::{Touching, bumper_stiffness, contact_area, patch_motion, tolerance};
 use crate::SimError;
 use crate::config::{ContactModel, SimConfig};
 use crate::contact::{
-    PairHistory, bumper_force, centre_damping, grown_offset, spread_by_mass, step_allowance,
+    PairHistory, Rigid, bumper_force, centre_damping, grown_offset, spread_rigid, step_allowance,
 };
 use crate::events::Partner;
+use crate::friction::{Slider, TANGENTIAL_RATIO, slide};
 use crate::kinematics::{Obstacles, Reaction};
-use crate::state::{BodyStates, BumperMaps, ContactLedger, ObstacleKey};
+use crate::state::{BodyStates, BumperMaps, ContactLedger, ObstacleKey, SliderKey};
 
 /// Stage: every body against every obstacle at the current positions. Reads the bodies and
 /// obstacles; adds contact forces and stiffnesses to the body states (and refreshes the
@@ -29,11 +30,13 @@ pub(crate) fn obstacle_contacts(
     states: &mut BodyStates,
     bumpers: &mut BumperMaps<ObstacleKey>,
     pair_history: &mut BTreeMap<(BodyHandle, Partner), PairHistory>,
+    sliders: (&HashMap<SliderKey, Slider>, &mut HashMap<SliderKey, Slider>),
     ledger: &mut ContactLedger,
     config: &SimConfig,
     dt: Real,
     touching: &mut Touching,
 ) -> Result<(), SimError> {
+    let (sliders_then, sliders_now) = sliders;
     ledger
         .obstacle_loads
         .resize(obstacles.len(), Reaction::default());
@@ -56,7 +59,7 @@ pub(crate) fn obstacle_contacts(
         for (oi, obstacle) in obstacles.current.iter().enumerate() {
             let key = (h, Partner::Obstacle(oi));
             // A moving obstacle: the approach is relative to it.
-            let (wall_v, wall_travel) = (obstacles.velocity(oi), obstacles.travel(oi));
+            let wall_v = obstacles.velocity(oi);
             let reference = obstacle.reference_point();
             let mut load = Reaction::default();
             if surface {
@@ -89,16 +92,50 @@ pub(crate) fn obstacle_contacts(
                     continue;
                 }
                 touching.insert(key);
-                let (mass, com, momentum) = motion(body);
-                let com = com - wall_travel;
-                let momentum = momentum - mass * wall_v;
-                let hist = pair_history.entry(key).or_insert_with(|| {
-                    let n = normal_sum.normalize_or_zero();
-                    PairHistory::new(n, com.dot(n))
-                });
-                let delta = hist.touch - com.dot(hist.normal);
-                let rate = -(momentum / mass).dot(hist.normal);
+                // The damping works on the contact as a whole (contact.rs, `centre_damping`):
+                // along the mean normal n, on the approach of the body's centre to the wall.
+                let rigid = Rigid::of(body);
+                let mass = rigid.mass;
+                let n = normal_sum.normalize_or_zero();
+                let rate = -(rigid.velocity - wall_v).dot(n);
+                let hist = pair_history.entry(key).or_default();
+                let delta = hist.advance(obstacles.travel(oi) - rigid.com, -n);
                 let lambda = hist.scale(damping, e, mass, delta, rate, f_el);
+                // Friction: a spring–slider per patch (friction.rs), on the patch's motion
+                // against the obstacle at the new positions.
+                let friction = obstacles.friction(oi).unwrap_or_else(|| {
+                    if config.mode == Mode::Modern {
+                        body.material.friction()
+                    } else {
+                        Friction::NONE
+                    }
+                });
+                // The normal force a patch carries is its elastic one times the factor the pair
+                // damping leaves of it (`centre_damping`: λ while the body separates).
+                let c = centre_damping(lambda, normal_sum.dot(n), rate, dt);
+                // Its power is −c·rate (the centre moves along n at −rate): applied only where
+                // that is never positive.
+                let damped = c != 0.0 && c * rate >= 0.0;
+                let factor = if damped { lambda.max(0.0) } else { 1.0 };
+                if !friction.is_none() && dt > 0.0 {
+                    for (pi, f, k) in pushes.iter_mut() {
+                        let f_el_patch = f.length();
+                        let n = *f / f_el_patch;
+                        let f_n = factor * f_el_patch;
+                        let (v, a) = patch_motion(body, st, *pi);
+                        let skey = (h, Partner::Obstacle(oi), *pi as u32);
+                        let mut slider = sliders_then.get(&skey).copied().unwrap_or_default();
+                        let k_t = TANGENTIAL_RATIO * *k;
+                        let step =
+                            slide(&mut slider, v + a * dt - wall_v, n, dt, k_t, f_n, friction);
+                        sliders_now.insert(skey, slider);
+                        *f += step.force;
+                        *k += k_t;
+                        ledger.friction_work += step.work;
+                        ledger.contact_energy += step.stored;
+                        load.react(step.force, st.patches[*pi].centroid, reference);
+                    }
+                }
                 // Elastic on the patches, the damping on the centre of mass (contact.rs,
                 // `centre_damping`).
                 let mut total = Vector::ZERO;
@@ -112,12 +149,11 @@ pub(crate) fn obstacle_contacts(
                         st.contact_k[*c as usize] += w.abs() * k;
                     }
                 }
-                let n = hist.normal;
-                let c = centre_damping(lambda, normal_sum.dot(n), rate, dt);
-                // Its power is −c·rate (the body moves along n at −rate): never positive.
-                if c != 0.0 && c * rate >= 0.0 {
-                    spread_by_mass(body, mass, c * n, &mut st.force);
-                    load.react(c * n, com + wall_travel, reference);
+                // On the centre of mass: no torque (a wall takes no angular momentum to keep,
+                // and a torque here would brake a rolling body).
+                if damped {
+                    spread_rigid(body, &rigid, rigid.com, c * n, &mut st.force);
+                    load.react(c * n, rigid.com, reference);
                     total += c * n;
                     ledger.damping_work += -c * rate * dt;
                 }

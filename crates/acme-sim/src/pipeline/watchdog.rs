@@ -104,11 +104,13 @@ impl Watchdog {
         }
         let a = &mut self.account;
         a.contact_damping += report.damping_work;
+        a.friction += report.friction_work;
         a.internal_damping += report.internal_damping_work;
         a.damage += report.damage_work;
         a.external += report.external_work;
         for (work, stage) in [
             (report.damping_work, EnergySource::ContactDamping),
+            (report.friction_work, EnergySource::Friction),
             (report.internal_damping_work, EnergySource::InternalDamping),
         ] {
             if work > 0.0 {

@@ -7,6 +7,7 @@ mod contact_forces;
 mod energy_account;
 mod fracture_energy;
 mod fracture_props;
+mod friction;
 mod golden;
 mod holds;
 mod internal_damping;

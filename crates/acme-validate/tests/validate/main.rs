@@ -14,6 +14,7 @@ mod bars_study;
 mod damping;
 mod dynamics;
 mod fracture;
+mod friction;
 mod hertz;
 mod lattice;
 mod statics;
