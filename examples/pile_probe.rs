@@ -2,9 +2,9 @@
 //! modern configuration, printing the energy, its account and the kinetic energy (total,
 //! centres of mass, rotation) as the pile settles.
 //!
-//! `cargo run --release -p acme --example pile_probe -- N UNTIL [ZETA] [3d]`: N bodies, simulated
-//! seconds, the springs' damping ratio (0 keeps the default `FromRestitution`, a negative
-//! value turns it off), `3d` for spheres.
+//! `cargo run --release -p acme --example pile_probe -- N UNTIL [ZETA] [2d|3d] [MU]`: N bodies,
+//! simulated seconds, the springs' damping ratio (0 keeps the default `FromRestitution`, a
+//! negative value turns it off), `3d` for spheres, the friction coefficient (default 0).
 use acme::prelude::*;
 use std::env;
 
@@ -14,11 +14,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let until: f64 = args.get(2).map(|s| s.parse().unwrap()).unwrap_or(0.5);
     let zeta: f64 = args.get(3).map(|s| s.parse().unwrap()).unwrap_or(0.0);
     let dim3 = args.get(4).map(|s| s == "3d").unwrap_or(false);
+    let mu: f64 = args.get(5).map(|s| s.parse().unwrap()).unwrap_or(0.0);
     let r = 0.01;
     let rubber = Material::builder("disc")
         .density(1100.0)
         .young_modulus(10e6)
         .restitution(0.5)
+        .friction(mu, mu)
         .build()?;
     let mut config = SimConfig {
         gravity: Vector::new(0.0, -9.81, 0.0),

@@ -18,11 +18,19 @@ use acme_sim::{SimConfig, Simulation};
 use glam::DVec2;
 
 fn drop_on_floor(dim: Dim, cells: usize, until: f64) -> (f64, f64, f64) {
+    let (released, rise, lost, _) = drop_with_friction(dim, cells, until, 0.0);
+    (released, rise, lost)
+}
+
+/// As `drop_on_floor` with friction `mu`; also returns the largest kinetic energy over the last
+/// 20 ms.
+fn drop_with_friction(dim: Dim, cells: usize, until: f64, mu: f64) -> (f64, f64, f64, f64) {
     let r = 0.01;
     let rubber = Material::builder("disc")
         .density(1100.0)
         .young_modulus(10e6)
         .restitution(0.5)
+        .friction(mu, mu)
         .build()
         .unwrap();
     let solid = match dim {
@@ -57,11 +65,15 @@ fn drop_on_floor(dim: Dim, cells: usize, until: f64) -> (f64, f64, f64) {
     let e0 = sim.energy().total();
     let (mut low, mut worst_rise) = (e0, 0.0_f64);
     let mut booked = 0.0;
+    let mut late_kinetic: f64 = 0.0;
     while sim.time() < until {
         let report = sim.step().unwrap();
+        if sim.time() > until - 0.02 {
+            late_kinetic = late_kinetic.max(sim.energy().kinetic);
+        }
         assert!(report.damping_work <= 0.0, "{report:?}");
         assert!(report.internal_damping_work <= 0.0, "{report:?}");
-        booked += report.damping_work + report.internal_damping_work;
+        booked += report.damping_work + report.internal_damping_work + report.friction_work;
         let e = sim.energy().total();
         low = low.min(e);
         worst_rise = worst_rise.max(e - low);
@@ -70,14 +82,18 @@ fn drop_on_floor(dim: Dim, cells: usize, until: f64) -> (f64, f64, f64) {
     let work = sim.work();
     println!("{dim:?}: {work:?}, residual {:e}", work.residual());
     assert!(booked < 0.0, "the dissipative forces did no work");
-    assert!((work.contact_damping + work.internal_damping - booked).abs() <= 1e-12 * lost);
+    assert!(
+        (work.contact_damping + work.internal_damping + work.friction - booked).abs()
+            <= 1e-12 * lost,
+        "{work:?} against {booked:e}"
+    );
     assert!(
         work.residual().abs() <= 1e-2 * work.scale,
         "residual {:e} J of {:e} J in play",
         work.residual(),
         work.scale
     );
-    (released, worst_rise, lost)
+    (released, worst_rise, lost, late_kinetic)
 }
 
 #[test]
@@ -94,4 +110,75 @@ fn a_sphere_resting_on_the_floor_gains_no_energy() {
     println!("sphere: released {released:e} J, worst rise {rise:e} J, lost {lost:e} J");
     assert!(rise <= 1e-3 * released, "rise {rise:e} J of {released:e} J");
     assert!(lost >= 0.5 * released, "lost {lost:e} J of {released:e} J");
+}
+
+#[test]
+fn a_disc_with_friction_comes_to_rest_on_the_floor() {
+    // Without friction a resting disc keeps rocking (a rigid rotation about the contact that no
+    // damper sees: docs/contact.md, "Not yet at rest"); with it, the rocking stops. Issue 11's
+    // bar: kinetic energy below 1e-6 of the potential energy released.
+    let (released, rise, _, late) = drop_with_friction(Dim::Two, 17, 0.2, 0.5);
+    println!(
+        "disc, μ = 0.5: released {released:e} J, worst rise {rise:e} J, kinetic at the end {late:e} J"
+    );
+    assert!(rise <= 1e-3 * released, "rise {rise:e} J of {released:e} J");
+    assert!(
+        late < 1e-6 * released,
+        "kinetic {late:e} J of {released:e} J"
+    );
+}
+
+/// The issue's pile: 25 rubber discs (17 cells across, e = 0.5, μ = 0.5) dropped into a box of
+/// three half-spaces under the default configuration come to rest. Long (about 6 minutes in
+/// release): `cargo test -p acme-sim --release --test sim -- --ignored pile`.
+#[test]
+#[ignore = "about 6 minutes; the same scene is examples/pile_probe.rs 25 0.6 0 2d 0.5"]
+fn a_pile_of_discs_with_friction_comes_to_rest() {
+    let r = 0.01;
+    let g = 9.81;
+    let rubber = Material::builder("disc")
+        .density(1100.0)
+        .young_modulus(10e6)
+        .restitution(0.5)
+        .friction(0.5, 0.5)
+        .build()
+        .unwrap();
+    let config = SimConfig {
+        gravity: Vector::new(0.0, -g, 0.0),
+        ..SimConfig::modern()
+    };
+    let mut sim = Simulation::new(Scene::new(Dim::Two), config).unwrap();
+    let pitch = 2.3 * r;
+    for k in 0..25 {
+        let (i, j) = (k % 5, k / 5);
+        let x = (i as f64 - 2.0) * pitch + 0.001 * (j % 2) as f64;
+        let y = r + 0.002 + j as f64 * pitch;
+        let solid = Solid::from_shell(Circle::new(DVec2::new(x, y), r).unwrap());
+        sim.add_body(&Body::builder(&solid, &rubber).cells(17))
+            .unwrap();
+    }
+    let half = 5.0 * pitch / 2.0 + 0.002;
+    for (point, normal) in [
+        (Vector::ZERO, Vector::Y),
+        (Vector::new(-half, 0.0, 0.0), Vector::X),
+        (Vector::new(half, 0.0, 0.0), -Vector::X),
+    ] {
+        sim.add_obstacle(Obstacle::HalfSpace { point, normal })
+            .unwrap();
+    }
+    let e0 = sim.energy().total();
+    let (mut low, mut rise, mut late) = (e0, 0.0_f64, 0.0_f64);
+    while sim.time() < 0.6 {
+        sim.step().unwrap();
+        let e = sim.energy();
+        low = low.min(e.total());
+        rise = rise.max(e.total() - low);
+        if sim.time() > 0.58 {
+            late = late.max(e.kinetic);
+        }
+    }
+    let released = e0 - sim.energy().total();
+    println!("pile: released {released:e} J, worst rise {rise:e} J, kinetic at the end {late:e} J");
+    assert!(rise <= 1e-3 * released, "rise {rise:e} of {released:e}");
+    assert!(late < 1e-6 * released, "kinetic {late:e} of {released:e}");
 }
