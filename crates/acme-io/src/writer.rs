@@ -170,7 +170,7 @@ impl FrameWriter {
     /// [`FrameError::ExistingFrames`] naming the directory if it already holds frame files and
     /// `options.overwrite` is off; [`FrameError::BadOption`] if no format is on or an image
     /// option is out of range; [`FrameError::FeatureDisabled`] for a format whose feature is
-    /// off; [`FrameError::Io`] if the directory cannot be created, listed or cleaned.
+    /// off; [`FrameError::Io`] if the directory cannot be created, written, listed or cleaned.
     pub fn create(dir: impl AsRef<Path>, options: FrameOptions) -> Result<Self, FrameError> {
         let dir = dir.as_ref().to_path_buf();
         let f = &options.formats;
@@ -209,6 +209,11 @@ impl FrameWriter {
             }
         }
         fs::create_dir_all(&dir).map_err(|e| FrameError::io(&dir, e))?;
+        // A directory that exists but cannot be written fails here, not at the first frame
+        // (issue 14): a probe file is made and removed.
+        let probe = dir.join(format!(".acme-write-probe-{}", std::process::id()));
+        fs::write(&probe, b"").map_err(|e| FrameError::io(&dir, e))?;
+        fs::remove_file(&probe).map_err(|e| FrameError::io(&probe, e))?;
         let mut frames = Vec::new();
         let mut leftovers = Vec::new();
         for entry in fs::read_dir(&dir).map_err(|e| FrameError::io(&dir, e))? {

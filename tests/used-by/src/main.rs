@@ -99,15 +99,7 @@ fn slide(v0: f64) -> Result<(f64, f64), Box<dyn std::error::Error>> {
     let weight = sim.scene().get(h).ok_or("no block")?.total_mass() * g;
     let centre = |sim: &Simulation| -> Result<(f64, f64), Box<dyn std::error::Error>> {
         let b = sim.scene().get(h).ok_or("no block")?;
-        let m = b.total_mass();
-        let x: f64 = b
-            .particles
-            .position
-            .iter()
-            .zip(&b.particles.mass)
-            .map(|(x, m)| x.x * m)
-            .sum();
-        Ok((x / m, b.momentum().x / m))
+        Ok((b.centre_of_mass().x, b.momentum().x / b.total_mass()))
     };
     let x0 = centre(&sim)?.0;
     sim.scene_mut()

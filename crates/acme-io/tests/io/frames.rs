@@ -1,7 +1,7 @@
 //! Frames: schedule, plain format, VTK + pvd, PNG / GIF rendering, writer policy, progress.
 
 use std::fs;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use acme_io::{
     Background, Camera, Frame, FrameBody, FrameError, FrameFormats, FrameInterval, FrameOptions,
@@ -1106,5 +1106,21 @@ fn timing_of_a_sphere60_frame() {
             bytes as f64 / 1e6,
             bytes as f64 / n as f64
         );
+    }
+}
+
+/// Issue 14: a directory that exists but cannot be written is refused when the writer is
+/// made, naming it, not at the first frame (`/sys` is read-only even for root on Linux).
+#[cfg(target_os = "linux")]
+#[test]
+fn an_unwritable_directory_is_refused_at_create() {
+    let dir = Path::new("/sys");
+    if !dir.is_dir() {
+        return;
+    }
+    match FrameWriter::create(dir, FrameOptions::default()) {
+        Err(FrameError::Io { path, .. }) => assert_eq!(path, dir),
+        Err(other) => panic!("{other}"),
+        Ok(_) => panic!("/sys accepted as a frame directory"),
     }
 }

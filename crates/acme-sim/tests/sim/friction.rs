@@ -72,15 +72,7 @@ fn slide(pairs: Vec<FrictionPair>, block_mu: f64, v0: f64) -> (f64, f64) {
     sim.run_until(0.03).unwrap();
     let x = |sim: &Simulation| {
         let b = sim.scene().get(block).unwrap();
-        let m = b.total_mass();
-        let c: Vector = b
-            .particles
-            .position
-            .iter()
-            .zip(&b.particles.mass)
-            .map(|(x, m)| *x * *m)
-            .sum();
-        (c / m, b.momentum() / m)
+        (b.centre_of_mass(), b.momentum() / b.total_mass())
     };
     let x0 = x(&sim).0;
     sim.scene_mut()
