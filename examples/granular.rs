@@ -300,6 +300,10 @@ fn main() -> Result<(), Box<dyn Error>> {
     );
     common::print_energy(&sim);
     let _ = w;
+    println!(
+        "  (the account's residual is the integrator's error and the contact layers' energy \
+         that leaves with every patch that loses contact: docs/contact.md §8d)"
+    );
     if args.frames {
         std::fs::create_dir_all(&args.out)?;
         std::fs::write(args.out.join("wall.csv"), &csv)?;

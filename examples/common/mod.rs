@@ -51,11 +51,14 @@ pub fn print_energy(sim: &Simulation) {
         "  energy (kinetic + springs + gravity + contact): {start:.4} J at the start, {end:.4} J at the end"
     );
     println!(
-        "  energy account: contact damping {:.4e} J, springs' dashpots {:.4e} J, damage {:.4e} J, \
-         residual {:+.4e} J ({:+.2} % of the {:.4} J in play)",
+        "  energy account: contact damping {:.4e} J, friction {:.4e} J, springs' dashpots {:.4e} J, \
+         damage {:.4e} J, moving walls and holds {:+.4e} J, residual {:+.4e} J ({:+.2} % of the \
+         {:.4} J in play)",
         w.contact_damping,
+        w.friction,
         w.internal_damping,
         w.damage,
+        w.external,
         w.residual(),
         100.0 * w.relative_residual(),
         w.scale
