@@ -223,6 +223,47 @@ impl Obstacle {
         }
     }
 
+    /// Whether every point of the box `[min, max]` is certainly farther than `margin` outside
+    /// the obstacle (a conservative test, false when unsure): the broadphase that lets a body
+    /// skip an obstacle it cannot touch. A half-space is tested at the box's corners, a ball
+    /// exactly, a box and a mesh by a sphere or box around them.
+    #[must_use]
+    pub fn is_beyond(&self, min: Vector, max: Vector, margin: Real) -> bool {
+        if !(min.is_finite() && max.is_finite()) || min.cmpgt(max).any() {
+            return false;
+        }
+        // Distance from a point to the box (0 inside).
+        let to_box = |p: Vector| (p - p.clamp(min, max)).length();
+        // Padding for the rounding of the distances below.
+        let pad = 1e-9 * (min.abs().max(max.abs()).max_element() + margin.abs());
+        let margin = margin + pad;
+        match self {
+            Obstacle::HalfSpace { point, normal } => {
+                let n = *normal / normal.length();
+                (0..8).all(|k| {
+                    let c = Vector::new(
+                        if k & 1 == 0 { min.x } else { max.x },
+                        if k & 2 == 0 { min.y } else { max.y },
+                        if k & 4 == 0 { min.z } else { max.z },
+                    );
+                    (c - *point).dot(n) > margin
+                })
+            }
+            Obstacle::Ball { centre, radius } => to_box(*centre) - radius > margin,
+            Obstacle::Cuboid {
+                centre,
+                half_extents,
+                ..
+            } => to_box(*centre) - half_extents.length() > margin,
+            Obstacle::TriMesh(mesh) => {
+                let gap = (mesh.bounds.min - max)
+                    .max(min - mesh.bounds.max)
+                    .max_element();
+                gap > margin + 1e-6 * (mesh.bounds.max - mesh.bounds.min).max_element()
+            }
+        }
+    }
+
     /// The point torques on the obstacle are taken about: the half-space's point, the box's
     /// or ball's centre, the mesh's origin.
     #[must_use]
@@ -509,6 +550,42 @@ mod tests {
                 let (d1, n1) = moved.signed_distance(p + d).unwrap();
                 assert!((d0 - d1).abs() < 1e-6, "{shape:?}: {d0} vs {d1}");
                 assert!((n0 - n1).length() < 1e-6, "{shape:?}: {n0} vs {n1}");
+            }
+        }
+    }
+
+    #[test]
+    fn a_box_beyond_an_obstacle_is_told_apart_from_one_near_it() {
+        let floor = Obstacle::HalfSpace {
+            point: Vector::ZERO,
+            normal: Vector::Y,
+        };
+        let (lo, hi) = (Vector::new(-1.0, 0.5, -1.0), Vector::new(1.0, 2.0, 1.0));
+        assert!(floor.is_beyond(lo, hi, 0.4));
+        assert!(!floor.is_beyond(lo, hi, 0.6));
+        assert!(!floor.is_beyond(lo - Vector::Y, hi, 0.0));
+        let ball = Obstacle::Ball {
+            centre: Vector::new(3.0, 1.0, 0.0),
+            radius: 1.0,
+        };
+        assert!(ball.is_beyond(lo, hi, 0.9));
+        assert!(!ball.is_beyond(lo, hi, 1.1));
+        let cube = Obstacle::aabb(Vector::new(0.0, 5.0, 0.0), Vector::splat(0.5));
+        assert!(cube.is_beyond(lo, hi, 1.0));
+        assert!(!cube.is_beyond(lo, hi, 2.5));
+        // Never sure about a bad box.
+        assert!(!floor.is_beyond(hi, lo, 0.0));
+        assert!(!floor.is_beyond(Vector::splat(f64::NAN), hi, 0.0));
+        // Whatever `is_beyond` says, a point it calls beyond is farther than the margin.
+        for shape in [floor, ball, cube] {
+            for k in 0..50 {
+                let p = Vector::new(k as f64 * 0.37 - 9.0, (k % 7) as f64 - 2.0, (k % 3) as f64);
+                if shape.is_beyond(p, p, 0.1) {
+                    assert!(
+                        shape.signed_distance(p).unwrap().0 > 0.1,
+                        "{shape:?} at {p}"
+                    );
+                }
             }
         }
     }

@@ -56,7 +56,29 @@ pub(crate) fn obstacle_contacts(
         let surface = beta.is_some() && !body.surface.is_empty();
         let st = states.get_mut(h).expect("state of a live body");
         let e = body.material.restitution();
+        if surface && (st.patches.len() != body.surface.len() || st.patch_pos.is_empty()) {
+            st.patches = body.surface.current_patches(&body.particles);
+            st.patch_pos = st.patches.iter().map(|p| p.centroid).collect();
+            st.patch_ids = (0..st.patches.len() as u32).collect();
+        }
+        // The broadphase: the box of what can touch (the patches, or the particles with their
+        // bumpers' reach), and the obstacles it is certainly beyond are skipped.
+        let (points, reach): (&[Vector], Real) = if surface {
+            (&st.patch_pos, 0.0)
+        } else {
+            (&body.particles.position, 0.5 * d_t)
+        };
+        let (lo, hi) = points.iter().fold(
+            (
+                Vector::splat(Real::INFINITY),
+                Vector::splat(Real::NEG_INFINITY),
+            ),
+            |(lo, hi), p| (lo.min(*p), hi.max(*p)),
+        );
         for (oi, obstacle) in obstacles.current.iter().enumerate() {
+            if obstacle.is_beyond(lo, hi, reach) {
+                continue;
+            }
             let key = (h, Partner::Obstacle(oi));
             // A moving obstacle: the approach is relative to it.
             let wall_v = obstacles.velocity(oi);
@@ -64,11 +86,6 @@ pub(crate) fn obstacle_contacts(
             let mut load = Reaction::default();
             if surface {
                 let kappa = beta.unwrap_or(1.0) * body.material.young_modulus() / body.cell_size;
-                if st.patches.len() != body.surface.len() || st.patch_pos.is_empty() {
-                    st.patches = body.surface.current_patches(&body.particles);
-                    st.patch_pos = st.patches.iter().map(|p| p.centroid).collect();
-                    st.patch_ids = (0..st.patches.len() as u32).collect();
-                }
                 let mut pushes: Vec<(usize, Vector, Real)> = Vec::new();
                 let mut f_el = 0.0;
                 let mut normal_sum = Vector::ZERO;
