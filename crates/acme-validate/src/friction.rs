@@ -14,7 +14,12 @@
 //!   at `v = v0/(1 + κ)`, κ = I/(m·R²) of the lattice itself (½ for a uniform disc: 2/3 of v0).
 //! - `friction-energy`: the largest friction work in any step of the runs above (never
 //!   positive).
-//! - `friction-oblique`: not built yet (a FAIL line says so).
+//! - `friction-oblique`: a disc (no gravity) strikes the floor at 1 m/s normal and 2 m/s
+//!   tangential speed, μ = 0.3: its contact slides throughout, and Maw, Barber and Fawcett's
+//!   gross-slip branch (Coulomb's impulse law, as Walton's model) gives the rebound tangential
+//!   speed `v_t − μ·(1 + e)·v_n` with the measured e; measured: the rebound tangential speed.
+//!   The sticking branch (small incidence, where the rebound angle depends on the tangential
+//!   compliance) is not compared yet.
 
 use acme_collide::Obstacle;
 use acme_core::{Body, Material, Mode, Real, Scene, Vector};
@@ -240,6 +245,49 @@ fn rolling(size: Size, worst: &mut Real) -> Fallible<CaseResult> {
     )))
 }
 
+fn oblique(size: Size, worst: &mut Real) -> Fallible<CaseResult> {
+    let mu = 0.3;
+    let (v_n, v_t) = (1.0, 2.0);
+    let disc = Circle::new(DVec2::new(0.0, HALF + 2e-4), HALF)?;
+    let material = material(mu, mu)?;
+    let mut sim = Simulation::new(Scene::new(Dim::Two), SimConfig::modern())?;
+    sim.add_body(&Body::builder(&Solid::from_shell(disc), &material).cells(cells(size)))?;
+    sim.add_obstacle(Obstacle::HalfSpace {
+        point: Vector::ZERO,
+        normal: Vector::Y,
+    })?;
+    launch(&mut sim, Vector::new(v_t, -v_n, 0.0), 0.0)?;
+    // Until it has left the floor for good: 5 ms (the contact lasts well under 1 ms).
+    *worst = worst.max(run(&mut sim, 5e-3, |_| false)?);
+    let (m, x, v, omega) = motion(&sim);
+    let e = v.y / v_n;
+    let reference = v_t - mu * (1.0 + e) * v_n;
+    // The spin the same impulse gives about the centre, −μ(1 + e)·m·v_n·R/I.
+    let inertia: Real = {
+        let (_, b) = sim.scene().iter().next().expect("one body");
+        b.particles
+            .position
+            .iter()
+            .zip(&b.particles.mass)
+            .map(|(p, mi)| mi * (*p - x).truncate().length_squared())
+            .sum()
+    };
+    let spin = -mu * (1.0 + e) * m * v_n * HALF / inertia;
+    Ok(CaseResult::new(
+        "friction-oblique",
+        Mode::Modern,
+        v.x,
+        reference,
+        Check::Relative(0.03),
+    )
+    .with_note(format!(
+        "disc {} cells across at (v_t, v_n) = ({v_t}, {v_n}) m/s, μ = {mu}: rebound e = {e:.4}; \
+         gross slip, v_t − μ(1 + e)v_n (Maw–Barber–Fawcett's sliding branch); 3 %; spin \
+         {omega:.2} rad/s against −μ(1 + e)m·v_n·R/I = {spin:.2} rad/s",
+        cells(size)
+    )))
+}
+
 /// Every case of this group.
 #[must_use]
 pub fn cases(size: Size) -> Vec<CaseResult> {
@@ -274,15 +322,15 @@ pub fn cases(size: Size) -> Vec<CaseResult> {
         CaseResult::new("friction-energy", Mode::Modern, worst, 0.0, Check::AtMost)
             .with_note("the largest friction work of one step over the runs above (J)"),
     );
-    out.push(
-        CaseResult::new(
-            "friction-oblique",
-            Mode::Modern,
-            Real::NAN,
-            0.0,
-            Check::Absolute(0.0),
-        )
-        .with_note("not built yet: the oblique impact against Maw–Barber–Fawcett"),
-    );
+    match oblique(size, &mut worst) {
+        Ok(r) => out.push(r),
+        Err(e) => out.push(failed("friction-oblique", 0.0, Check::Relative(0.03), e)),
+    }
+    // Pushed last: the oblique run's steps count too.
+    let energy = out.iter().position(|c| c.case == "friction-energy");
+    if let Some(i) = energy {
+        out[i] = CaseResult::new("friction-energy", Mode::Modern, worst, 0.0, Check::AtMost)
+            .with_note("the largest friction work of one step over the runs above (J)");
+    }
     out
 }
