@@ -139,6 +139,19 @@ fn check_particles(body: &Body, bad: &Bad<'_>) -> Result<(), SimError> {
             let reason = format!("is not finite: {}", p.position[i]);
             return bad(item, "particles.position", reason);
         }
+        // Beyond it, squared distances and energies overflow (issue 14: a position of 1e300
+        // was reported as "the displacement rule found no step").
+        if p.position[i].abs().max_element() > acme_shape::MAX_COORDINATE {
+            let x = p.position[i];
+            let reason = format!(
+                "[{:e}, {:e}, {:e}] is beyond ±MAX_COORDINATE = {:e} m",
+                x.x,
+                x.y,
+                x.z,
+                acme_shape::MAX_COORDINATE
+            );
+            return bad(item, "particles.position", reason);
+        }
         if !p.velocity[i].is_finite() {
             let reason = format!("is not finite: {}", p.velocity[i]);
             return bad(item, "particles.velocity", reason);

@@ -411,12 +411,24 @@ impl Simulation {
             external_work: 0.5 * (external_start + self.external_power()) * dt + hold_work,
             damage_work,
         };
-        self.watchdog.check(
+        let mut checked = self.watchdog.check(
             self.scene.bodies(),
             &self.config,
             &report,
             self.contacts.ledger.contact_energy,
-        )?;
+        );
+        if let (Err(SimError::Unstable { reason, .. }), TimestepRule::FixedUnchecked(_)) =
+            (&mut checked, self.config.timestep)
+        {
+            // An unchecked fixed step is the usual cause: say how far past the bound it is.
+            let bound = self.stability_bound();
+            *reason = format!(
+                "{reason}; the fixed unchecked step {dt:e} s is {:.3} × the stability bound \
+                 {bound:e} s",
+                dt / bound
+            );
+        }
+        checked?;
         Ok(report)
     }
 

@@ -12,6 +12,7 @@ mod golden;
 mod holds;
 mod internal_damping;
 mod invariants;
+mod misreports;
 mod moving_walls;
 mod overlap_offsets;
 #[cfg(feature = "parallel")]
