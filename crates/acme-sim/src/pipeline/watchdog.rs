@@ -70,7 +70,8 @@ impl Watchdog {
         e.kinetic + e.spring + e.contact + (e.gravity - self.gravity_start).abs()
     }
 
-    /// Stage: books the step's work, then stops the run at a non-finite position or velocity,
+    /// Stage: books the step's work, then stops the run at a non-finite position or velocity or
+    /// a position beyond ±`MAX_COORDINATE`,
     /// at a dissipative force that did positive work, or (every 16 steps) at an energy above
     /// `energy_blowup` times the peak so far plus the work of gravity and of the moving
     /// obstacles, or at an energy balance
@@ -99,6 +100,22 @@ impl Watchdog {
                     step,
                     time,
                     reason: "position or velocity is not finite".into(),
+                });
+            }
+            // A run that flung a particle this far has blown up, and the next step's bounds
+            // would overflow.
+            if let Some(i) = (0..p.len())
+                .find(|&i| p.position[i].abs().max_element() > acme_shape::MAX_COORDINATE)
+            {
+                return Err(SimError::Unstable {
+                    body: body.name.clone(),
+                    particle: i,
+                    step,
+                    time,
+                    reason: format!(
+                        "position beyond ±MAX_COORDINATE = {:e} m",
+                        acme_shape::MAX_COORDINATE
+                    ),
                 });
             }
         }

@@ -87,8 +87,11 @@ fn build(s: &Setup) -> Simulation {
     config.mode = options.mode;
     config.contact = ContactModel::Bumper { tolerance: None };
     config.skip_unaffected = s.skip_unaffected;
-    // Random velocities load the springs hard: a generous watchdog.
+    // Random velocities load the springs hard: a generous watchdog, and no energy balance
+    // (grid-scale noise at the stable step carries an integration error of tens of per cent
+    // of its energy, which the balance would rightly flag; this test is about the particles).
     config.energy_blowup = 1e6;
+    config.energy_balance = None;
     Simulation::new(scene, config).unwrap()
 }
 
