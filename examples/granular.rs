@@ -96,12 +96,17 @@ fn main() -> Result<(), Box<dyn Error>> {
     let args = parse_args()?;
     let three = args.dim == Dim::Three;
     let g = 9.81;
-    let rubber = Material::builder("grain")
-        .density(1100.0)
-        .young_modulus(2e6)
-        .restitution(0.5)
-        .friction(args.mu, args.mu)
-        .build()?;
+    // One rubber, coloured by shape in the frames (same name, so the same friction).
+    let rubber = |color: [u8; 3]| {
+        Material::builder("grain")
+            .density(1100.0)
+            .young_modulus(2e6)
+            .restitution(0.5)
+            .friction(args.mu, args.mu)
+            .color(color)
+            .build()
+    };
+    let (round, hexagonal) = (rubber([70, 130, 180])?, rubber([210, 120, 40])?);
     let config = SimConfig {
         gravity: Vector::new(0.0, -g, 0.0),
         ..SimConfig::modern()
@@ -135,19 +140,28 @@ fn main() -> Result<(), Box<dyn Error>> {
                 } else {
                     0.0
                 };
-                let solid = if three {
-                    Solid::from_shell(Sphere::new(Vector::new(x, y, z), size)?)
+                let (solid, material) = if three {
+                    (
+                        Solid::from_shell(Sphere::new(Vector::new(x, y, z), size)?),
+                        &round,
+                    )
                 } else if k % 2 == 0 {
-                    Solid::from_shell(Circle::new(DVec2::new(x, y), size)?)
+                    (
+                        Solid::from_shell(Circle::new(DVec2::new(x, y), size)?),
+                        &round,
+                    )
                 } else {
-                    Solid::from_shell(hexagon(DVec2::new(x, y), size, 0.3 * k as f64)?)
+                    (
+                        Solid::from_shell(hexagon(DVec2::new(x, y), size, 0.3 * k as f64)?),
+                        &hexagonal,
+                    )
                 };
                 let cells = if small {
                     (args.cells as f64 * 0.7).round().max(3.0) as usize
                 } else {
                     args.cells
                 };
-                let h = sim.add_body(&Body::builder(&solid, &rubber).cells(cells))?;
+                let h = sim.add_body(&Body::builder(&solid, material).cells(cells))?;
                 particles += sim.scene().get(h).map_or(0, |b| b.particle_count());
                 k += 1;
             }
