@@ -96,6 +96,10 @@ impl Body {
                 "cell_size must be finite and positive, got {l}"
             )));
         }
+        // An energy threshold's breaking strain depends on the cell: checked against the dent
+        // strain here, before anything is built (issue 14: it was accepted, and refused only
+        // at the first step).
+        material.check_thresholds(options.stencil, grid.dim, l)?;
         if !grid.origin.is_finite() {
             return Err(invalid(format!(
                 "origin must be finite, got {}",

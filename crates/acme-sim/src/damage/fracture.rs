@@ -281,12 +281,31 @@ mod tests {
 
     #[test]
     fn energy_threshold_below_dent_is_rejected() {
-        // s0 = sqrt(G/(1.8 Y l)) = sqrt(1/(1.8e4)) ≈ 0.0075 < 0.01.
-        let b = bar(
+        // s0 = sqrt(G/(1.8 Y l)) = sqrt(1/(1.8e4)) ≈ 0.0075 < 0.01: refused when the body is
+        // built (the lattice fixes the strain), naming both strains.
+        let m = Material::builder("bar")
+            .density(1000.0)
+            .young_modulus(1e6)
+            .dent(DentThreshold::Strain(0.01))
+            .fracture(FractureThreshold::Energy(1.0))
+            .build()
+            .unwrap();
+        let grid = block_grid(Dim::Three, [4, 3, 3], 0.01);
+        match Body::from_grid(&grid, &m, &LatticeOptions::modern()) {
+            Err(acme_core::CoreError::FractureNotAboveDent { dent, fracture }) => {
+                assert_eq!(dent, 0.01);
+                assert!(fracture < dent, "{fracture}");
+            }
+            Err(other) => panic!("{other}"),
+            Ok(_) => panic!("built"),
+        }
+        // A body edited to such a material after it was built is refused at the step.
+        let mut b = bar(
             DentThreshold::Strain(0.01),
-            FractureThreshold::Energy(1.0),
+            FractureThreshold::None,
             LatticeOptions::modern(),
         );
+        b.material = m;
         let e = Thresholds::for_body(&b).unwrap_err();
         assert!(
             matches!(
