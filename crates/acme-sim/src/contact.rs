@@ -351,6 +351,12 @@ impl Rigid {
         }
     }
 
+    /// The rigid motion of `body` kept in `slot` for this force pass, computed on first use:
+    /// a body in several contacts walks its particles once.
+    pub(crate) fn cached(slot: &mut Option<Self>, body: &acme_core::Body) -> Self {
+        *slot.get_or_insert_with(|| Self::of(body))
+    }
+
     /// The rigid velocity at `point`.
     pub(crate) fn velocity_at(&self, point: Vector) -> Vector {
         self.velocity + self.omega.cross(point - self.com)

@@ -52,6 +52,51 @@ impl PrescribedMotion {
             Self::Path(path) => path(tau) - path(0.0),
         }
     }
+
+    /// The velocity it starts with: a constant one's, zero otherwise (a path's is known only
+    /// after a step).
+    ///
+    /// # Errors
+    /// [`SimError::InvalidParameter`] naming `field` for a velocity that is not finite.
+    fn checked_velocity(&self, field: &'static str) -> Result<Vector, SimError> {
+        match self {
+            Self::Velocity(v) if !v.is_finite() => Err(SimError::InvalidParameter {
+                field,
+                reason: format!("the velocity {v} is not finite"),
+            }),
+            Self::Velocity(v) => Ok(*v),
+            _ => Ok(Vector::ZERO),
+        }
+    }
+
+    /// One step of length `dt` ending at `t`, for a motion set at `since` and displaced by
+    /// `offset` at the step's start: the new displacement and the velocity over the step
+    /// (a constant velocity exactly).
+    ///
+    /// # Errors
+    /// [`SimError::InvalidParameter`] naming `field` when a path gives a value that is not
+    /// finite.
+    fn advance(
+        &self,
+        since: Real,
+        offset: Vector,
+        t: Real,
+        dt: Real,
+        field: &'static str,
+    ) -> Result<(Vector, Vector), SimError> {
+        let next = self.displacement(t - since);
+        if !next.is_finite() {
+            return Err(SimError::InvalidParameter {
+                field,
+                reason: format!("the path gives {next} at t = {t:e} s"),
+            });
+        }
+        let velocity = match self {
+            Self::Velocity(v) => *v,
+            _ => (next - offset) / dt,
+        };
+        Ok((next, velocity))
+    }
 }
 
 /// The load the bodies put on one obstacle or hold in the last force evaluation: the force (N)
@@ -146,22 +191,12 @@ impl Obstacles {
                 field: "obstacle",
                 reason: format!("no obstacle {i} (there are {count})"),
             })?;
-        if let PrescribedMotion::Velocity(v) = motion
-            && !v.is_finite()
-        {
-            return Err(SimError::InvalidParameter {
-                field: "obstacle motion",
-                reason: format!("the velocity {v} is not finite"),
-            });
-        }
+        let velocity = motion.checked_velocity("obstacle motion")?;
         p.base = self.current[i].clone();
         p.travel_to_base += p.offset;
         p.offset = Vector::ZERO;
         p.since = now;
-        p.velocity = match motion {
-            PrescribedMotion::Velocity(v) => v,
-            _ => Vector::ZERO,
-        };
+        p.velocity = velocity;
         p.motion = motion;
         Ok(())
     }
@@ -172,17 +207,10 @@ impl Obstacles {
             if matches!(p.motion, PrescribedMotion::Static) {
                 continue;
             }
-            let offset = p.motion.displacement(t - p.since);
-            if !offset.is_finite() {
-                return Err(SimError::InvalidParameter {
-                    field: "obstacle motion",
-                    reason: format!("the path gives {offset} at t = {t:e} s"),
-                });
-            }
-            p.velocity = (offset - p.offset) / dt;
-            if let PrescribedMotion::Velocity(v) = p.motion {
-                p.velocity = v;
-            }
+            let (offset, velocity) =
+                p.motion
+                    .advance(p.since, p.offset, t, dt, "obstacle motion")?;
+            p.velocity = velocity;
             p.offset = offset;
             *current = p.base.translated(offset);
         }
@@ -191,8 +219,8 @@ impl Obstacles {
 
     /// Every obstacle's velocity over the last step (m/s). The step after a motion changes
     /// uses the new velocity for a constant one (a path's is known only after the step).
-    pub(crate) fn velocities(&self) -> Vec<Vector> {
-        self.placed.iter().map(|p| p.velocity).collect()
+    pub(crate) fn velocities(&self) -> impl Iterator<Item = Vector> + '_ {
+        self.placed.iter().map(|p| p.velocity)
     }
 
     /// Velocity of obstacle `i` over the last step (m/s).
@@ -305,7 +333,7 @@ impl Holds {
                 b.name
             )));
         }
-        let velocity = check_velocity(&motion)?;
+        let velocity = motion.checked_velocity("hold motion")?;
         let mut list: Vec<u32> = particles.to_vec();
         list.sort_unstable();
         list.dedup();
@@ -338,7 +366,7 @@ impl Holds {
         motion: PrescribedMotion,
         now: Real,
     ) -> Result<(), SimError> {
-        let velocity = check_velocity(&motion)?;
+        let velocity = motion.checked_velocity("hold motion")?;
         let hold = self.get_mut(id)?;
         for part in &mut hold.parts {
             if let Some(b) = bodies.get(part.body) {
@@ -384,17 +412,10 @@ impl Holds {
         dt: Real,
     ) -> Result<(), SimError> {
         for hold in self.list.iter_mut().flatten() {
-            let offset = hold.motion.displacement(t - hold.since);
-            if !offset.is_finite() {
-                return Err(SimError::InvalidParameter {
-                    field: "hold motion",
-                    reason: format!("the path gives {offset} at t = {t:e} s"),
-                });
-            }
-            hold.velocity = match hold.motion {
-                PrescribedMotion::Velocity(v) => v,
-                _ => (offset - hold.offset) / dt,
-            };
+            let (offset, velocity) =
+                hold.motion
+                    .advance(hold.since, hold.offset, t, dt, "hold motion")?;
+            hold.velocity = velocity;
             hold.offset = offset;
             for part in &hold.parts {
                 if let Some(b) = bodies.get_mut(part.body) {
@@ -507,17 +528,6 @@ impl Holds {
             }
             hold.parts = parts;
         }
-    }
-}
-
-fn check_velocity(motion: &PrescribedMotion) -> Result<Vector, SimError> {
-    match motion {
-        PrescribedMotion::Velocity(v) if !v.is_finite() => Err(SimError::InvalidParameter {
-            field: "hold motion",
-            reason: format!("the velocity {v} is not finite"),
-        }),
-        PrescribedMotion::Velocity(v) => Ok(*v),
-        _ => Ok(Vector::ZERO),
     }
 }
 

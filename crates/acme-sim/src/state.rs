@@ -8,7 +8,7 @@ use std::collections::{BTreeMap, BTreeSet, HashMap};
 use acme_core::{BodyHandle, Coarena};
 use acme_shape::{Real, SurfacePatch, Vector};
 
-use crate::contact::PairHistory;
+use crate::contact::{PairHistory, Rigid};
 use crate::dissipation::WaltonBraun;
 use crate::events::Partner;
 use crate::forces::{SpringExtremes, SpringScratch};
@@ -32,6 +32,9 @@ pub(crate) struct BodyState {
     pub(crate) affected: Vec<bool>,
     /// Largest ω² of the lattice alone.
     pub(crate) lattice_omega_sq: Real,
+    /// The body's rigid motion at this force pass, computed by the first contact stage that
+    /// needs it (cleared by the spring stage).
+    pub(crate) rigid: Option<Rigid>,
     /// The largest damping ratio per unit ζ the internal dashpot gives a particle's fastest
     /// motion (see `lattice_omega_sq`).
     pub(crate) dashpot_zeta_per_zeta: Real,

@@ -369,7 +369,7 @@ impl Simulation {
             &self.config,
             self.scene.bodies(),
             &self.states,
-            &self.obstacles.velocities(),
+            self.obstacles.velocities(),
         )?;
         motion::drift(&mut self.scene, &mut self.states, dt);
         self.obstacles.advance(self.time + dt, dt)?;

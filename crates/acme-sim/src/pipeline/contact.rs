@@ -311,7 +311,10 @@ fn surface_contacts(
         // along the contact normal n (the elastic force on A, reversed), on the rigid
         // approach of the two bodies at the contact point P (the force-weighted centroid of
         // the pushing patches).
-        let (ra, rb) = (Rigid::of(ba), Rigid::of(bb));
+        let (ra, rb) = (
+            Rigid::cached(&mut sa.rigid, ba),
+            Rigid::cached(&mut sb.rigid, bb),
+        );
         let (ma, mb) = (ra.mass, rb.mass);
         let mut elastic_on_a = Vector::ZERO;
         let (mut point, mut weight) = (Vector::ZERO, 0.0);

@@ -111,7 +111,7 @@ pub(crate) fn obstacle_contacts(
                 touching.insert(key);
                 // The damping works on the contact as a whole (contact.rs, `centre_damping`):
                 // along the mean normal n, on the approach of the body's centre to the wall.
-                let rigid = Rigid::of(body);
+                let rigid = Rigid::cached(&mut st.rigid, body);
                 let mass = rigid.mass;
                 let n = normal_sum.normalize_or_zero();
                 let rate = -(rigid.velocity - wall_v).dot(n);

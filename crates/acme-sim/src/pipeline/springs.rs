@@ -60,6 +60,7 @@ pub(crate) fn spring_pass(
         // The patches of the last pass are stale: the body-pair stage or the obstacle stage
         // (for a body that meets no other) computes them afresh (tests/single_body_wall.rs).
         st.patch_pos.clear();
+        st.rigid = None;
     }
     power
 }

@@ -77,7 +77,7 @@ pub(crate) fn choose_dt(
     config: &SimConfig,
     bodies: &BodySet,
     states: &BodyStates,
-    obstacles: &[Vector],
+    obstacles: impl IntoIterator<Item = Vector>,
 ) -> Result<Real, SimError> {
     let bound = stability_bound(bodies, states, Lattice::Stored, config);
     match config.timestep {
@@ -108,7 +108,7 @@ pub(crate) fn choose_dt(
 fn displacement_bound(
     bodies: &BodySet,
     states: &BodyStates,
-    obstacles: &[Vector],
+    obstacles: impl IntoIterator<Item = Vector>,
 ) -> DisplacementBound {
     let mut k_max: Real = 0.0;
     let mut d_min = Real::INFINITY;
@@ -134,7 +134,7 @@ fn displacement_bound(
     }
     // A lone body's speed relative to the obstacles counts too.
     for v in obstacles {
-        velocities.add(*v);
+        velocities.add(v);
     }
     DisplacementBound {
         s_max: velocities.max_relative_speed(),
