@@ -3,121 +3,75 @@
 //! The plate (8 × 8 × 2 cm, E = 200 MPa, σ_y = 2 MPa, so ε_y = 1 %) dents with the modern
 //! elastic–perfectly-plastic return map (docs/fracture.md); the ball (r = 1.5 cm, E = 2 GPa)
 //! never dents. Prints the dent events, the ball's rebound and the dent's depth, writes frames
-//! (plain text, VTK) and a PNG of the end state under `out/dent/`.
-//!
-//! ```text
-//! cargo run --release --example dent -- [--cells N] [--speed V] [--out DIR] [--no-frames]
-//! ```
+//! (plain text, VTK) and a PNG of the end state under `out/dent/`. `--help` lists the options.
 
-use std::error::Error;
-use std::path::PathBuf;
-use std::time::Instant;
+use std::{error::Error, path::PathBuf, time::Instant};
 
-use acme::collide::Obstacle;
-use acme::core::{Body, DentThreshold, LatticeOptions, Material, Scene};
-use acme::io::{Frame, FrameSchedule, Recorder, RecorderOptions, View};
-use acme::shape::{Dim, PolyMesh, RasterOptions, Solid, Sphere, Vector};
-use acme::sim::{SimConfig, Simulation};
+use acme::prelude::*;
+use clap::Parser;
 
-#[path = "common/mod.rs"]
-mod common;
-
+/// A hard ball dents a soft plate on the ground; prints the dent and the rebound.
+#[derive(Parser)]
 struct Args {
+    /// Lattice cells across the plate (8 cm).
+    #[arg(long, default_value_t = 36)]
     cells: usize,
+    /// The ball's speed (m/s).
+    #[arg(long, default_value_t = 4.0)]
     speed: f64,
+    /// Directory for the frames and the picture.
+    #[arg(long, default_value = "out/dent")]
     out: PathBuf,
-    frames: bool,
-}
-
-fn parse_args() -> Result<Args, Box<dyn Error>> {
-    let mut a = Args {
-        cells: 36,
-        speed: 4.0,
-        out: PathBuf::from("out/dent"),
-        frames: true,
-    };
-    let mut it = std::env::args().skip(1);
-    while let Some(arg) = it.next() {
-        match arg.as_str() {
-            "--cells" => a.cells = it.next().ok_or("missing N")?.parse()?,
-            "--speed" => a.speed = it.next().ok_or("missing V")?.parse()?,
-            "--out" => a.out = PathBuf::from(it.next().ok_or("missing DIR")?),
-            "--no-frames" => a.frames = false,
-            "-h" | "--help" => {
-                println!("dent [--cells N] [--speed V] [--out DIR] [--no-frames]");
-                std::process::exit(0);
-            }
-            other => return Err(format!("unknown argument {other}").into()),
-        }
-    }
-    Ok(a)
+    /// Write no files.
+    #[arg(long)]
+    no_frames: bool,
 }
 
 fn main() -> Result<(), Box<dyn Error>> {
-    let args = parse_args()?;
+    let args = Args::parse();
+
+    // Set-up: a plate on the ground, the ball on the same spacing half a cell above it.
     let (side, thick, r) = (0.08, 0.02, 0.015);
     let l = side / args.cells as f64;
-    let plate_material = Material::builder("plate")
+    let plate = Material::builder("plate")
         .color([170, 170, 180])
         .density(2700.0)
         .young_modulus(2e8)
         .dent(DentThreshold::YieldStress(2e6))
         .build()?;
-    let ball_material = Material::builder("ball")
+    let steel = Material::builder("ball")
         .color([200, 60, 40])
         .density(7800.0)
         .young_modulus(2e9)
         .build()?;
-    let plate_solid = Solid::from_shell(PolyMesh::cuboid(
+    let (lo, hi) = (
+        Vector::new(-0.06, -0.06, -0.01),
+        Vector::new(0.06, 0.06, 0.06),
+    );
+    let mut sim = Simulation::new(
+        Scene::with_extents(Dim::Three, (lo, hi))?,
+        SimConfig::modern(),
+    )?;
+    let slab = PolyMesh::cuboid(
         Vector::new(0.0, 0.0, 0.5 * thick),
         Vector::new(0.5 * side, 0.5 * side, 0.5 * thick),
-    )?);
-    let plate = Body::from_solid(
-        &plate_solid,
-        &RasterOptions {
-            cells: args.cells,
-            ..Default::default()
-        },
-        &plate_material,
-        &LatticeOptions::modern(),
     )?;
-    // The ball on the same spacing, its surface half a cell above the plate.
-    let ball_cells = ((2.0 * r / l).round() as usize).max(3);
-    let centre = Vector::new(0.0, 0.0, thick + r + 0.5 * l);
-    let mut ball = Body::from_solid(
-        &Solid::from_shell(Sphere::new(centre, r)?),
-        &RasterOptions {
-            cells: ball_cells,
-            ..Default::default()
-        },
-        &ball_material,
-        &LatticeOptions::modern(),
+    let hp = sim.add_body(&Body::builder(&Solid::from_shell(slab), &plate).cells(args.cells))?;
+    let ball = Sphere::new(Vector::new(0.0, 0.0, thick + r + 0.5 * l), r)?;
+    let hb = sim.add_body(
+        &Body::builder(&Solid::from_shell(ball), &steel)
+            .cells(((2.0 * r / l).round() as usize).max(3))
+            .velocity(Vector::new(0.0, 0.0, -args.speed)),
     )?;
-    ball.set_velocity(Vector::new(0.0, 0.0, -args.speed), Vector::ZERO)?;
-    let particles = plate.particle_count() + ball.particle_count();
-    let ball_mass = ball.total_mass();
-    let mut scene = Scene::with_extents(
-        Dim::Three,
-        (
-            Vector::new(-0.06, -0.06, -0.01),
-            Vector::new(0.06, 0.06, 0.06),
-        ),
-    )?;
-    let hp = scene.insert(plate)?;
-    let hb = scene.insert(ball)?;
-    let mut sim = Simulation::new(scene, SimConfig::modern())?;
     sim.add_obstacle(Obstacle::HalfSpace {
         point: Vector::ZERO,
         normal: Vector::Z,
     })?;
+    let particles: usize = sim.scene().iter().map(|(_, b)| b.particle_count()).sum();
+    let ball_mass = sim.scene().get(hb).ok_or("ball")?.total_mass();
 
-    let end = 3.0e-3;
-    // 31 evenly spaced frames, plain text and VTK; an earlier run's frames are replaced.
-    let mut options = RecorderOptions::new(FrameSchedule::evenly(end, 31));
-    options.overwrite = true;
-    let mut recorder = Recorder::open(args.frames.then_some(args.out.as_path()), options)?;
-    // Depth of the top face at the impact point below the top face's rim, and the plate's
-    // top-centre particles (within one cell of the axis) and rim particles (beyond 3 cm).
+    // The dent's depth: the plate's top face at the impact point (within one cell of the axis)
+    // below its rim (beyond 3 cm).
     let top_site = {
         let b = sim.scene().get(hp).ok_or("plate")?;
         b.particles.site.iter().map(|s| s[2]).max().unwrap_or(0)
@@ -125,70 +79,73 @@ fn main() -> Result<(), Box<dyn Error>> {
     let depth = |sim: &Simulation| -> f64 {
         let b = sim.scene().get(hp).expect("plate");
         let (mut centre, mut nc, mut rim, mut nr) = (0.0, 0, 0.0, 0);
-        for (i, (x, s)) in b
-            .particles
-            .position
-            .iter()
-            .zip(&b.particles.site)
-            .enumerate()
-        {
-            if s[2] != top_site {
-                continue;
-            }
-            let x0 = b.reference_position(i);
-            let rho = (x0.x * x0.x + x0.y * x0.y).sqrt();
+        for i in (0..b.particle_count()).filter(|&i| b.particles.site[i][2] == top_site) {
+            let (x, x0) = (b.particles.position[i], b.reference_position(i));
+            let rho = x0.truncate().length();
             if rho < l {
-                centre += x.z;
-                nc += 1;
+                (centre, nc) = (centre + x.z, nc + 1);
             } else if rho > 0.03 {
-                rim += x.z;
-                nr += 1;
+                (rim, nr) = (rim + x.z, nr + 1);
             }
         }
         rim / nr.max(1) as f64 - centre / nc.max(1) as f64
     };
+
+    // Run: 3 ms, 31 evenly spaced frames; the depth every 20 steps.
+    let end = 3.0e-3;
+    let mut options = RecorderOptions::new(FrameSchedule::evenly(end, 31));
+    options.overwrite = true;
+    let mut recorder = Recorder::open((!args.no_frames).then_some(args.out.as_path()), options)?;
+    let (mut tally, mut deepest, mut late) = (Tally::default(), 0.0f64, Vec::new());
     let started = Instant::now();
-    let (mut deepest, mut late) = (0.0f64, Vec::new());
-    let tally = common::run(&mut sim, end, &mut recorder, false, |sim, rep| {
+    recorder.record(&sim)?;
+    while sim.time() < end {
+        let rep = sim.step()?;
+        tally.record(rep.time, &sim.drain_events());
         if rep.step % 20 == 0 {
-            let d = depth(sim);
+            let d = depth(&sim);
             deepest = deepest.max(d);
             if rep.time > 0.7 * end {
                 late.push(d);
             }
         }
-    })?;
+        recorder.record(&sim)?;
+    }
     let wall = started.elapsed().as_secs_f64();
+
+    // Report: the energy, the dents, the rebound and the depth.
     let plate = sim.scene().get(hp).ok_or("plate")?;
-    let ball = sim.scene().get(hb).ok_or("ball")?;
-    let plastic = plate
-        .springs
-        .rest_length
-        .iter()
-        .zip(&plate.springs.ends)
+    let plastic = (plate.springs.rest_length.iter().zip(&plate.springs.ends))
         .filter(|(rest, [a, b])| {
-            let built = (plate.reference_position(*b as usize)
-                - plate.reference_position(*a as usize))
-            .length();
-            (**rest / built - 1.0).abs() > 1e-9
+            let built =
+                plate.reference_position(*b as usize) - plate.reference_position(*a as usize);
+            (**rest / built.length() - 1.0).abs() > 1e-9
         })
         .count();
     let permanent = late.iter().sum::<f64>() / late.len().max(1) as f64;
-    let rebound = ball.momentum().z / ball_mass;
+    let rebound = sim.scene().get(hb).ok_or("ball")?.momentum().z / ball_mass;
     println!(
         "dent: ball r = 1.5 cm (E = 2 GPa) at {} m/s onto a plate 8 × 8 × 2 cm (E = 200 MPa, \
          σ_y = 2 MPa) on the ground",
         args.speed
     );
     println!(
-        "  cell {:.2} mm, {} particles, {} steps, {:.1} ms simulated, {:.1} s wall",
+        "  cell {:.2} mm, {particles} particles, {} steps, {:.1} ms simulated, {wall:.1} s wall",
         1e3 * l,
-        particles,
         sim.steps(),
-        1e3 * sim.time(),
-        wall
+        1e3 * sim.time()
     );
-    common::print_energy(&sim);
+    let w = sim.work();
+    for line in w.to_string().lines() {
+        println!("  {line}");
+    }
+    if w.now > 1.01 * w.start {
+        println!(
+            "  WARNING: the energy rose by {:.1} % during the run: a known gap of fragmenting \
+             runs (docs/fracture.md)",
+            100.0 * (w.now / w.start - 1.0)
+        );
+    }
     println!(
         "  {} dent events ({} spring dents); {plastic} of {} plate springs keep a plastic rest \
          length",
@@ -209,7 +166,8 @@ fn main() -> Result<(), Box<dyn Error>> {
         1e3 * deepest,
         1e3 * permanent
     );
-    // A slice through the impact point (|y| < 1.5 cells), seen from the side.
+
+    // The picture: a slice through the impact point (|y| < 1.5 cells), seen from the side.
     let mut slice = Frame::from_simulation(&sim, 0);
     for fb in &mut slice.bodies {
         let keep: Vec<bool> = fb.positions.iter().map(|x| x.y.abs() < 1.5 * l).collect();
@@ -220,7 +178,16 @@ fn main() -> Result<(), Box<dyn Error>> {
             p.retain(|_| *k.next().unwrap_or(&false));
         }
     }
-    // The end state as a picture beside the frames (none with --no-frames).
-    common::finish(recorder, &slice, "dent.png", View::Xz)?;
+    let view = PngOptions {
+        width: 900,
+        height: 600,
+        view: View::Xz,
+        ..Default::default()
+    };
+    recorder.write_png(&slice, "dent.png", &view)?;
+    let written = recorder.finish()?;
+    if written.dir().is_some() {
+        println!("  {written}");
+    }
     Ok(())
 }

@@ -6,111 +6,73 @@
 //! G_c = 15 J/m² (the breaking strain follows from the cell size, docs/fracture.md). It starts
 //! just above the ground (a stone slab on a half-space) with the speed of a fall from
 //! `--height`. Prints the cracks and the pieces, writes frames (plain text, VTK) and a PNG of
-//! the end state under `out/egg_shell/`.
+//! the end state under `out/egg_shell/`. `--help` lists the options.
 //!
-//! The default, 24 cells across, runs in about 10 s; the energy falls 0.289 → 0.284 J (the
-//! cracks take the rest). `--cells 40` (9445 particles, ~90 s) falls 0.288 → 0.241 J.
-//!
-//! ```text
-//! cargo run --release --example egg_shell -- [--cells N] [--height H] [--out DIR] [--no-frames]
-//!     [--verbose]
-//! ```
+//! The default, 24 cells across, runs in about 6 s; the energy falls 0.289 → 0.271 J (the
+//! cracks take 0.015 J; the account's residual is −1.2 %). `--cells 40` (9445 particles,
+//! ~70 s) falls 0.288 → 0.267 J.
 
-use std::error::Error;
-use std::path::PathBuf;
-use std::time::Instant;
+use std::{error::Error, path::PathBuf, time::Instant};
 
-use acme::collide::Obstacle;
-use acme::core::{Body, FractureThreshold, LatticeOptions, Material, Scene};
-use acme::io::{Frame, FrameSchedule, Recorder, RecorderOptions, View};
-use acme::shape::{Dim, NurbsSurface, PolyMesh, RasterOptions, Shell, Solid, Vector};
-use acme::sim::analysis::pieces;
-use acme::sim::{SimConfig, Simulation};
+use acme::prelude::*;
+use clap::Parser;
 
-#[path = "common/mod.rs"]
-mod common;
-
+/// A hollow egg falls onto the ground and cracks; prints the cracks and the pieces.
+#[derive(Parser)]
 struct Args {
+    /// Lattice cells along the egg's height (its largest extent).
+    #[arg(long, default_value_t = 24)]
     cells: usize,
+    /// The height it falls from (m): it starts at the ground with the speed of that fall.
+    #[arg(long, default_value_t = 1.0)]
     height: f64,
+    /// Directory for the frames and the picture.
+    #[arg(long, default_value = "out/egg_shell")]
     out: PathBuf,
-    frames: bool,
+    /// Write no files.
+    #[arg(long)]
+    no_frames: bool,
+    /// Print a line every 100 steps (on stderr).
+    #[arg(long)]
     verbose: bool,
 }
 
-fn parse_args() -> Result<Args, Box<dyn Error>> {
-    let mut a = Args {
-        cells: 24,
-        height: 1.0,
-        verbose: false,
-        out: PathBuf::from("out/egg_shell"),
-        frames: true,
-    };
-    let mut it = std::env::args().skip(1);
-    while let Some(arg) = it.next() {
-        match arg.as_str() {
-            "--cells" => a.cells = it.next().ok_or("missing N")?.parse()?,
-            "--height" => a.height = it.next().ok_or("missing H")?.parse()?,
-            "--out" => a.out = PathBuf::from(it.next().ok_or("missing DIR")?),
-            "--no-frames" => a.frames = false,
-            "--verbose" => a.verbose = true,
-            "-h" | "--help" => {
-                println!(
-                    "egg_shell [--cells N] [--height H] [--out DIR] [--no-frames] [--verbose]"
-                );
-                std::process::exit(0);
-            }
-            other => return Err(format!("unknown argument {other}").into()),
-        }
-    }
-    Ok(a)
-}
-
 fn main() -> Result<(), Box<dyn Error>> {
-    let args = parse_args()?;
+    let args = Args::parse();
+
+    // Set-up: the shell between two eggs (the inner one's top `wall` below the outer one's),
+    // its lowest point half a cell above the ground (z = 0), falling.
     let g = 9.81;
     let (r, elongation, wall) = (0.02, 1.3, 0.003);
     let ri = r - wall;
-    // The inner egg's top is `wall` below the outer one's.
-    let elongation_inner = (r * elongation - wall) / ri;
-    let material = Material::builder("egg")
+    let egg = Material::builder("egg")
         .color([235, 215, 170])
         .density(2000.0)
         .young_modulus(5e9)
         .fracture(FractureThreshold::Energy(15.0))
         .build()?;
-    // The egg's lowest point a hair above the ground (z = 0).
     let lift = 0.5 * (2.0 * r * (1.0 + elongation)) / args.cells as f64;
     let centre = Vector::new(0.0, 0.0, r + lift);
-    let solid = Solid::new(vec![
+    let shell = Solid::new(vec![
         Shell::from(NurbsSurface::egg(centre, r, elongation)?),
-        Shell::from(NurbsSurface::egg(centre, ri, elongation_inner)?),
+        Shell::from(NurbsSurface::egg(centre, ri, (r * elongation - wall) / ri)?),
     ])?;
-    let mut egg = Body::from_solid(
-        &solid,
-        &RasterOptions {
-            cells: args.cells,
-            ..Default::default()
-        },
-        &material,
-        &LatticeOptions::modern(),
-    )?;
-    let s0 = material
-        .fracture_strain(egg.options.stencil, Dim::Three, egg.cell_size)?
-        .unwrap_or(f64::NAN);
     let v = (2.0 * g * args.height).sqrt();
-    egg.set_velocity(Vector::new(0.0, 0.0, -v), Vector::ZERO)?;
-    let particles = egg.particle_count();
-    let mass = egg.total_mass();
-    let l = egg.cell_size;
-    let mut scene = Scene::with_extents(
-        Dim::Three,
-        (
-            Vector::new(-0.05, -0.05, -0.02),
-            Vector::new(0.05, 0.05, 0.07),
-        ),
+    let mut config = SimConfig::modern();
+    config.gravity = Vector::new(0.0, 0.0, -g);
+    let (lo, hi) = (
+        Vector::new(-0.05, -0.05, -0.02),
+        Vector::new(0.05, 0.05, 0.07),
+    );
+    let mut sim = Simulation::new(Scene::with_extents(Dim::Three, (lo, hi))?, config)?;
+    let he = sim.add_body(
+        &Body::builder(&shell, &egg)
+            .cells(args.cells)
+            .velocity(Vector::new(0.0, 0.0, -v)),
     )?;
-    let he = scene.insert(egg)?;
+    let body = sim.scene().get(he).ok_or("egg")?;
+    let (particles, mass, l) = (body.particle_count(), body.total_mass(), body.cell_size);
+    let s0 = (egg.fracture_strain(body.options.stencil, Dim::Three, l)?).unwrap_or(f64::NAN);
     // The ground: a stone slab (6 × 6 cm, two cells thick, E = 20 GPa) on a half-space. Its
     // cells are no larger than the egg's: the bumper tolerance of fragments is the largest
     // cell size in the scene.
@@ -121,55 +83,70 @@ fn main() -> Result<(), Box<dyn Error>> {
         .build()?;
     let slab_cells = (0.06 / l).ceil() as usize;
     let slab_l = 0.06 / slab_cells as f64;
-    let slab = Body::from_solid(
-        &Solid::from_shell(PolyMesh::cuboid(
-            Vector::new(0.0, 0.0, -slab_l),
-            Vector::new(0.03, 0.03, slab_l),
-        )?),
-        &RasterOptions {
-            cells: slab_cells,
-            ..Default::default()
-        },
-        &stone,
-        &LatticeOptions::modern(),
+    let slab = PolyMesh::cuboid(
+        Vector::new(0.0, 0.0, -slab_l),
+        Vector::new(0.03, 0.03, slab_l),
     )?;
-    let slab_particles = slab.particle_count();
-    let hs = scene.insert(slab)?;
-    let mut config = SimConfig::modern();
-    config.gravity = Vector::new(0.0, 0.0, -g);
-    let mut sim = Simulation::new(scene, config)?;
+    let hs = sim.add_body(&Body::builder(&Solid::from_shell(slab), &stone).cells(slab_cells))?;
+    let slab_particles = sim.scene().get(hs).ok_or("slab")?.particle_count();
     sim.add_obstacle(Obstacle::HalfSpace {
         point: Vector::new(0.0, 0.0, -2.0 * slab_l),
         normal: Vector::Z,
     })?;
 
+    // Run: 1.5 ms, 31 evenly spaced frames.
     let end = 1.5e-3;
-    // 31 evenly spaced frames, plain text and VTK; an earlier run's frames are replaced.
     let mut options = RecorderOptions::new(FrameSchedule::evenly(end, 31));
     options.overwrite = true;
-    let mut recorder = Recorder::open(args.frames.then_some(args.out.as_path()), options)?;
+    let mut recorder = Recorder::open((!args.no_frames).then_some(args.out.as_path()), options)?;
+    let mut tally = Tally::default();
     let started = Instant::now();
-    let tally = common::run(&mut sim, end, &mut recorder, args.verbose, |_, _| {})?;
+    recorder.record(&sim)?;
+    while sim.time() < end {
+        let rep = sim.step()?;
+        tally.record(rep.time, &sim.drain_events());
+        recorder.record(&sim)?;
+        if args.verbose && rep.step % 100 == 0 {
+            let (bodies, energy) = (sim.scene().len(), sim.energy().total());
+            eprintln!(
+                "step {} t = {:.3} ms dt = {:.2e} s: {bodies} bodies, {} springs broken, \
+                 E = {energy:.4e} J",
+                rep.step,
+                1e3 * rep.time,
+                rep.dt,
+                tally.broken
+            );
+        }
+    }
     let wall_s = started.elapsed().as_secs_f64();
+
+    // Report: the energy, the cracks, the pieces (every body but the slab).
     let pieces = pieces(&sim, &[hs]);
     let total: f64 = pieces.iter().map(|p| p.mass).sum();
     println!(
-        "egg_shell: hollow NURBS egg (r = 2 cm, wall 3 mm, E = 5 GPa, G_c = 15 J/m², s0 = {:.2e}) \
+        "egg_shell: hollow NURBS egg (r = 2 cm, wall 3 mm, E = 5 GPa, G_c = 15 J/m², s0 = {s0:.2e}) \
          dropped from {} m ({v:.2} m/s) onto the ground",
-        s0, args.height
+        args.height
     );
     println!(
-        "  cell {:.2} mm, {} particles ({:.2} g) and a slab of {} on the ground, {} steps, \
-         {:.2} ms simulated, {:.1} s wall",
+        "  cell {:.2} mm, {particles} particles ({:.2} g) and a slab of {slab_particles} on the \
+         ground, {} steps, {:.2} ms simulated, {wall_s:.1} s wall",
         1e3 * l,
-        particles,
         1e3 * mass,
-        slab_particles,
         sim.steps(),
-        1e3 * sim.time(),
-        wall_s
+        1e3 * sim.time()
     );
-    common::print_energy(&sim);
+    let w = sim.work();
+    for line in w.to_string().lines() {
+        println!("  {line}");
+    }
+    if w.now > 1.01 * w.start {
+        println!(
+            "  WARNING: the energy rose by {:.1} % during the run: a known gap of fragmenting \
+             runs (docs/fracture.md)",
+            100.0 * (w.now / w.start - 1.0)
+        );
+    }
     println!(
         "  {} springs broke (first at {:.3} ms), {} splits: {} {}, {} the whole egg",
         tally.broken,
@@ -186,9 +163,7 @@ fn main() -> Result<(), Box<dyn Error>> {
     let (mut momentum, mut lowest) = (Vector::ZERO, f64::INFINITY);
     for (_, b) in sim.scene().iter().filter(|(h, _)| *h != hs) {
         momentum += b.momentum();
-        for x in &b.particles.position {
-            lowest = lowest.min(x.z);
-        }
+        lowest = b.particles.position.iter().fold(lowest, |m, x| m.min(x.z));
     }
     println!(
         "  the shell's centre of mass moves at {:+.2} m/s vertically; its lowest particle is at \
@@ -197,13 +172,21 @@ fn main() -> Result<(), Box<dyn Error>> {
         1e3 * lowest
     );
     println!("  masses: total {:.3} g; the largest:", 1e3 * total);
-    common::print_pieces(&pieces);
-    // The end state as a picture beside the frames (none with --no-frames).
-    common::finish(
-        recorder,
-        &Frame::from_simulation(&sim, 0),
-        "egg_shell.png",
-        View::Xz,
-    )?;
+    if !pieces.is_empty() {
+        println!("{}", pieces_table(&pieces, 8));
+    }
+
+    // The picture: the end state, seen from the side.
+    let view = PngOptions {
+        width: 900,
+        height: 600,
+        view: View::Xz,
+        ..Default::default()
+    };
+    recorder.write_png(&Frame::from_simulation(&sim, 0), "egg_shell.png", &view)?;
+    let written = recorder.finish()?;
+    if written.dir().is_some() {
+        println!("  {written}");
+    }
     Ok(())
 }

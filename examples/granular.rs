@@ -6,78 +6,42 @@
 //! particle-step, the largest overlap with the walls at rest and the step the stiffest contact
 //! imposes.
 //!
-//! ```text
-//! cargo run --release --example granular -- [--dim 2|3] [--count N] [--cells C] [--mu MU]
-//!     [--squeeze FRACTION] [--speed M/S] [--out DIR] [--no-frames]
-//! ```
-//!
 //! Defaults: 2D, 120 grains 8 cells across, μ = 0.3, the wall travels 5 % of the settled pile's
-//! height at 0.05 m/s; out/granular.
+//! height at 0.05 m/s; out/granular. `--help` lists the options.
 
-#[path = "common/mod.rs"]
-mod common;
-
-use std::error::Error;
-use std::fmt::Write as _;
-use std::path::PathBuf;
-use std::time::Instant;
+use std::{error::Error, fmt::Write as _, path::PathBuf, time::Instant};
 
 use acme::prelude::*;
+use clap::Parser;
 
+/// Grains in a box, settled under gravity, then squeezed by the lid; writes the lid's force
+/// against its travel.
+#[derive(Parser)]
 struct Args {
-    dim: Dim,
+    /// 2 (discs and hexagons) or 3 (spheres).
+    #[arg(long, default_value_t = 2, value_parser = clap::value_parser!(u8).range(2..=3))]
+    dim: u8,
+    /// The number of grains (at least 1).
+    #[arg(long, default_value_t = 120)]
     count: usize,
+    /// Lattice cells across a large grain (a small one gets 0.7 as many).
+    #[arg(long, default_value_t = 8)]
     cells: usize,
+    /// The friction coefficient, static and kinetic, between grains and with the walls.
+    #[arg(long, default_value_t = 0.3)]
     mu: f64,
+    /// How far the lid travels, as a fraction of the settled pile's height.
+    #[arg(long, default_value_t = 0.05)]
     squeeze: f64,
+    /// The lid's speed (m/s).
+    #[arg(long, default_value_t = 0.05)]
     speed: f64,
+    /// Directory for the frames, the force curve and the picture.
+    #[arg(long, default_value = "out/granular")]
     out: PathBuf,
-    frames: bool,
-}
-
-fn parse_args() -> Result<Args, Box<dyn Error>> {
-    let mut a = Args {
-        dim: Dim::Two,
-        count: 120,
-        cells: 8,
-        mu: 0.3,
-        squeeze: 0.05,
-        speed: 0.05,
-        out: PathBuf::from("out/granular"),
-        frames: true,
-    };
-    let mut it = std::env::args().skip(1);
-    while let Some(flag) = it.next() {
-        let mut value = || it.next().ok_or_else(|| format!("{flag} needs a value"));
-        match flag.as_str() {
-            "--dim" => {
-                a.dim = match value()?.as_str() {
-                    "2" => Dim::Two,
-                    "3" => Dim::Three,
-                    other => return Err(format!("--dim 2 or 3, got {other}").into()),
-                }
-            }
-            "--count" => a.count = value()?.parse()?,
-            "--cells" => a.cells = value()?.parse()?,
-            "--mu" => a.mu = value()?.parse()?,
-            "--squeeze" => a.squeeze = value()?.parse()?,
-            "--speed" => a.speed = value()?.parse()?,
-            "--out" => a.out = PathBuf::from(value()?),
-            "--no-frames" => a.frames = false,
-            "-h" | "--help" => {
-                println!(
-                    "granular [--dim 2|3] [--count N] [--cells C] [--mu MU] [--squeeze F] \
-                     [--speed M/S] [--out DIR] [--no-frames]"
-                );
-                std::process::exit(0);
-            }
-            other => return Err(format!("unknown flag {other}").into()),
-        }
-    }
-    if a.count == 0 {
-        return Err("--count must be at least 1".into());
-    }
-    Ok(a)
+    /// Write no files.
+    #[arg(long)]
+    no_frames: bool,
 }
 
 /// A regular hexagon of circumradius `r` about `c`, turned by `turn`.
@@ -93,8 +57,15 @@ fn hexagon(c: DVec2, r: f64, turn: f64) -> Result<Polygon, ShapeError> {
 }
 
 fn main() -> Result<(), Box<dyn Error>> {
-    let args = parse_args()?;
-    let three = args.dim == Dim::Three;
+    let args = Args::parse();
+    if args.count == 0 {
+        return Err("--count must be at least 1".into());
+    }
+    let (dim, three) = if args.dim == 3 {
+        (Dim::Three, true)
+    } else {
+        (Dim::Two, false)
+    };
     let g = 9.81;
     // One rubber, coloured by shape in the frames (same name, so the same friction).
     let rubber = |color: [u8; 3]| {
@@ -111,7 +82,7 @@ fn main() -> Result<(), Box<dyn Error>> {
         gravity: Vector::new(0.0, -g, 0.0),
         ..SimConfig::modern()
     };
-    let mut sim = Simulation::new(Scene::new(args.dim), config)?;
+    let mut sim = Simulation::new(Scene::new(dim), config)?;
 
     // Grains on a loose grid above the floor: two sizes (r and 0.7 r), discs and hexagons.
     let r = 0.005;
@@ -188,7 +159,7 @@ fn main() -> Result<(), Box<dyn Error>> {
     // Settle: until the grains are slow (or 1.5 s).
     let mut options = RecorderOptions::new(FrameSchedule::every_time(5e-3));
     options.overwrite = true;
-    let mut recorder = Recorder::open(args.frames.then_some(args.out.as_path()), options)?;
+    let mut recorder = Recorder::open((!args.no_frames).then_some(args.out.as_path()), options)?;
     let started = Instant::now();
     recorder.record(&sim)?;
     let fall = (2.0 * sim_top(&sim) / g).sqrt();
@@ -272,7 +243,6 @@ fn main() -> Result<(), Box<dyn Error>> {
     }
     let wall = started.elapsed().as_secs_f64();
     let steps = sim.steps();
-    let w = sim.work();
 
     println!(
         "granular: {} {} (E = 2 MPa, e = 0.5, μ = {}) in a box {:.1} cm wide, {} particles",
@@ -312,13 +282,22 @@ fn main() -> Result<(), Box<dyn Error>> {
         "  settling took {settle_wall:.1} s wall; stability bound now {:.2e} s",
         sim.stability_bound()
     );
-    common::print_energy(&sim);
-    let _ = w;
+    let w = sim.work();
+    for line in w.to_string().lines() {
+        println!("  {line}");
+    }
+    if w.now > 1.01 * w.start {
+        println!(
+            "  WARNING: the energy rose by {:.1} % during the run: a known gap of fragmenting \
+             runs (docs/fracture.md)",
+            100.0 * (w.now / w.start - 1.0)
+        );
+    }
     println!(
         "  (the account's residual is the integrator's error and the contact layers' energy \
          that leaves with every patch that loses contact: docs/contact.md §8d)"
     );
-    if args.frames {
+    if !args.no_frames {
         std::fs::create_dir_all(&args.out)?;
         std::fs::write(args.out.join("wall.csv"), &csv)?;
         std::fs::write(args.out.join("wall.svg"), svg(&curve, weight))?;
@@ -329,7 +308,17 @@ fn main() -> Result<(), Box<dyn Error>> {
         );
     }
     let frame = Frame::from_simulation(&sim, recorder.frames_written());
-    common::finish(recorder, &frame, "pile.png", View::Auto)?;
+    let view = PngOptions {
+        width: 900,
+        height: 600,
+        view: View::Auto,
+        ..Default::default()
+    };
+    recorder.write_png(&frame, "pile.png", &view)?;
+    let written = recorder.finish()?;
+    if written.dir().is_some() {
+        println!("  {written}");
+    }
     Ok(())
 }
 

@@ -9,68 +9,44 @@
 //! strain s0 = √(G_c/(1.8·E·l)) follows from the cell size, docs/fracture.md) rests on two
 //! bars; a ball (r = 1.5 cm, E = 5 GPa) hits its centre. Prints the number of pieces and their
 //! masses, writes frames (plain text, VTK) and a PNG of the end state under `out/shatter/`.
-//!
-//! ```text
-//! cargo run --release --example shatter -- [--cells N] [--speed V] [--out DIR] [--no-frames]
-//!     [--verbose]
-//! ```
+//! `--help` lists the options.
 
-use std::error::Error;
-use std::path::PathBuf;
-use std::time::Instant;
+use std::{error::Error, path::PathBuf, time::Instant};
 
-use acme::collide::Obstacle;
-use acme::core::{Body, FractureThreshold, LatticeOptions, Material, Scene};
-use acme::io::{Frame, FrameSchedule, Recorder, RecorderOptions, View};
-use acme::shape::{Dim, PolyMesh, RasterOptions, Solid, Sphere, Vector};
-use acme::sim::analysis::pieces;
-use acme::sim::{SimConfig, Simulation};
+use acme::prelude::*;
+use clap::Parser;
 
-#[path = "common/mod.rs"]
-mod common;
-
+/// A ball breaks a brittle plate on two bars; prints the pieces.
+#[derive(Parser)]
 struct Args {
+    /// Lattice cells across the plate (10 cm); the plate is three cells thick.
+    #[arg(long, default_value_t = 40)]
     cells: usize,
+    /// The ball's speed (m/s).
+    #[arg(long, default_value_t = 15.0)]
     speed: f64,
+    /// Directory for the frames and the picture.
+    #[arg(long, default_value = "out/shatter")]
     out: PathBuf,
-    frames: bool,
+    /// Write no files.
+    #[arg(long)]
+    no_frames: bool,
+    /// Print a line every 100 steps (on stderr).
+    #[arg(long)]
     verbose: bool,
+    /// The plate's fracture energy G_c (J/m²).
+    #[arg(long, default_value_t = 2.0)]
     gc: f64,
+    /// The simulated time (s).
+    #[arg(long, default_value_t = 2.5e-3)]
     time: f64,
 }
 
-fn parse_args() -> Result<Args, Box<dyn Error>> {
-    let mut a = Args {
-        cells: 40,
-        speed: 15.0,
-        out: PathBuf::from("out/shatter"),
-        frames: true,
-        verbose: false,
-        gc: 2.0,
-        time: 2.5e-3,
-    };
-    let mut it = std::env::args().skip(1);
-    while let Some(arg) = it.next() {
-        match arg.as_str() {
-            "--cells" => a.cells = it.next().ok_or("missing N")?.parse()?,
-            "--speed" => a.speed = it.next().ok_or("missing V")?.parse()?,
-            "--out" => a.out = PathBuf::from(it.next().ok_or("missing DIR")?),
-            "--no-frames" => a.frames = false,
-            "--verbose" => a.verbose = true,
-            "--gc" => a.gc = it.next().ok_or("missing G")?.parse()?,
-            "--time" => a.time = it.next().ok_or("missing T")?.parse()?,
-            "-h" | "--help" => {
-                println!("shatter [--cells N] [--speed V] [--out DIR] [--no-frames] [--verbose]");
-                std::process::exit(0);
-            }
-            other => return Err(format!("unknown argument {other}").into()),
-        }
-    }
-    Ok(a)
-}
-
 fn main() -> Result<(), Box<dyn Error>> {
-    let args = parse_args()?;
+    let args = Args::parse();
+
+    // Set-up: the plate on two bars 1 cm in from its edges, the ball on the same spacing half
+    // a cell above it.
     let (side, r) = (0.10, 0.015);
     let l = side / args.cells as f64;
     let thick = 3.0 * l;
@@ -85,80 +61,90 @@ fn main() -> Result<(), Box<dyn Error>> {
         .density(7800.0)
         .young_modulus(5e9)
         .build()?;
-    let plate = Body::from_solid(
-        &Solid::from_shell(PolyMesh::cuboid(
-            Vector::new(0.0, 0.0, 0.5 * thick),
-            Vector::new(0.5 * side, 0.5 * side, 0.5 * thick),
-        )?),
-        &RasterOptions {
-            cells: args.cells,
-            ..Default::default()
-        },
-        &glass,
-        &LatticeOptions::modern(),
+    let (lo, hi) = (
+        Vector::new(-0.07, -0.07, -0.03),
+        Vector::new(0.07, 0.07, 0.05),
+    );
+    let mut sim = Simulation::new(
+        Scene::with_extents(Dim::Three, (lo, hi))?,
+        SimConfig::modern(),
     )?;
-    let s0 = glass
-        .fracture_strain(plate.options.stencil, Dim::Three, plate.cell_size)?
-        .unwrap_or(f64::NAN);
-    let ball_cells = ((2.0 * r / l).round() as usize).max(3);
-    let mut ball = Body::from_solid(
-        &Solid::from_shell(Sphere::new(Vector::new(0.0, 0.0, thick + r + 0.5 * l), r)?),
-        &RasterOptions {
-            cells: ball_cells,
-            ..Default::default()
-        },
-        &steel,
-        &LatticeOptions::modern(),
+    let slab = PolyMesh::cuboid(
+        Vector::new(0.0, 0.0, 0.5 * thick),
+        Vector::new(0.5 * side, 0.5 * side, 0.5 * thick),
     )?;
-    ball.set_velocity(Vector::new(0.0, 0.0, -args.speed), Vector::ZERO)?;
-    let particles = plate.particle_count() + ball.particle_count();
-    let plate_mass = plate.total_mass();
-    let mut scene = Scene::with_extents(
-        Dim::Three,
-        (
-            Vector::new(-0.07, -0.07, -0.03),
-            Vector::new(0.07, 0.07, 0.05),
-        ),
+    let hp = sim.add_body(&Body::builder(&Solid::from_shell(slab), &glass).cells(args.cells))?;
+    let ball = Sphere::new(Vector::new(0.0, 0.0, thick + r + 0.5 * l), r)?;
+    let hb = sim.add_body(
+        &Body::builder(&Solid::from_shell(ball), &steel)
+            .cells(((2.0 * r / l).round() as usize).max(3))
+            .velocity(Vector::new(0.0, 0.0, -args.speed)),
     )?;
-    let hp = scene.insert(plate)?;
-    let hb = scene.insert(ball)?;
-    let config = SimConfig::modern();
-    let mut sim = Simulation::new(scene, config)?;
-    // Two bars under the plate, 1 cm in from its edges.
     for x in [-0.04, 0.04] {
         sim.add_obstacle(Obstacle::aabb(
             Vector::new(x, 0.0, -0.005),
             Vector::new(0.005, 0.06, 0.005),
         ))?;
     }
+    let plate = sim.scene().get(hp).ok_or("plate")?;
+    let (plate_mass, stencil) = (plate.total_mass(), plate.options.stencil);
+    let s0 = (glass.fracture_strain(stencil, Dim::Three, plate.cell_size)?).unwrap_or(f64::NAN);
+    let particles: usize = sim.scene().iter().map(|(_, b)| b.particle_count()).sum();
 
+    // Run: `--time`, 31 evenly spaced frames.
     let end = args.time;
-    // 31 evenly spaced frames, plain text and VTK; an earlier run's frames are replaced.
     let mut options = RecorderOptions::new(FrameSchedule::evenly(end, 31));
     options.overwrite = true;
-    let mut recorder = Recorder::open(args.frames.then_some(args.out.as_path()), options)?;
+    let mut recorder = Recorder::open((!args.no_frames).then_some(args.out.as_path()), options)?;
+    let mut tally = Tally::default();
     let started = Instant::now();
-    let tally = common::run(&mut sim, end, &mut recorder, args.verbose, |_, _| {})?;
+    recorder.record(&sim)?;
+    while sim.time() < end {
+        let rep = sim.step()?;
+        tally.record(rep.time, &sim.drain_events());
+        recorder.record(&sim)?;
+        if args.verbose && rep.step % 100 == 0 {
+            let (bodies, energy) = (sim.scene().len(), sim.energy().total());
+            eprintln!(
+                "step {} t = {:.3} ms dt = {:.2e} s: {bodies} bodies, {} springs broken, \
+                 E = {energy:.4e} J",
+                rep.step,
+                1e3 * rep.time,
+                rep.dt,
+                tally.broken
+            );
+        }
+    }
     let wall = started.elapsed().as_secs_f64();
-    // The pieces: every body but the ball (the plate's handle is gone once it split).
+
+    // Report: the energy, the cracks, the pieces (every body but the ball: the plate's handle
+    // is gone once it split).
     let pieces = pieces(&sim, &[hb]);
     let total: f64 = pieces.iter().map(|p| p.mass).sum();
     println!(
         "shatter: ball r = 1.5 cm (E = 5 GPa) at {} m/s onto a brittle plate 10 × 10 × {:.2} cm \
-         (E = 2 GPa, G_c = 2 J/m², s0 = {:.2e}) on two bars",
+         (E = 2 GPa, G_c = {} J/m², s0 = {s0:.2e}) on two bars",
         args.speed,
         100.0 * thick,
-        s0
+        args.gc
     );
     println!(
-        "  cell {:.2} mm, {} particles, {} steps, {:.1} ms simulated, {:.1} s wall",
+        "  cell {:.2} mm, {particles} particles, {} steps, {:.1} ms simulated, {wall:.1} s wall",
         1e3 * l,
-        particles,
         sim.steps(),
-        1e3 * sim.time(),
-        wall
+        1e3 * sim.time()
     );
-    common::print_energy(&sim);
+    let w = sim.work();
+    for line in w.to_string().lines() {
+        println!("  {line}");
+    }
+    if w.now > 1.01 * w.start {
+        println!(
+            "  WARNING: the energy rose by {:.1} % during the run: a known gap of fragmenting \
+             runs (docs/fracture.md)",
+            100.0 * (w.now / w.start - 1.0)
+        );
+    }
     println!(
         "  {} springs broke (first at {:.3} ms), {} splits; the plate is {} {} (whole plate: {})",
         tally.broken,
@@ -177,13 +163,21 @@ fn main() -> Result<(), Box<dyn Error>> {
         1e3 * total,
         1e3 * plate_mass
     );
-    common::print_pieces(&pieces);
-    // The end state as a picture beside the frames (none with --no-frames).
-    common::finish(
-        recorder,
-        &Frame::from_simulation(&sim, 0),
-        "shatter.png",
-        View::Oblique,
-    )?;
+    if !pieces.is_empty() {
+        println!("{}", pieces_table(&pieces, 8));
+    }
+
+    // The picture: the end state, seen from above at an angle.
+    let view = PngOptions {
+        width: 900,
+        height: 600,
+        view: View::Oblique,
+        ..Default::default()
+    };
+    recorder.write_png(&Frame::from_simulation(&sim, 0), "shatter.png", &view)?;
+    let written = recorder.finish()?;
+    if written.dir().is_some() {
+        println!("  {written}");
+    }
     Ok(())
 }

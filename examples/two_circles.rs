@@ -25,66 +25,39 @@
 //! to the rigid motion of the body's centre of mass. The strain is the clean measure; the
 //! displacement is also largest at the contact but rises a little again toward the far side,
 //! which lags behind the centre of mass while the disc is compressed.
-//!
-//! ```text
-//! cargo run --release --example two_circles -- [--cells N] [--speed V] [--out DIR] [--no-frames]
-//! ```
+//! `--help` lists the options.
 
-use std::error::Error;
-use std::path::{Path, PathBuf};
-use std::time::Instant;
-
-use acme::core::{Body, BodyHandle, LatticeOptions, Material, Scene, Stencil};
-use acme::io::{
-    Camera, Frame, FrameBody, FrameOptions, FrameSchedule, FrameWriter, PngOptions, Recorder,
-    RecorderOptions, View, render_png, write_png_image,
+use std::{
+    error::Error,
+    path::{Path, PathBuf},
+    time::Instant,
 };
-use acme::shape::{Circle, Dim, RasterOptions, Real, Solid, Vector};
-use acme::sim::{SimConfig, Simulation};
-use glam::DVec2;
+
+use acme::io::{Camera, FrameBody, FrameOptions, FrameWriter, render_png, write_png_image};
+use acme::prelude::*;
+use clap::Parser;
 
 const RADIUS: Real = 0.05;
 const YOUNG: Real = 1e6;
 const DENSITY: Real = 1100.0;
 
+/// Two discs collide head-on, with the thesis's 4-stencil and with acme's 4 + 4; prints the
+/// deformation by distance from the contact point.
+#[derive(Parser)]
+#[command(allow_negative_numbers = true)]
 struct Args {
+    /// Lattice cells across each circle (at least 5).
+    #[arg(long, default_value_t = 61)]
     cells: usize,
+    /// The relative speed (m/s, positive).
+    #[arg(long, default_value_t = 1.0)]
     speed: Real,
+    /// Directory for the frames and the pictures.
+    #[arg(long, default_value = "out/two_circles")]
     out: PathBuf,
-    frames: bool,
-}
-
-fn parse_args() -> Result<Args, Box<dyn Error>> {
-    let mut a = Args {
-        cells: 61,
-        speed: 1.0,
-        out: PathBuf::from("out/two_circles"),
-        frames: true,
-    };
-    let mut it = std::env::args().skip(1);
-    while let Some(arg) = it.next() {
-        match arg.as_str() {
-            "--cells" => a.cells = it.next().ok_or("missing N")?.parse()?,
-            "--speed" => a.speed = it.next().ok_or("missing V")?.parse()?,
-            "--out" => a.out = PathBuf::from(it.next().ok_or("missing DIR")?),
-            "--no-frames" => a.frames = false,
-            "-h" | "--help" => {
-                println!(
-                    "two_circles [--cells N (across each circle)] [--speed V (m/s, relative)] \
-                     [--out DIR] [--no-frames]"
-                );
-                std::process::exit(0);
-            }
-            other => return Err(format!("unknown argument {other}").into()),
-        }
-    }
-    if a.cells < 5 {
-        return Err(format!("--cells must be at least 5, got {}", a.cells).into());
-    }
-    if !(a.speed.is_finite() && a.speed > 0.0) {
-        return Err(format!("--speed must be positive, got {}", a.speed).into());
-    }
-    Ok(a)
+    /// Write no files.
+    #[arg(long)]
+    no_frames: bool,
 }
 
 /// One run's set-up.
@@ -93,32 +66,28 @@ struct Run {
     stencil: Stencil,
 }
 
+/// A disc of the run's stencil (modern mode embeds its surface at half a cell: a curve's
+/// patches carry their length, the contact gives them the plate's thickness l).
 fn disc(
     name: &str,
     color: [u8; 3],
     centre: DVec2,
+    v: Real,
     cells: usize,
     run: &Run,
-) -> Result<Body, Box<dyn Error>> {
-    let solid = Solid::from_shell(Circle::new(centre, RADIUS)?);
-    let grid = solid.rasterize(&RasterOptions {
-        cells,
-        ..Default::default()
-    })?;
+) -> Result<BodyBuilder, Box<dyn Error>> {
     let material = Material::builder(name)
         .color(color)
         .density(DENSITY)
         .young_modulus(YOUNG)
         .restitution(1.0)
         .build()?;
-    let options = LatticeOptions {
-        stencil: run.stencil,
-        ..LatticeOptions::modern()
-    };
-    let mut body = Body::from_grid(&grid, &material, &options)?;
-    // A curve's patches carry their length; the contact gives them the plate's thickness l.
-    body.embed_surface(&solid.surface_patches(grid.cell_size / 2.0)?)?;
-    Ok(body)
+    Ok(
+        Body::builder(&Solid::from_shell(Circle::new(centre, RADIUS)?), &material)
+            .cells(cells)
+            .stencil(run.stencil)
+            .velocity(Vector::new(v, 0.0, 0.0)),
+    )
 }
 
 /// Distance bins, in units of R, from the contact point.
@@ -277,17 +246,22 @@ fn run(args: &Args, run: &Run) -> Result<Outcome, Box<dyn Error>> {
     let gap = 0.5 * l;
     let ca = DVec2::new(-(RADIUS + 0.5 * gap), 0.0);
     let cb = DVec2::new(RADIUS + 0.5 * gap, 0.0);
-    let mut a = disc("left", [220, 60, 50], ca, args.cells, run)?;
-    let mut b = disc("right", [50, 110, 220], cb, args.cells, run)?;
-    a.set_velocity(Vector::new(0.5 * v, 0.0, 0.0), Vector::ZERO)?;
-    b.set_velocity(Vector::new(-0.5 * v, 0.0, 0.0), Vector::ZERO)?;
-    let particles = a.particle_count() + b.particle_count();
-    let springs = a.spring_count() + b.spring_count();
     let extent = Vector::new(3.0 * RADIUS, 1.5 * RADIUS, 0.0);
-    let mut scene = Scene::with_extents(Dim::Two, (-extent, extent))?;
-    let ha = scene.insert(a)?;
-    let hb = scene.insert(b)?;
-    let mut sim = Simulation::new(scene, SimConfig::modern())?;
+    let mut sim = Simulation::new(
+        Scene::with_extents(Dim::Two, (-extent, extent))?,
+        SimConfig::modern(),
+    )?;
+    let ha = sim.add_body(&disc("left", [220, 60, 50], ca, 0.5 * v, args.cells, run)?)?;
+    let hb = sim.add_body(&disc(
+        "right",
+        [50, 110, 220],
+        cb,
+        -0.5 * v,
+        args.cells,
+        run,
+    )?)?;
+    let particles = sim.scene().iter().map(|(_, b)| b.particle_count()).sum();
+    let springs = sim.scene().iter().map(|(_, b)| b.spring_count()).sum();
 
     let dir = args.out.join(run.name);
     // Hertz-like estimate of the contact time, only to size the run: 2D discs ring for about
@@ -297,7 +271,7 @@ fn run(args: &Args, run: &Run) -> Result<Outcome, Box<dyn Error>> {
     // 41 evenly spaced frames, plain text and VTK; an earlier run's frames are replaced.
     let mut options = RecorderOptions::new(FrameSchedule::evenly(end, 41));
     options.overwrite = true;
-    let mut recorder = Recorder::open(args.frames.then_some(dir.as_path()), options)?;
+    let mut recorder = Recorder::open((!args.no_frames).then_some(dir.as_path()), options)?;
 
     let com = |sim: &Simulation| {
         let s = sim.scene();
@@ -396,7 +370,13 @@ fn run(args: &Args, run: &Run) -> Result<Outcome, Box<dyn Error>> {
 }
 
 fn main() -> Result<(), Box<dyn Error>> {
-    let args = parse_args()?;
+    let args = Args::parse();
+    if args.cells < 5 {
+        return Err(format!("--cells must be at least 5, got {}", args.cells).into());
+    }
+    if !(args.speed.is_finite() && args.speed > 0.0) {
+        return Err(format!("--speed must be positive, got {}", args.speed).into());
+    }
     let runs = [
         Run {
             name: "axis_4",

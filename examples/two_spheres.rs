@@ -3,24 +3,52 @@
 //! R = 5 cm, E = 10 MPa, ρ = 1100 kg/m³, relative speed 1 m/s (VALIDATION.md §1.2). Prints the
 //! contact duration, peak force, largest approach and coefficient of restitution beside
 //! Hertz's values, writes frames (plain text, VTK with a ParaView `.pvd` index) and a PNG.
-//!
-//! ```text
-//! cargo run --release --example two_spheres -- [--cells-per-radius N] [--align site|corner]
-//!     [--classic] [--out DIR] [--no-frames] [--restitution E] [--damping wb|dashpot|none]
-//! ```
+//! `--help` lists the options.
 //!
 //! The default, 20 cells per radius with the centre on a lattice site (41 cells across, 72 274
 //! particles), is the resolution of the validation cases (docs/contact.md): t_c, F_max and δ_max
 //! within 2.1 %, 0.4 % and 5.8 % of Hertz. `--restitution 0.5` rebounds with e = 0.5000
 //! (Walton–Braun, the default) or 0.5004 (`--damping dashpot`).
 
-use std::error::Error;
-use std::time::Instant;
+use std::{error::Error, path::PathBuf, time::Instant};
 
 use acme::prelude::*;
+use clap::Parser;
+
+/// Two rubber spheres collide head-on at 1 m/s; prints the impact beside Hertz.
+#[derive(Parser)]
+struct Args {
+    /// Lattice cells per sphere radius.
+    #[arg(long, default_value_t = 20)]
+    cells_per_radius: usize,
+    /// Where each sphere's centre sits: `site` (a lattice site) or `corner` (a cell corner).
+    #[arg(long, default_value = "site", value_parser = ["site", "corner"])]
+    align: String,
+    /// The thesis's classic model instead of the modern one.
+    #[arg(long)]
+    classic: bool,
+    /// Directory for the frames and the picture.
+    #[arg(long, default_value = "out/two_spheres")]
+    out: PathBuf,
+    /// Write no files.
+    #[arg(long)]
+    no_frames: bool,
+    /// The material's coefficient of restitution.
+    #[arg(long, default_value_t = 1.0)]
+    restitution: f64,
+    /// The contact damping: none, walton-braun (wb) or dashpot (default: the mode's).
+    #[arg(long)]
+    damping: Option<ContactDamping>,
+}
 
 fn main() -> Result<(), Box<dyn Error>> {
-    let args = Args::parse()?;
+    let args = Args::parse();
+    let mode = if args.classic {
+        Mode::Classic
+    } else {
+        Mode::Modern
+    };
+
     // Set-up: two spheres half a cell apart, closing at 1 m/s.
     let (r, v) = (0.05, 1.0);
     let ball = ElasticSphere {
@@ -30,9 +58,9 @@ fn main() -> Result<(), Box<dyn Error>> {
         density: 1100.0,
     };
     let hertz = HertzReference::identical_spheres(&ball, v)?;
-    let cells = 2 * args.cells_per_radius + usize::from(!args.corner);
+    let cells = 2 * args.cells_per_radius + usize::from(args.align == "site");
     let gap = 0.5 * 2.0 * r / cells as f64;
-    let mut config = SimConfig::for_mode(args.mode);
+    let mut config = SimConfig::for_mode(mode);
     config.damping = args.damping.unwrap_or(config.damping);
     let extent = Vector::new(3.0 * r, 1.5 * r, 1.5 * r);
     let mut sim = Simulation::new(Scene::with_extents(Dim::Three, (-extent, extent))?, config)?;
@@ -46,12 +74,10 @@ fn main() -> Result<(), Box<dyn Error>> {
             .density(1100.0)
             .young_modulus(10e6);
         let sphere = Sphere::new(Vector::new(side * (r + 0.5 * gap), 0.0, 0.0), r)?;
-        let body = Body::builder(
-            &Solid::from_shell(sphere),
-            &rubber.restitution(args.restitution).build()?,
-        )
-        .cells(cells)
-        .velocity(Vector::new(-side * 0.5 * v, 0.0, 0.0));
+        let material = rubber.restitution(args.restitution).build()?;
+        let body = Body::builder(&Solid::from_shell(sphere), &material)
+            .cells(cells)
+            .velocity(Vector::new(-side * 0.5 * v, 0.0, 0.0));
         handles.push(sim.add_body(&body)?);
     }
 
@@ -60,7 +86,7 @@ fn main() -> Result<(), Box<dyn Error>> {
     let mut options = RecorderOptions::new(FrameSchedule::evenly(end, 41));
     (options.overwrite, options.progress, options.end_time) =
         (true, Some(ProgressOptions::default()), Some(end));
-    let mut recorder = Recorder::open(args.out.as_deref(), options)?;
+    let mut recorder = Recorder::open((!args.no_frames).then_some(args.out.as_path()), options)?;
     let mut meter = ImpactMeter::new(&sim, handles[0], handles[1], gap)?;
     let started = Instant::now();
     recorder.record(&sim)?;
@@ -76,115 +102,26 @@ fn main() -> Result<(), Box<dyn Error>> {
         view: View::Oblique,
         ..Default::default()
     };
-    let png = recorder.write_png(&Frame::from_simulation(&sim, 0), "collision.png", &view)?;
-    let summary = recorder.finish()?;
+    recorder.write_png(&Frame::from_simulation(&sim, 0), "collision.png", &view)?;
+    let written = recorder.finish()?;
 
     // Report: the measured impact beside Hertz.
     let impact = meter.finish(&sim)?;
     let particles: usize = sim.scene().iter().map(|(_, b)| b.particle_count()).sum();
-    let at = if args.corner {
-        "cell corner"
-    } else {
+    let (per_radius, steps) = (args.cells_per_radius, sim.steps());
+    let at = if args.align == "site" {
         "lattice site"
+    } else {
+        "cell corner"
     };
+    println!("two_spheres: R = 5 cm, E = 10 MPa, rho = 1100 kg/m3, v = 1 m/s, {mode:?} mode");
     println!(
-        "two_spheres: R = 5 cm, E = 10 MPa, rho = 1100 kg/m3, v = 1 m/s, {:?} mode",
-        args.mode
+        "  {cells} cells across ({per_radius} per radius, centre on a {at}), {particles} \
+         particles, {steps} steps, {wall:.2} s wall"
     );
-    println!(
-        "  {cells} cells across ({} per radius, centre on a {at}), {particles} particles, {} steps, {wall:.2} s wall",
-        args.cells_per_radius,
-        sim.steps()
-    );
-    println!(
-        "  {:<22} {:>12} {:>12} {:>9}",
-        "quantity", "measured", "Hertz", "error"
-    );
-    let row = |name: &str, m: f64, h: f64, unit: &str, scale: f64| {
-        let (ms, hs, err) = (m * scale, h * scale, 100.0 * (m / h - 1.0));
-        println!("  {name:<22} {ms:>9.3} {unit:<2} {hs:>9.3} {unit:<2} {err:>+8.1}%");
-    };
-    row(
-        "contact duration",
-        impact.contact_duration.unwrap_or(f64::NAN),
-        hertz.contact_duration,
-        "ms",
-        1e3,
-    );
-    row("peak force", impact.peak_force, hertz.peak_force, "N", 1.0);
-    row(
-        "largest approach",
-        impact.largest_approach,
-        hertz.largest_approach,
-        "mm",
-        1e3,
-    );
-    println!(
-        "  {:<22} {:>12.4} {:>12} (set {})",
-        "restitution e", impact.restitution, "-", args.restitution
-    );
-    if let (Some(dir), Some(png)) = (summary.dir(), png) {
-        let n = summary.frames_written();
-        println!(
-            "  wrote {n} frames to {} (open frames.pvd in ParaView) and {}",
-            dir.display(),
-            png.display()
-        );
+    println!("{} (set {})", impact.table(&hertz), args.restitution);
+    if !args.no_frames {
+        println!("  {written}");
     }
     Ok(())
-}
-
-/// The command line.
-struct Args {
-    cells_per_radius: usize,
-    corner: bool,
-    mode: Mode,
-    out: Option<std::path::PathBuf>,
-    restitution: f64,
-    damping: Option<ContactDamping>,
-}
-
-impl Args {
-    fn parse() -> Result<Self, Box<dyn Error>> {
-        let mut a = Self {
-            cells_per_radius: 20,
-            corner: false,
-            mode: Mode::Modern,
-            out: Some("out/two_spheres".into()),
-            restitution: 1.0,
-            damping: None,
-        };
-        let mut it = std::env::args().skip(1);
-        while let Some(arg) = it.next() {
-            let mut value = || it.next().ok_or(format!("{arg} needs a value"));
-            match arg.as_str() {
-                "--cells-per-radius" => a.cells_per_radius = value()?.parse()?,
-                "--align" => {
-                    a.corner = match value()?.as_str() {
-                        "corner" => true,
-                        "site" => false,
-                        other => return Err(format!("--align site|corner, got {other}").into()),
-                    }
-                }
-                "--classic" => a.mode = Mode::Classic,
-                "--out" => a.out = Some(value()?.into()),
-                "--no-frames" => a.out = None,
-                "--restitution" => a.restitution = value()?.parse()?,
-                "--damping" => {
-                    a.damping = Some(match value()?.as_str() {
-                        "wb" => ContactDamping::WaltonBraun,
-                        "dashpot" => ContactDamping::Dashpot,
-                        "none" => ContactDamping::None,
-                        other => {
-                            return Err(format!("--damping wb|dashpot|none, got {other}").into());
-                        }
-                    })
-                }
-                other => {
-                    return Err(format!("unknown argument {other} (see the file's header)").into());
-                }
-            }
-        }
-        Ok(a)
-    }
 }

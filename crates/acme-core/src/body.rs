@@ -64,8 +64,8 @@ impl Body {
 
     /// Rasterises a solid (the cookie cutter, [`Solid::rasterize`]), builds the body as
     /// [`from_grid`](Self::from_grid) does, and embeds the solid's exact surface: its patches,
-    /// sampled in pieces at most one cell across, merged per dual cell (see
-    /// [`EmbeddedSurface`]).
+    /// sampled in pieces at most [`PATCH_SPACING`](crate::PATCH_SPACING) cells across (as
+    /// [`Body::builder`] does), merged per dual cell (see [`EmbeddedSurface`]).
     ///
     /// # Errors
     /// [`CoreError::Shape`] if the solid cannot be rasterised or sampled with these options;
@@ -78,7 +78,7 @@ impl Body {
     ) -> Result<Self, CoreError> {
         let grid = solid.rasterize(raster)?;
         let mut body = Self::from_grid(&grid, material, options)?;
-        let patches = solid.surface_patches(grid.cell_size)?;
+        let patches = solid.surface_patches(crate::PATCH_SPACING * grid.cell_size)?;
         body.embed_surface(&patches)?;
         Ok(body)
     }
@@ -424,22 +424,34 @@ impl Body {
     pub fn reclassify_exposed(&mut self) -> Vec<u32> {
         let full = 2 * self.dim.count();
         let mut exposed = Vec::new();
-        for p in 0..self.particles.len() {
+        // Only particles every table covers (hand-edited tables may disagree in length).
+        let covered = self
+            .particles
+            .len()
+            .min(self.particles.class.len())
+            .min(self.particles.site.len())
+            .min(self.spring_table.particle_count());
+        for p in 0..covered {
             if self.particles.class[p] != ParticleClass::Interior {
                 continue;
             }
             let sp = self.particles.site[p];
-            let axis_springs = self
-                .spring_table
-                .of(p as u32)
-                .iter()
-                .filter(|&&s| {
-                    let [a, b] = self.springs.ends[s as usize];
-                    let other = if a as usize == p { b } else { a };
-                    let so = self.particles.site[other as usize];
-                    (0..3).map(|i| (so[i] - sp[i]).abs()).sum::<i32>() == 1
-                })
-                .count();
+            let axis_springs =
+                self.spring_table
+                    .of(p as u32)
+                    .iter()
+                    .filter(|&&s| {
+                        // Checked lookups: a spring table edited by hand out of step with the
+                        // springs (the simulation refuses such a body) must not panic here.
+                        let Some(&[a, b]) = self.springs.ends.get(s as usize) else {
+                            return false;
+                        };
+                        let other = if a as usize == p { b } else { a };
+                        self.particles.site.get(other as usize).is_some_and(|so| {
+                            (0..3).map(|i| (so[i] - sp[i]).abs()).sum::<i32>() == 1
+                        })
+                    })
+                    .count();
             if axis_springs < full {
                 self.particles.class[p] = ParticleClass::Peripheral;
                 exposed.push(p as u32);

@@ -6,9 +6,7 @@ use acme_shape::{FillMethod, Real, Solid, Vector};
 use crate::{Body, CoreError, LatticeOptions, Material, Mode, Stencil};
 
 /// The spacing of the surface patches a modern body carries, in cells: every patch is at most
-/// half a cell across. [`Body::builder`] embeds at it; [`Body::from_solid`] still samples at one
-/// cell (moving it to half a cell made the `momentum-impact-surface-angular` validation case
-/// drift by 2.5e-4 instead of 3e-16 — under investigation, issue 9's note).
+/// half a cell across. [`Body::builder`] and [`Body::from_solid`] both embed at it.
 ///
 /// Chosen by measurement (docs/contact.md, "Patch spacing"): the two-sphere figures move by at
 /// most 0.5 % of Hertz's values between a spacing of one cell and a quarter (the lattice's own

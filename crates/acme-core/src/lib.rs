@@ -66,7 +66,7 @@ pub use error::CoreError;
 pub use material::{
     DentThreshold, FractureThreshold, Friction, MassSpec, Material, MaterialBuilder,
 };
-pub use options::{LatticeOptions, Mode};
+pub use options::{LatticeOptions, Mode, UnknownName};
 pub use particles::{ParticleClass, Particles, SpringTable, Springs};
 pub use scene::{BodyHandle, BodySet, Scene};
 pub use sizing::BodyEstimate;

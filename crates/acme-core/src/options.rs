@@ -17,6 +17,63 @@ pub enum Mode {
     Modern,
 }
 
+/// A name that does not spell any value of an option (see the `FromStr` impls of [`Mode`]
+/// and of acme-sim's option enums): says which option, what was given and what is accepted.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+#[error("unknown {option} `{given}`: expected one of {}", expected.join(", "))]
+pub struct UnknownName {
+    /// The option, e.g. `mode`.
+    pub option: &'static str,
+    /// What was given.
+    pub given: String,
+    /// The accepted names.
+    pub expected: &'static [&'static str],
+}
+
+impl UnknownName {
+    /// Looks `given` up (ignoring ASCII case) among `names`, each with its value.
+    ///
+    /// # Errors
+    /// [`UnknownName`] when no name matches; `expected` lists the names.
+    pub fn lookup<T: Copy>(
+        option: &'static str,
+        given: &str,
+        names: &'static [&'static str],
+        values: &[T],
+    ) -> Result<T, Self> {
+        names
+            .iter()
+            .zip(values)
+            .find(|(n, _)| n.eq_ignore_ascii_case(given))
+            .map(|(_, v)| *v)
+            .ok_or_else(|| Self {
+                option,
+                given: given.to_owned(),
+                expected: names,
+            })
+    }
+}
+
+/// `"modern"` or `"classic"` (any case).
+///
+/// ```
+/// use acme_core::Mode;
+/// assert_eq!("classic".parse::<Mode>(), Ok(Mode::Classic));
+/// assert!("thesis".parse::<Mode>().unwrap_err().to_string().contains("modern, classic"));
+/// ```
+impl std::str::FromStr for Mode {
+    type Err = UnknownName;
+
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        UnknownName::lookup(
+            "mode",
+            s,
+            &["modern", "classic"],
+            &[Self::Modern, Self::Classic],
+        )
+    }
+}
+
 /// How a rasterised grid becomes particles and springs.
 ///
 /// `Default` is [`LatticeOptions::modern`].

@@ -124,15 +124,18 @@ impl SpringTable {
         Ok(Self { offsets, springs })
     }
 
-    /// The springs of particle `particle`.
-    ///
-    /// # Panics
-    /// If `particle` is not below the particle count.
+    /// The springs of particle `particle`; empty for a particle the table does not cover (or a
+    /// table whose offsets were edited out of range).
     #[inline]
     #[must_use]
     pub fn of(&self, particle: u32) -> &[u32] {
+        // Checked: the fields are public, and a table edited out of shape yields no springs
+        // rather than a panic (the simulation refuses such a body by name).
         let p = particle as usize;
-        &self.springs[self.offsets[p] as usize..self.offsets[p + 1] as usize]
+        match (self.offsets.get(p), self.offsets.get(p + 1)) {
+            (Some(&a), Some(&b)) => self.springs.get(a as usize..b as usize).unwrap_or(&[]),
+            _ => &[],
+        }
     }
 
     /// Number of particles the table covers.

@@ -18,9 +18,12 @@
 //! nearest complete dual cell among the 8 (2D) or 26 (3D) around it, with the trilinear
 //! weights extrapolated to the patch's position: still summing to 1 and still exact for
 //! affine motion. If none is complete, the weights of the present corners are renormalised
-//! to sum to 1 (translation is still exact, rotation only approximately followed, and the
-//! torque of a spread force is off by the offset). If no corner is present at all, the patch
-//! follows the nearest particle. Unused corner slots carry weight 0 (and, in 2D, slots 4–7
+//! to sum to 1 and then corrected by the least change (in the sum of squares) that makes them
+//! reproduce the patch's position and affine motion exactly ([`PatchBinding::Fitted`]; the
+//! present corners must span the dimension, at least 4 not in a plane in 3D). Otherwise they
+//! stay renormalised (translation is still exact, rotation only approximately followed, and
+//! the torque of a spread force is off by the offset). If no corner is present at all, the
+//! patch follows the nearest particle. Unused corner slots carry weight 0 (and, in 2D, slots 4–7
 //! always do).
 
 use acme_shape::{Dim, Real, SurfacePatch, Vector};
@@ -42,7 +45,11 @@ pub enum PatchBinding {
     Trilinear,
     /// Extrapolated trilinear weights of the nearest complete dual cell.
     Extrapolated,
-    /// Renormalised weights of the present corners of its own dual cell.
+    /// Weights of the present corners of its own dual cell, renormalised and then corrected by
+    /// the least change that makes them exact for affine motion (see the module docs).
+    Fitted,
+    /// Renormalised weights of the present corners of its own dual cell (when they do not
+    /// span the lattice's dimension, so no affine fit exists).
     Renormalised,
     /// Weight 1 on the nearest particle.
     NearestParticle,
@@ -342,6 +349,63 @@ impl EmbeddedSurface {
     }
 }
 
+/// Corrects renormalised weights `w` (and their gradients `g`) over the present corners
+/// `sites` (slot, reference position) by the least change that makes them exact for affine
+/// motion: `Σ w_n X_n = x` and `Σ X_n ⊗ ∇w_n = I`, keeping `Σ w_n = 1` and `Σ ∇w_n = 0`.
+/// With `Y_n = X_n − X̄` and `M = Σ Y_n Y_nᵀ`, the changes are `δw_n = Y_n·M⁻¹ r` and
+/// `δ∇w_n = Kᵀ Y_n`, `K = M⁻¹ (I − Σ X_n ⊗ ∇w_n)`. Returns false (changing nothing) when the
+/// corners do not span the lattice's dimension (M singular).
+fn fit_affine(
+    sites: &[(usize, Vector)],
+    x: Vector,
+    dim: Dim,
+    w: &mut [Real; 8],
+    g: &mut [Vector; 8],
+) -> bool {
+    if sites.len() < dim.count() + 1 {
+        return false;
+    }
+    let mean = sites.iter().map(|(_, p)| *p).sum::<Vector>() / sites.len() as Real;
+    let mut m = DMat3::ZERO;
+    let (mut r, mut g0) = (x, DMat3::ZERO);
+    for &(n, p) in sites {
+        let y = p - mean;
+        m += DMat3::from_cols(y * y.x, y * y.y, y * y.z);
+        r -= w[n] * p;
+        g0 += DMat3::from_cols(p * g[n].x, p * g[n].y, p * g[n].z);
+    }
+    let mut target = DMat3::IDENTITY - g0;
+    if dim == Dim::Two {
+        // The plane's z row and column are not fitted.
+        m.z_axis = Vector::Z;
+        m.x_axis.z = 0.0;
+        m.y_axis.z = 0.0;
+        r.z = 0.0;
+        target.z_axis = Vector::Z;
+        target.x_axis.z = 0.0;
+        target.y_axis.z = 0.0;
+    }
+    // Well conditioned in units of the cell: the spread of the corners, cubed.
+    let scale = (m.x_axis.x + m.y_axis.y + m.z_axis.z).max(Real::MIN_POSITIVE);
+    let det = m.determinant();
+    if !(det.is_finite() && det.abs() > 1e-6 * scale.powi(3)) {
+        return false;
+    }
+    let inv = m.inverse();
+    let lambda = inv * r;
+    let k = inv * target;
+    let kt = k.transpose();
+    for &(n, p) in sites {
+        let y = p - mean;
+        w[n] += y.dot(lambda);
+        g[n] += kt * y;
+        if dim == Dim::Two {
+            g[n].z = 0.0;
+        }
+    }
+    true
+}
+
 /// Dual cell holding a reference point.
 fn dual_cell(x: Vector, dim: Dim, origin: Vector, l: Real) -> [i64; 3] {
     let r = (x - origin) / l;
@@ -536,6 +600,15 @@ fn bind(
                 grads[n] = (g[n] - weights[n] * gsum) / present;
             }
         }
+        let sites: Vec<(usize, Vector)> = own
+            .iter()
+            .enumerate()
+            .filter(|(_, f)| f.is_some())
+            .map(|(n, _)| (n, site_position(origin, l, add(cell, offsets[n]))))
+            .collect();
+        if fit_affine(&sites, x, dim, &mut weights, &mut grads) {
+            return (corners, weights, grads, PatchBinding::Fitted);
+        }
         return (corners, weights, grads, PatchBinding::Renormalised);
     }
 
@@ -555,4 +628,83 @@ fn bind(
         [Vector::ZERO; 8],
         PatchBinding::NearestParticle,
     )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Renormalised trilinear weights of `x` over the corners of the unit dual cell at the
+    /// origin that are `present` (slot order of `corner_offsets`).
+    fn renormalised(x: Vector, dim: Dim, present: &[usize]) -> ([Real; 8], [Vector; 8]) {
+        let (w0, g0) = trilinear(x, dim, 1.0);
+        let total: Real = present.iter().map(|&n| w0[n]).sum();
+        let gsum: Vector = present.iter().map(|&n| g0[n]).sum();
+        let (mut w, mut g) = ([0.0; 8], [Vector::ZERO; 8]);
+        for &n in present {
+            w[n] = w0[n] / total;
+            g[n] = (g0[n] - w[n] * gsum) / total;
+        }
+        (w, g)
+    }
+
+    fn sites(dim: Dim, present: &[usize]) -> Vec<(usize, Vector)> {
+        let offsets = corner_offsets(dim);
+        present
+            .iter()
+            .map(|&n| {
+                let o = offsets[n];
+                (n, Vector::new(o[0] as Real, o[1] as Real, o[2] as Real))
+            })
+            .collect()
+    }
+
+    fn check_exact(dim: Dim, present: &[usize], x: Vector) {
+        let (mut w, mut g) = renormalised(x, dim, present);
+        let s = sites(dim, present);
+        assert!(
+            fit_affine(&s, x, dim, &mut w, &mut g),
+            "{present:?} span the dimension"
+        );
+        let sum: Real = w.iter().sum();
+        let at: Vector = s.iter().map(|&(n, p)| w[n] * p).sum();
+        let gsum: Vector = g.iter().copied().sum();
+        let mut grad = DMat3::ZERO;
+        for &(n, p) in &s {
+            grad += DMat3::from_cols(p * g[n].x, p * g[n].y, p * g[n].z);
+        }
+        let identity = match dim {
+            Dim::Two => DMat3::from_diagonal(Vector::new(1.0, 1.0, 0.0)),
+            Dim::Three => DMat3::IDENTITY,
+        };
+        assert!((sum - 1.0).abs() < 1e-12, "Σw = {sum}");
+        assert!((at - x).length() < 1e-12, "Σ w X = {at}, x = {x}");
+        assert!(gsum.length() < 1e-12, "Σ∇w = {gsum}");
+        assert!(grad.abs_diff_eq(identity, 1e-12), "Σ X ⊗ ∇w = {grad}");
+    }
+
+    #[test]
+    fn fitted_weights_reproduce_affine_motion() {
+        // A corner missing, and three; points inside and just outside the cell.
+        for x in [Vector::new(0.3, 0.6, 0.2), Vector::new(0.9, 0.1, 1.2)] {
+            check_exact(Dim::Three, &[0, 1, 2, 3, 4, 5, 6], x);
+            check_exact(Dim::Three, &[0, 1, 2, 4, 7], x);
+            check_exact(Dim::Two, &[0, 1, 3], Vector::new(x.x, x.y, 0.0));
+        }
+    }
+
+    #[test]
+    fn corners_in_a_plane_are_not_fitted() {
+        let present = [0, 1, 2, 3];
+        let x = Vector::new(0.3, 0.6, 0.2);
+        let (mut w, mut g) = renormalised(x, Dim::Three, &present);
+        let before = (w, g);
+        // Slots 0–3 are the cell's z = 0 face.
+        let s = sites(Dim::Three, &present);
+        assert!(!fit_affine(&s, x, Dim::Three, &mut w, &mut g));
+        assert_eq!((w, g), before);
+        // Three corners never span 3D.
+        let three = sites(Dim::Three, &[0, 1, 2]);
+        assert!(!fit_affine(&three, x, Dim::Three, &mut w, &mut g));
+    }
 }

@@ -666,7 +666,8 @@ fn spread_forces_keep_sum_and_torque() {
 #[test]
 fn thin_features_fall_back_to_renormalised_weights() {
     // A one-cell-thick plate has no complete dual cell: patches on it renormalise, still sum
-    // to 1 and follow a translation exactly.
+    // to 1 and follow a translation exactly. (Its present corners lie in one plane, so no
+    // affine fit exists: `PatchBinding::Fitted` needs corners that span the dimension.)
     let g = block_grid(Dim::Three, [4, 4, 1], 0.01);
     let mut b = Body::from_grid(&g, &material(), &LatticeOptions::modern()).unwrap();
     let patch = SurfacePatch {
@@ -904,4 +905,33 @@ fn body_from_a_nurbs_sphere() {
         b.surface.total_area() / area
     );
     check_table(&b);
+}
+
+/// Issue 9: the body's tables are public, so a hand-broken spring table must not make
+/// `reclassify_exposed` or `SpringTable::of` panic (the simulation refuses such a body by name).
+#[test]
+fn reclassify_exposed_survives_hand_broken_tables() {
+    let grid = block_grid(Dim::Three, [3, 3, 3], 0.01);
+    let mut body = Body::from_grid(&grid, &material(), &LatticeOptions::modern()).unwrap();
+    let intact = body.clone().reclassify_exposed();
+    assert!(
+        intact.is_empty(),
+        "an intact block exposes nothing: {intact:?}"
+    );
+    // An end past the particles, then a table shorter than the particle list, then offsets
+    // pointing past the spring list.
+    body.springs.ends[0] = [u32::MAX, 0];
+    let _ = body.clone().reclassify_exposed();
+    body.spring_table.offsets.truncate(3);
+    let _ = body.clone().reclassify_exposed();
+    body.spring_table.offsets = vec![u32::MAX; body.particle_count() + 1];
+    assert!(body.spring_table.of(0).is_empty());
+    // Every interior particle now has no springs it can see, so all are reclassified.
+    let interior_before = body
+        .particles
+        .class
+        .iter()
+        .filter(|c| **c == ParticleClass::Interior)
+        .count();
+    assert_eq!(body.reclassify_exposed().len(), interior_before);
 }

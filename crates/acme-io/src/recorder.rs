@@ -1,9 +1,7 @@
 //! The recorder: a run's frame writer, frame schedule and progress bar in one object, fed the
 //! simulation after every step.
 
-use std::path::Path;
-#[cfg(feature = "png")]
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use acme_shape::Real;
 use acme_sim::Simulation;
@@ -95,6 +93,8 @@ pub struct RecorderSummary {
     /// What the frame writer wrote (directory, frames, files, `.pvd`, GIF); `None` for a
     /// recorder made [`without_frames`](Recorder::without_frames).
     pub frames: Option<FrameSummary>,
+    /// The pictures written with [`Recorder::write_png`], in order.
+    pub pictures: Vec<PathBuf>,
 }
 
 impl RecorderSummary {
@@ -108,6 +108,33 @@ impl RecorderSummary {
     #[must_use]
     pub fn dir(&self) -> Option<&Path> {
         self.frames.as_ref().map(|f| f.dir.as_path())
+    }
+}
+
+/// One line saying what was written: the frame count and directory, the ParaView index and
+/// GIF when there are, and the pictures; "wrote no frames" for a run without frames.
+impl std::fmt::Display for RecorderSummary {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let Some(frames) = &self.frames else {
+            return write!(f, "wrote no frames");
+        };
+        write!(
+            f,
+            "wrote {} frames to {}",
+            frames.frames_written,
+            frames.dir.display()
+        )?;
+        if let Some(pvd) = &frames.pvd {
+            let name = pvd.file_name().unwrap_or_default().to_string_lossy();
+            write!(f, " (open {name} in ParaView)")?;
+        }
+        if let Some(gif) = &frames.gif {
+            write!(f, ", {}", gif.display())?;
+        }
+        for picture in &self.pictures {
+            write!(f, " and {}", picture.display())?;
+        }
+        Ok(())
     }
 }
 
@@ -157,6 +184,8 @@ pub struct Recorder {
     sync: bool,
     #[cfg(feature = "progress")]
     progress: Option<Progress>,
+    /// The pictures [`Recorder::write_png`] wrote.
+    pictures: Vec<PathBuf>,
 }
 
 impl Recorder {
@@ -219,6 +248,7 @@ impl Recorder {
             sync: !options.no_sync,
             #[cfg(feature = "progress")]
             progress,
+            pictures: Vec::new(),
         })
     }
 
@@ -271,7 +301,7 @@ impl Recorder {
     /// As [`write_png`](crate::write_png).
     #[cfg(feature = "png")]
     pub fn write_png(
-        &self,
+        &mut self,
         frame: &Frame,
         file_name: impl AsRef<Path>,
         options: &PngOptions,
@@ -281,6 +311,7 @@ impl Recorder {
         };
         let path = dir.join(file_name);
         crate::writer::write_png_synced(frame, options, &path, self.sync)?;
+        self.pictures.push(path.clone());
         Ok(Some(path))
     }
 
@@ -295,6 +326,9 @@ impl Recorder {
             bar.finish();
         }
         let frames = self.writer.map(FrameWriter::finish).transpose()?;
-        Ok(RecorderSummary { frames })
+        Ok(RecorderSummary {
+            frames,
+            pictures: self.pictures,
+        })
     }
 }

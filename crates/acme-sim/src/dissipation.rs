@@ -28,6 +28,32 @@ pub enum ContactDamping {
     Dashpot,
 }
 
+/// `"none"`, `"classic-spring"`, `"walton-braun"` (or `"wb"`) or `"dashpot"` (any case).
+///
+/// ```
+/// use acme_sim::ContactDamping;
+/// assert_eq!("wb".parse::<ContactDamping>(), Ok(ContactDamping::WaltonBraun));
+/// assert!("viscous".parse::<ContactDamping>().is_err());
+/// ```
+impl std::str::FromStr for ContactDamping {
+    type Err = acme_core::UnknownName;
+
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        acme_core::UnknownName::lookup(
+            "contact damping",
+            s,
+            &["none", "classic-spring", "walton-braun", "wb", "dashpot"],
+            &[
+                Self::None,
+                Self::ClassicSpring,
+                Self::WaltonBraun,
+                Self::WaltonBraun,
+                Self::Dashpot,
+            ],
+        )
+    }
+}
+
 /// ζ of a linear spring–dashpot that gives restitution `e`: `−ln e/√(π² + ln² e)`.
 #[inline]
 #[must_use]

@@ -119,6 +119,41 @@ impl WorkAccount {
     }
 }
 
+/// Two lines for a run's summary: the energy at the start and now, then each work term and
+/// the residual as a share of the energy in play.
+///
+/// ```
+/// use acme_sim::WorkAccount;
+///
+/// let w = WorkAccount { start: 1.0, now: 0.7, contact_damping: -0.25, scale: 1.0, ..Default::default() };
+/// let text = w.to_string();
+/// assert!(text.contains("1.0000 J at the start, 0.7000 J now"));
+/// assert!(text.contains("residual -5.0000e-2 J (-5.00 % of the 1.0000 J in play)"));
+/// ```
+impl std::fmt::Display for WorkAccount {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        writeln!(
+            f,
+            "energy (kinetic + springs + gravity + contact): {:.4} J at the start, {:.4} J now",
+            self.start, self.now
+        )?;
+        write!(
+            f,
+            "energy account: contact damping {:.4e} J, friction {:.4e} J, springs' dashpots \
+             {:.4e} J, damage {:.4e} J, moving walls and holds {:+.4e} J, residual {:+.4e} J \
+             ({:+.2} % of the {:.4} J in play)",
+            self.contact_damping,
+            self.friction,
+            self.internal_damping,
+            self.damage,
+            self.external,
+            self.residual(),
+            100.0 * self.relative_residual(),
+            self.scale
+        )
+    }
+}
+
 /// The contact force between one body and one partner (another body or an obstacle) in a
 /// step; see [`Simulation::contact_forces`](crate::Simulation::contact_forces).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]

@@ -47,7 +47,7 @@ pub mod prelude {
     pub use acme_collide::Obstacle;
     pub use acme_core::{
         Body, BodyBuilder, BodyHandle, CoreError, DentThreshold, FractureThreshold, Friction,
-        LatticeOptions, Material, MaterialBuilder, Mode, Resolution, Scene, Stencil,
+        LatticeOptions, Material, MaterialBuilder, Mode, Resolution, Scene, Stencil, UnknownName,
     };
     pub use acme_shape::{
         CellGrid, CellState, Circle, Dim, FillMethod, NurbsCurve, NurbsSurface, PolyMesh, Polygon,
@@ -55,6 +55,7 @@ pub mod prelude {
     };
     pub use acme_sim::analysis::{
         ElasticSphere, HertzReference, ImpactMeasurement, ImpactMeter, Piece, Tally, pieces,
+        pieces_table,
     };
     pub use acme_sim::{
         ContactDamping, ContactModel, Energy, EnergySource, Event, FrictionPair, HoldId,

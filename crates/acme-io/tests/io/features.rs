@@ -114,11 +114,19 @@ fn write_png_writes_what_render_png_draws() {
         gif: None,
     };
     let out = Scratch::new("features-recorder-png");
-    let recorder = Recorder::create(out.path(), ro).unwrap();
+    let mut recorder = Recorder::create(out.path(), ro).unwrap();
     let path = recorder.write_png(&frame, "end.png", &options).unwrap();
     assert_eq!(path, Some(out.path().join("end.png")));
     assert_eq!(out.names(), vec!["end.png"]);
-    recorder.finish().unwrap();
-    let none = Recorder::without_frames(ro).unwrap();
+    let summary = recorder.finish().unwrap();
+    // The summary lists the picture and says where the frames went.
+    assert_eq!(summary.pictures, vec![out.path().join("end.png")]);
+    let line = summary.to_string();
+    assert!(
+        line.starts_with("wrote 0 frames to ") && line.ends_with("end.png"),
+        "{line}"
+    );
+    let mut none = Recorder::without_frames(ro).unwrap();
     assert_eq!(none.write_png(&frame, "end.png", &options).unwrap(), None);
+    assert_eq!(none.finish().unwrap().to_string(), "wrote no frames");
 }

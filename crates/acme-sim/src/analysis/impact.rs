@@ -119,6 +119,89 @@ impl ImpactMeasurement {
     }
 }
 
+impl ImpactMeasurement {
+    /// The measurement beside `reference` as a printable table: contact duration (ms), peak
+    /// force (N) and largest approach (mm), each measured, Hertz's and the error in per cent,
+    /// then the restitution. One row per line, indented by two spaces.
+    ///
+    /// ```
+    /// use acme_sim::analysis::{ElasticSphere, HertzReference, ImpactMeasurement};
+    ///
+    /// let rubber = ElasticSphere { radius: 0.05, young_modulus: 10e6, poisson: 0.25, density: 1100.0 };
+    /// let hertz = HertzReference::identical_spheres(&rubber, 1.0)?;
+    /// let m = ImpactMeasurement {
+    ///     contact_duration: Some(1.02 * hertz.contact_duration),
+    ///     contact_start: Some(0.0),
+    ///     contact_end: Some(1.02 * hertz.contact_duration),
+    ///     peak_force: hertz.peak_force,
+    ///     largest_approach: hertz.largest_approach,
+    ///     restitution: 1.0,
+    ///     closing_speed: 1.0,
+    ///     steps: 100,
+    /// };
+    /// let table = m.table(&hertz).to_string();
+    /// assert!(table.contains("contact duration") && table.contains("+2.0%"));
+    /// # Ok::<(), acme_sim::analysis::AnalysisError>(())
+    /// ```
+    #[must_use]
+    pub fn table<'a>(&'a self, reference: &'a HertzReference) -> ImpactTable<'a> {
+        ImpactTable {
+            measured: self,
+            reference,
+        }
+    }
+}
+
+/// An [`ImpactMeasurement`] beside Hertz, printed as a table; see
+/// [`ImpactMeasurement::table`].
+#[derive(Clone, Copy, Debug)]
+pub struct ImpactTable<'a> {
+    measured: &'a ImpactMeasurement,
+    reference: &'a HertzReference,
+}
+
+impl std::fmt::Display for ImpactTable<'_> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let (m, h) = (self.measured, self.reference);
+        writeln!(
+            f,
+            "  {:<22} {:>12} {:>12} {:>9}",
+            "quantity", "measured", "Hertz", "error"
+        )?;
+        let rows = [
+            (
+                "contact duration",
+                m.contact_duration.unwrap_or(Real::NAN),
+                h.contact_duration,
+                "ms",
+                1e3,
+            ),
+            ("peak force", m.peak_force, h.peak_force, "N", 1.0),
+            (
+                "largest approach",
+                m.largest_approach,
+                h.largest_approach,
+                "mm",
+                1e3,
+            ),
+        ];
+        for (name, measured, hertz, unit, scale) in rows {
+            let error = 100.0 * (measured / hertz - 1.0);
+            writeln!(
+                f,
+                "  {name:<22} {:>9.3} {unit:<2} {:>9.3} {unit:<2} {error:>+8.1}%",
+                measured * scale,
+                hertz * scale
+            )?;
+        }
+        write!(
+            f,
+            "  {:<22} {:>12.4} {:>12}",
+            "restitution e", m.restitution, "-"
+        )
+    }
+}
+
 /// A centre of mass and its velocity.
 type Centre = (Vector, Vector);
 

@@ -29,8 +29,8 @@ pub mod pieces;
 pub mod tally;
 
 pub use hertz::{ElasticSphere, HertzReference};
-pub use impact::{ImpactErrors, ImpactMeasurement, ImpactMeter};
-pub use pieces::{Piece, pieces};
+pub use impact::{ImpactErrors, ImpactMeasurement, ImpactMeter, ImpactTable};
+pub use pieces::{Piece, PiecesTable, pieces, pieces_table};
 pub use tally::Tally;
 
 /// What can stop a measurement or a reference computation.

@@ -43,3 +43,60 @@ pub fn pieces(sim: &Simulation, skip: &[BodyHandle]) -> Vec<Piece> {
     }
     pieces
 }
+
+/// The heaviest `shown` of `pieces`, one line each (name, grams, particles, indented by four
+/// spaces), then a line counting the rest and how many of them are single particles.
+///
+/// ```
+/// use acme_sim::analysis::{Piece, pieces_table};
+/// # use acme_core::BodyHandle;
+/// # let handle = BodyHandle { index: 0, generation: 0 };
+/// let piece = |name: &str, particles| Piece {
+///     handle, name: name.into(), mass: 1e-3, mass_fraction: 0.5, particles,
+/// };
+/// let text = pieces_table(&[piece("egg/1", 900), piece("egg/2", 1)], 1).to_string();
+/// assert!(text.contains("egg/1") && text.contains("1 more (1 of them single particles)"));
+/// ```
+#[must_use]
+pub fn pieces_table(pieces: &[Piece], shown: usize) -> PiecesTable<'_> {
+    PiecesTable { pieces, shown }
+}
+
+/// A list of pieces printed as a table; see [`pieces_table`].
+#[derive(Clone, Copy, Debug)]
+pub struct PiecesTable<'a> {
+    pieces: &'a [Piece],
+    shown: usize,
+}
+
+impl std::fmt::Display for PiecesTable<'_> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let mut first = true;
+        let mut line = |f: &mut std::fmt::Formatter<'_>, text: String| {
+            let sep = if std::mem::take(&mut first) { "" } else { "\n" };
+            write!(f, "{sep}{text}")
+        };
+        for p in self.pieces.iter().take(self.shown) {
+            line(
+                f,
+                format!(
+                    "    {:<24} {:>8.3} g  {:>5} particles",
+                    p.name,
+                    1e3 * p.mass,
+                    p.particles
+                ),
+            )?;
+        }
+        if let Some(rest) = self.pieces.get(self.shown..).filter(|r| !r.is_empty()) {
+            let singles = rest.iter().filter(|p| p.particles == 1).count();
+            line(
+                f,
+                format!(
+                    "    ... {} more ({singles} of them single particles)",
+                    rest.len()
+                ),
+            )?;
+        }
+        Ok(())
+    }
+}

@@ -5,8 +5,9 @@
 use std::collections::{BTreeMap, BTreeSet, HashMap};
 
 use acme_collide::{Broadphase, GridBroadphase, PointCloud, VoxelBroadphase, classic_tolerance};
-use acme_core::{Body, BodyHandle, BodySet, Mode};
+use acme_core::{Body, BodyHandle, BodySet, Mode, PatchBinding};
 use acme_shape::{Real, Vector};
+use glam::DMat3;
 
 use crate::SimError;
 use crate::config::{ContactModel, SimConfig};
@@ -500,8 +501,19 @@ fn collect_pushes(
             .map(|(c, w)| (*c, *w))
             .collect();
         // The reaction acts at x_p: q's weights linearised to x_p's reference point.
-        let f = other.surface.deformation_gradient(q, &other.particles);
-        let dx = solve(f, pp.centroid - pq.centroid);
+        let dx = if exact_binding(own, p) && exact_binding(other, q) {
+            let f = other.surface.deformation_gradient(q, &other.particles);
+            solve(f, pp.centroid - pq.centroid)
+        } else {
+            // A renormalised patch's weights do not reproduce its centroid (Σ w_i X_i ≠ X), so
+            // its force acts at s = Σ w_i x_i, up to a cell from x. The reaction must act at
+            // the same point, or the pair carries a moment: it goes to s_p through q's weights
+            // linearised with their own gradient G = Σ x_j ⊗ ∇w_j. (Rare: most such patches
+            // are fitted exactly, `PatchBinding::Fitted`.)
+            let (s_p, _) = spread_point(own, p);
+            let (s_q, g) = spread_point(other, q);
+            solve(g, s_p - s_q)
+        };
         let mut w = linearised_weights(&other.surface.weights[q], &other.surface.gradients[q], dx);
         // A crushed cell (fracture) has a near-singular F, and weights linearised through it
         // grow without bound (measured: 249 on one particle, an impulse far past the stable
@@ -531,6 +543,40 @@ fn collect_pushes(
             other: other_w,
         });
     }
+}
+
+/// Whether patch `p`'s weights reproduce affine motion (its centroid is `Σ w_i x_i`).
+fn exact_binding(body: &Body, p: usize) -> bool {
+    matches!(
+        body.surface.binding.get(p),
+        Some(PatchBinding::Trilinear | PatchBinding::Extrapolated | PatchBinding::Fitted)
+    )
+}
+
+/// Where a force spread by patch `p`'s weights acts, `s = Σ w_i x_i`, and the gradient
+/// `G = Σ (x_i − s) ⊗ ∇w_i` of that point under the weights' linearisation (the weights'
+/// gradients sum to 0, so subtracting s changes nothing but the round-off).
+fn spread_point(body: &Body, p: usize) -> (Vector, DMat3) {
+    let s = &body.surface;
+    let x = |c: u32| body.particles.position[c as usize];
+    let point: Vector = s.corners[p]
+        .iter()
+        .zip(&s.weights[p])
+        .filter(|(_, w)| **w != 0.0)
+        .map(|(c, w)| *w * x(*c))
+        .sum();
+    let mut g = DMat3::ZERO;
+    for (c, grad) in s.corners[p].iter().zip(&s.gradients[p]) {
+        if *grad != Vector::ZERO {
+            let u = x(*c) - point;
+            g += DMat3::from_cols(u * grad.x, u * grad.y, u * grad.z);
+        }
+    }
+    if body.dim == acme_shape::Dim::Two {
+        // The planar weights have no z gradient: keep z as it is.
+        g.z_axis.z = 1.0;
+    }
+    (point, g)
 }
 
 /// The area a patch of `body` presses with: its area in 3D; in 2D its length times the
