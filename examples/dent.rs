@@ -135,16 +135,8 @@ fn main() -> Result<(), Box<dyn Error>> {
         sim.steps(),
         1e3 * sim.time()
     );
-    let w = sim.work();
-    for line in w.to_string().lines() {
+    for line in sim.work().to_string().lines() {
         println!("  {line}");
-    }
-    if w.now > 1.01 * w.start {
-        println!(
-            "  WARNING: the energy rose by {:.1} % during the run: a known gap of fragmenting \
-             runs (docs/fracture.md)",
-            100.0 * (w.now / w.start - 1.0)
-        );
     }
     println!(
         "  {} dent events ({} spring dents); {plastic} of {} plate springs keep a plastic rest \
@@ -178,12 +170,7 @@ fn main() -> Result<(), Box<dyn Error>> {
             p.retain(|_| *k.next().unwrap_or(&false));
         }
     }
-    let view = PngOptions {
-        width: 900,
-        height: 600,
-        view: View::Xz,
-        ..Default::default()
-    };
+    let view = PngOptions::new(900, 600, View::Xz);
     recorder.write_png(&slice, "dent.png", &view)?;
     let written = recorder.finish()?;
     if written.dir().is_some() {

@@ -282,16 +282,8 @@ fn main() -> Result<(), Box<dyn Error>> {
         "  settling took {settle_wall:.1} s wall; stability bound now {:.2e} s",
         sim.stability_bound()
     );
-    let w = sim.work();
-    for line in w.to_string().lines() {
+    for line in sim.work().to_string().lines() {
         println!("  {line}");
-    }
-    if w.now > 1.01 * w.start {
-        println!(
-            "  WARNING: the energy rose by {:.1} % during the run: a known gap of fragmenting \
-             runs (docs/fracture.md)",
-            100.0 * (w.now / w.start - 1.0)
-        );
     }
     println!(
         "  (the account's residual is the integrator's error and the contact layers' energy \
@@ -308,12 +300,7 @@ fn main() -> Result<(), Box<dyn Error>> {
         );
     }
     let frame = Frame::from_simulation(&sim, recorder.frames_written());
-    let view = PngOptions {
-        width: 900,
-        height: 600,
-        view: View::Auto,
-        ..Default::default()
-    };
+    let view = PngOptions::new(900, 600, View::Auto);
     recorder.write_png(&frame, "pile.png", &view)?;
     let written = recorder.finish()?;
     if written.dir().is_some() {

@@ -96,12 +96,7 @@ fn main() -> Result<(), Box<dyn Error>> {
         recorder.record(&sim)?;
     }
     let wall = started.elapsed().as_secs_f64();
-    let view = PngOptions {
-        width: 900,
-        height: 600,
-        view: View::Oblique,
-        ..Default::default()
-    };
+    let view = PngOptions::new(900, 600, View::Oblique);
     recorder.write_png(&Frame::from_simulation(&sim, 0), "collision.png", &view)?;
     let written = recorder.finish()?;
 

@@ -223,6 +223,51 @@ impl Obstacle {
         }
     }
 
+    /// Signed distance of `p` from the obstacle's supporting plane with outward unit normal
+    /// `n` (the plane that touches the obstacle, with the obstacle behind it): for a point
+    /// inside, how deep it is measured along `n`. Defined for the flat-faced convex obstacles,
+    /// a half-space and a box; `None` for a ball and a mesh.
+    ///
+    /// A contact that entered through a face keeps measuring its depth against that face's
+    /// plane (its normal `n`) rather than against the nearest face, which across a thin box
+    /// flips to the far side once a point passes the middle and would push it on through.
+    ///
+    /// ```
+    /// use acme_collide::Obstacle;
+    /// use acme_shape::Vector;
+    ///
+    /// let plate = Obstacle::Cuboid {
+    ///     centre: Vector::ZERO,
+    ///     half_extents: Vector::new(1.0, 1.0, 0.1),
+    ///     rotation: glam::DQuat::IDENTITY,
+    /// };
+    /// // 0.15 below the top face: the nearest face is now the bottom one (0.05 away).
+    /// let p = Vector::new(0.0, 0.0, -0.05);
+    /// assert!((plate.signed_distance(p)?.0 + 0.05).abs() < 1e-12);
+    /// assert!((plate.support_distance(p, Vector::Z).unwrap() + 0.15).abs() < 1e-12);
+    /// # Ok::<(), acme_collide::CollideError>(())
+    /// ```
+    #[must_use]
+    pub fn support_distance(&self, p: Vector, n: Vector) -> Option<Real> {
+        match self {
+            Obstacle::HalfSpace { point, normal } => {
+                let unit = *normal / normal.length();
+                // Only the half-space's own normal has a supporting plane.
+                (unit.dot(n) > 1.0 - 1e-9).then(|| (p - *point).dot(unit))
+            }
+            Obstacle::Cuboid {
+                centre,
+                half_extents,
+                rotation,
+            } => {
+                let local = rotation.inverse() * n;
+                let support = half_extents.dot(local.abs());
+                Some((p - *centre).dot(n) - support)
+            }
+            Obstacle::Ball { .. } | Obstacle::TriMesh(_) => None,
+        }
+    }
+
     /// Whether every point of the box `[min, max]` is certainly farther than `margin` outside
     /// the obstacle (a conservative test, false when unsure): the broadphase that lets a body
     /// skip an obstacle it cannot touch. A half-space is tested at the box's corners, a ball

@@ -97,6 +97,23 @@ impl Default for PngOptions {
 }
 
 impl PngOptions {
+    /// A `width` × `height` picture seen along `view`, the other options at their defaults.
+    ///
+    /// ```
+    /// use acme_io::{PngOptions, View};
+    /// let o = PngOptions::new(900, 600, View::Xz);
+    /// assert_eq!((o.width, o.height, o.view, o.outline), (900, 600, View::Xz, true));
+    /// ```
+    #[must_use]
+    pub fn new(width: u32, height: u32, view: View) -> Self {
+        Self {
+            width,
+            height,
+            view,
+            ..Self::default()
+        }
+    }
+
     /// The largest width or height accepted (a 16384² image is 768 MiB of RGB).
     pub const MAX_SIDE: u32 = 16384;
 

@@ -120,7 +120,8 @@ impl WorkAccount {
 }
 
 /// Two lines for a run's summary: the energy at the start and now, then each work term and
-/// the residual as a share of the energy in play.
+/// the residual as a share of the energy in play; and a third, a warning, when the energy now,
+/// less the work of moving walls and holds, is more than 1 % above the start.
 ///
 /// ```
 /// use acme_sim::WorkAccount;
@@ -129,6 +130,9 @@ impl WorkAccount {
 /// let text = w.to_string();
 /// assert!(text.contains("1.0000 J at the start, 0.7000 J now"));
 /// assert!(text.contains("residual -5.0000e-2 J (-5.00 % of the 1.0000 J in play)"));
+/// assert!(!text.contains("WARNING"));
+/// let gained = WorkAccount { now: 1.2, ..w };
+/// assert!(gained.to_string().contains("WARNING: the energy rose by 20.0 %"));
 /// ```
 impl std::fmt::Display for WorkAccount {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
@@ -150,7 +154,18 @@ impl std::fmt::Display for WorkAccount {
             self.residual(),
             100.0 * self.relative_residual(),
             self.scale
-        )
+        )?;
+        // What moving walls and holds put in is not a gain.
+        let own = self.now - self.external;
+        if own > 1.01 * self.start && self.start > 0.0 {
+            write!(
+                f,
+                "\nWARNING: the energy rose by {:.1} % during the run, beyond the work of moving \
+                 walls and holds (docs/fracture.md and docs/contact.md list the known gains)",
+                100.0 * (own / self.start - 1.0)
+            )?;
+        }
+        Ok(())
     }
 }
 

@@ -63,6 +63,17 @@ pub(crate) type ObstacleKey = (BodyHandle, u32, usize);
 
 /// A patch of body `.0` in contact with body `.1`: `(own body, other body, patch)`.
 pub(crate) type PatchKey = (BodyHandle, BodyHandle, u32);
+/// A patch (or particle) of a body inside an obstacle: (body, obstacle index, patch).
+pub(crate) type PatchEntryKey = (BodyHandle, usize, u32);
+
+/// The faces that patches and overrun particles inside obstacles entered by.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct ObstacleEntries {
+    /// Per patch inside an obstacle.
+    pub(crate) patches: HashMap<PatchEntryKey, Vector>,
+    /// Per particle deeper than half a cell inside one (keyed by particle index).
+    pub(crate) particles: HashMap<PatchEntryKey, Vector>,
+}
 
 /// The histories of bumper contacts under keys `K`: Walton–Braun state and overlap offsets.
 #[derive(Clone, Debug)]
@@ -101,6 +112,9 @@ pub(crate) struct ContactState {
     pub(crate) pair_history: BTreeMap<(BodyHandle, Partner), PairHistory>,
     /// Friction sliders per patch in contact: (the patch's body, its partner, the patch).
     pub(crate) sliders: HashMap<SliderKey, Slider>,
+    /// Per patch, and per particle deeper than half a cell, inside an obstacle: the outward
+    /// normal of the face it entered by (pipeline/obstacles.rs).
+    pub(crate) obstacle_entries: ObstacleEntries,
     /// The contact forces of the last pass.
     pub(crate) ledger: ContactLedger,
 }
@@ -119,6 +133,10 @@ impl ContactState {
         self.obstacle_bumpers.history.retain(|&(a, _, _), _| a != h);
         self.obstacle_bumpers.offsets.retain(|&(a, _, _), _| a != h);
         self.patch_offsets.retain(|&(a, b, _), _| a != h && b != h);
+        self.obstacle_entries.patches.retain(|&(a, _, _), _| a != h);
+        self.obstacle_entries
+            .particles
+            .retain(|&(a, _, _), _| a != h);
         self.sliders
             .retain(|&(a, p, _), _| a != h && p != Partner::Body(h));
         self.pair_history

@@ -553,6 +553,7 @@ impl Simulation {
             &mut c.obstacle_bumpers,
             &mut c.pair_history,
             (&sliders_then, &mut c.sliders),
+            &mut c.obstacle_entries,
             &mut c.ledger,
             &self.config,
             dt,

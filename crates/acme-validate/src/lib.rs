@@ -33,6 +33,7 @@ pub mod hertz;
 pub mod lattice;
 pub mod runner;
 pub mod statics;
+pub mod tunnel;
 
 pub use error::{Fallible, ValidateError};
 

@@ -24,7 +24,7 @@ use crate::{CaseResult, Fallible, Size, Status, ValidateError, markdown_table};
 type Group = fn(Size) -> (Vec<CaseResult>, Vec<String>);
 
 /// Every group, in the order of the table: one module of acme-validate each.
-const TABLE: [(&str, Group); 6] = [
+const TABLE: [(&str, Group); 7] = [
     ("lattice", crate::lattice::cases),
     ("dynamics", crate::dynamics::cases),
     ("damping", crate::damping::cases),
@@ -35,10 +35,11 @@ const TABLE: [(&str, Group); 6] = [
     ("friction", |size| {
         (crate::friction::cases(size), Vec::new())
     }),
+    ("tunnel", |size| (crate::tunnel::cases(size), Vec::new())),
 ];
 
 /// The groups' names, in the order they run: `lattice`, `dynamics`, `damping`, `hertz`,
-/// `fracture`, `friction`.
+/// `fracture`, `friction`, `tunnel`.
 pub fn groups() -> impl Iterator<Item = &'static str> {
     TABLE.iter().map(|(name, _)| *name)
 }

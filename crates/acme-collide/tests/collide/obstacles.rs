@@ -286,3 +286,48 @@ fn bad_obstacles_and_meshes_are_named() {
     t[0] = [t[0][0], t[0][2], t[0][1]];
     assert_eq!(mesh_field(&v, &t), "topology");
 }
+
+/// `support_distance`: the depth along a fixed face normal, which keeps growing past the
+/// middle of a thin box where the nearest face flips (issue 11, pass-through).
+#[test]
+fn support_distance_measures_along_the_entry_face() {
+    let rotation = DQuat::from_rotation_z(0.4);
+    let plate = Obstacle::Cuboid {
+        centre: Vector::new(1.0, 2.0, 3.0),
+        half_extents: Vector::new(0.5, 0.5, 0.05),
+        rotation,
+    };
+    let top = rotation * Vector::Z;
+    let side = rotation * Vector::X;
+    // From the top face down through the plate: the depth below the top face grows
+    // linearly, while the nearest-face distance turns back past the middle.
+    for k in 0..=10 {
+        let depth = 0.01 * k as f64;
+        let p = Vector::new(1.0, 2.0, 3.05) - depth * top;
+        let d = plate.support_distance(p, top).unwrap();
+        assert!((d + depth).abs() < 1e-12, "{depth}: {d}");
+        let (nearest, _) = plate.signed_distance(p).unwrap();
+        assert!(
+            (nearest + depth.min(0.1 - depth)).abs() < 1e-12,
+            "{depth}: {nearest}"
+        );
+    }
+    // Along a side face, and outside (positive).
+    let p = Vector::new(1.0, 2.0, 3.0) + 0.7 * side;
+    assert!((plate.support_distance(p, side).unwrap() - 0.2).abs() < 1e-12);
+    // A half-space has a supporting plane for its own normal only; a ball has none.
+    let floor = Obstacle::HalfSpace {
+        point: Vector::ZERO,
+        normal: Vector::new(0.0, 0.0, 2.0),
+    };
+    assert_eq!(
+        floor.support_distance(Vector::new(5.0, 1.0, -0.25), Vector::Z),
+        Some(-0.25)
+    );
+    assert_eq!(floor.support_distance(Vector::ZERO, Vector::X), None);
+    let ball = Obstacle::Ball {
+        centre: Vector::ZERO,
+        radius: 1.0,
+    };
+    assert_eq!(ball.support_distance(Vector::ZERO, Vector::Z), None);
+}

@@ -16,13 +16,15 @@ use crate::contact::{
 use crate::events::Partner;
 use crate::friction::{Slider, TANGENTIAL_RATIO, slide};
 use crate::kinematics::{Obstacles, Reaction};
-use crate::state::{BodyStates, BumperMaps, ContactLedger, ObstacleKey, SliderKey};
+use crate::state::{
+    BodyStates, BumperMaps, ContactLedger, ObstacleEntries, ObstacleKey, SliderKey,
+};
 
 /// Stage: every body against every obstacle at the current positions. Reads the bodies and
 /// obstacles; adds contact forces and stiffnesses to the body states (and refreshes the
 /// patches of a body the body-pair stage did not); updates the obstacle bumper histories and
-/// offsets and the pair histories; records each contact in `touching` and its force in
-/// `ledger`.
+/// offsets, the pair histories and each patch's entry face (`entries`); records each contact
+/// in `touching` and its force in `ledger`.
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn obstacle_contacts(
     bodies: &BodySet,
@@ -31,12 +33,19 @@ pub(crate) fn obstacle_contacts(
     bumpers: &mut BumperMaps<ObstacleKey>,
     pair_history: &mut BTreeMap<(BodyHandle, Partner), PairHistory>,
     sliders: (&HashMap<SliderKey, Slider>, &mut HashMap<SliderKey, Slider>),
+    entries: &mut ObstacleEntries,
     ledger: &mut ContactLedger,
     config: &SimConfig,
     dt: Real,
     touching: &mut Touching,
 ) -> Result<(), SimError> {
     let (sliders_then, sliders_now) = sliders;
+    let ObstacleEntries {
+        patches: entries_then,
+        particles: deep_then,
+    } = std::mem::take(entries);
+    let (entries_now, deep_now) = (&mut entries.patches, &mut entries.particles);
+    let mut deep: Vec<(usize, Vector)> = Vec::new();
     ledger
         .obstacle_loads
         .resize(obstacles.len(), Reaction::default());
@@ -91,7 +100,20 @@ pub(crate) fn obstacle_contacts(
                 let mut normal_sum = Vector::ZERO;
                 for (pi, patch) in st.patches.iter().enumerate() {
                     let (d, n) = obstacle.signed_distance(patch.centroid)?;
+                    // A patch inside keeps the face it entered by: its depth is measured
+                    // against that face's plane, not the nearest face, which across a thin
+                    // box flips to the far side past the middle and pushed the patch on
+                    // through (issue 11: a sphere fired at a 3-cell plate edge-on).
+                    let ekey = (h, oi, pi as u32);
+                    let (d, n) = match entries_then.get(&ekey) {
+                        Some(&n0) if d < 0.0 => obstacle
+                            .support_distance(patch.centroid, n0)
+                            .filter(|d0| *d0 < 0.0)
+                            .map_or((d, n), |d0| (d0, n0)),
+                        _ => (d, n),
+                    };
                     if d < 0.0 {
+                        entries_now.insert(ekey, n);
                         // No overlap offset here: obstacle patches are the surface of a
                         // body with a whole cell, and offsets on them were measured to add
                         // energy (shatter: +2.1 % against −0.5 % without).
@@ -105,7 +127,50 @@ pub(crate) fn obstacle_contacts(
                         normal_sum += n * mag;
                     }
                 }
+                // The lattice behind the surface: a particle deeper inside than half a cell is
+                // past any patch of its own surface (a stable contact overlaps by a small
+                // fraction of a cell), so the body's front was overrun, its interior passing
+                // between the particles the patches are tied to (issue 11: a rubber sphere
+                // at 30–50 m/s went 3 cells into a plate, edge-on through it). It is pushed out
+                // by the penalty of a patch one cell square on its depth past half a cell,
+                // measured from the face it entered by.
+                let reach = 0.5 * body.cell_size;
+                let k_deep = kappa * contact_area(body, body.cell_size * body.cell_size);
+                for (i, x) in body.particles.position.iter().enumerate() {
+                    let (d, n) = obstacle.signed_distance(*x)?;
+                    if d >= -reach {
+                        continue;
+                    }
+                    let pkey = (h, oi, i as u32);
+                    let (d, n) = match deep_then.get(&pkey) {
+                        Some(&n0) => obstacle
+                            .support_distance(*x, n0)
+                            .filter(|d0| *d0 < -reach)
+                            .map_or((d, n), |d0| (d0, n0)),
+                        None => (d, n),
+                    };
+                    deep_now.insert(pkey, n);
+                    let overlap = -d - reach;
+                    let f = n * (k_deep * overlap);
+                    ledger.contact_energy += 0.5 * k_deep * overlap * overlap;
+                    load.react(f, *x, reference);
+                    deep.push((i, f));
+                    st.contact_k[i] += k_deep;
+                }
+                if pushes.is_empty() && deep.is_empty() {
+                    continue;
+                }
+                for (i, f) in deep.drain(..) {
+                    st.force[i] += f;
+                    f_el += f.length();
+                    normal_sum += f;
+                }
                 if pushes.is_empty() {
+                    // Only the overrun lattice touches: no damping or friction on it.
+                    touching.insert(key);
+                    ledger.obstacle_total += f_el;
+                    ledger.record(h, Partner::Obstacle(oi), normal_sum, f_el);
+                    ledger.obstacle_loads[oi].add(load);
                     continue;
                 }
                 touching.insert(key);

@@ -18,6 +18,7 @@ mod friction;
 mod hertz;
 mod lattice;
 mod statics;
+mod tunnel;
 
 /// Prints each line with its note (seen with `--nocapture`, or when a test fails).
 fn show(results: &[CaseResult]) {
