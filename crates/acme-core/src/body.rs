@@ -51,9 +51,13 @@ impl Body {
     /// [`embed_surface`](Self::embed_surface).
     ///
     /// # Errors
-    /// [`CoreError::InvalidGrid`] for a grid without filled cells, with a bad cell size or
-    /// origin, or whose states do not match its dimensions; [`CoreError::StencilDim`] for a
-    /// 3D-only stencil on a 2D grid.
+    /// Everything [`Body::check_grid`] refuses, before anything is allocated:
+    /// [`CoreError::InvalidGrid`] for a grid without filled cells, with a cell size or origin
+    /// out of range, or whose states do not match its dimensions; [`CoreError::StencilDim`]
+    /// for a 3D-only stencil on a 2D grid; [`CoreError::NotFinite`] / [`CoreError::NotPositive`]
+    /// for masses or spring constants the material cannot give on it;
+    /// [`CoreError::FractureNotAboveDent`]; [`CoreError::OverBudget`] for a body above the
+    /// memory budget.
     pub fn from_grid(
         grid: &CellGrid,
         material: &Material,
@@ -91,15 +95,10 @@ impl Body {
     ) -> Result<Self, CoreError> {
         let invalid = |reason: String| CoreError::InvalidGrid { reason };
         let l = grid.cell_size;
-        if !(l.is_finite() && l > 0.0) {
-            return Err(invalid(format!(
-                "cell_size must be finite and positive, got {l}"
-            )));
-        }
-        // An energy threshold's breaking strain depends on the cell: checked against the dent
-        // strain here, before anything is built (issue 14: it was accepted, and refused only
-        // at the first step).
-        material.check_thresholds(options.stencil, grid.dim, l)?;
+        // Everything checked before anything is allocated (issue 14): the grid's range, the
+        // material on this lattice (finite masses and spring constants, an energy threshold's
+        // breaking strain above the dent strain) and the memory budget.
+        Self::check_grid(grid, material, options)?;
         if !grid.origin.is_finite() {
             return Err(invalid(format!(
                 "origin must be finite, got {}",

@@ -216,6 +216,30 @@ mod tests {
             e => panic!("{e}"),
         }
     }
+    /// `Body::from_grid` (and so `from_solid` and the builder) makes the same check before it
+    /// allocates (issue 14: it did its own checks and skipped the budget).
+    #[test]
+    fn from_grid_refuses_a_body_over_the_budget() {
+        let ball = Solid::from_shell(Sphere::new(Vector::ZERO, 1.0).unwrap());
+        let budget = MemoryBudget::from_bytes(16 << 20);
+        let grid = budget
+            .scoped(|| ball.rasterize(&RasterOptions::with_cells(60)))
+            .unwrap();
+        let err = budget
+            .scoped(|| Body::from_grid(&grid, &rubber(), &LatticeOptions::modern()))
+            .unwrap_err();
+        assert!(
+            matches!(err, CoreError::OverBudget { what: "body", budget, .. } if budget == 16 << 20),
+            "{err}"
+        );
+        // Under a budget that holds it, the same grid builds.
+        let roomy = MemoryBudget::from_bytes(1 << 30);
+        assert!(
+            roomy
+                .scoped(|| Body::from_grid(&grid, &rubber(), &LatticeOptions::modern()))
+                .is_ok()
+        );
+    }
 
     #[test]
     fn extreme_grids_and_materials_are_named() {

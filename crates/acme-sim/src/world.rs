@@ -370,6 +370,7 @@ impl Simulation {
             self.scene.bodies(),
             &self.states,
             self.obstacles.velocities(),
+            &mut self.pipeline.hold,
         )?;
         motion::drift(&mut self.scene, &mut self.states, dt);
         self.obstacles.advance(self.time + dt, dt)?;
@@ -477,6 +478,8 @@ impl Simulation {
     /// Before the first step and after an edit: the invariants, the states brought in line
     /// with the bodies, the forces at the current positions and the watchdog's account.
     fn start(&mut self) -> Result<(), SimError> {
+        // A (re)started run holds no step from before: it starts as a fresh one would.
+        self.pipeline.hold = Default::default();
         if !self.checked {
             self.validate()?;
             self.holds.check(&self.scene)?;

@@ -91,6 +91,9 @@ pub struct ShotOutcome {
     pub penetration: Real,
     /// Total energy at the end over the start.
     pub energy_ratio: Real,
+    /// The projectile's velocity at the end across the plane of incidence (y), over the
+    /// speed: zero for a set-up that is mirror-symmetric about that plane.
+    pub sideways: Real,
     /// Steps run.
     pub steps: u64,
 }
@@ -222,6 +225,11 @@ pub fn fire(shot: &Shot) -> Fallible<ShotOutcome> {
         outside,
         penetration,
         energy_ratio: sim.energy().total() / e0,
+        sideways: {
+            let v = body.momentum() / body.total_mass();
+            // Across the plane of incidence (y): zero by the set-up's mirror symmetry.
+            v.y / shot.speed
+        },
         steps: sim.steps(),
     })
 }

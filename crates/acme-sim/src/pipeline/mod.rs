@@ -27,6 +27,8 @@ use contact::Broadphases;
 pub(crate) struct Pipeline {
     /// The broadphases of the contact stages.
     pub(crate) broadphase: Broadphases,
+    /// The step the modern rule holds (timestep.rs, [`timestep::StepHold`]).
+    pub(crate) hold: timestep::StepHold,
 }
 
 impl Pipeline {
@@ -46,6 +48,7 @@ impl Pipeline {
                 patch_grid: GridBroadphase::new(dim),
                 voxel,
             },
+            hold: timestep::StepHold::default(),
         })
     }
 }

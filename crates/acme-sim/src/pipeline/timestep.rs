@@ -67,8 +67,56 @@ pub(crate) fn stability_bound(
     bound
 }
 
+/// How the modern rule ([`TimestepRule::Stable`]) holds its step from one step to the next.
+///
+/// The bound it follows moves with the contacts (their stiffness raises ω_max while they touch),
+/// and leapfrog with a step that changes every step is no longer symplectic: its energy error
+/// stops oscillating and walks. A disc resting on the floor with dissipation off, whose
+/// contact flickers and whose bound moves by 19 % from step to step, gained a third of its
+/// energy in 2.75 s (the watchdog stopped it at 2.3 s), where the same disc at a fixed step
+/// kept it to 1e-4 (issue 14's stress table; the piles of issue 11 that woke up near rest). So
+/// the step shrinks at once whenever the rule asks for less, but grows only by
+/// [`HOLD_GROWTH`], after the rule has allowed that much more for [`HOLD_STEPS`] steps in a
+/// row: a step that is never above the rule's, and that changes rarely.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub(crate) struct StepHold {
+    /// The step held (0 before the first).
+    dt: Real,
+    /// Steps in a row the rule has allowed [`HOLD_GROWTH`] × `dt`.
+    roomy: u32,
+}
+
+/// The factor a held step grows by.
+pub(crate) const HOLD_GROWTH: Real = 1.25;
+/// Steps in a row with room to grow before a held step grows.
+pub(crate) const HOLD_STEPS: u32 = 64;
+
+impl StepHold {
+    /// The step to take when the rule allows at most `allowed`.
+    pub(crate) fn next(&mut self, allowed: Real) -> Real {
+        if self.dt <= 0.0 || allowed < self.dt {
+            *self = Self {
+                dt: allowed,
+                roomy: 0,
+            };
+        } else if allowed >= HOLD_GROWTH * self.dt {
+            self.roomy += 1;
+            if self.roomy >= HOLD_STEPS {
+                *self = Self {
+                    dt: HOLD_GROWTH * self.dt,
+                    roomy: 0,
+                };
+            }
+        } else {
+            self.roomy = 0;
+        }
+        self.dt
+    }
+}
+
 /// Stage: the step length for the next step. Reads the configuration, the bodies and their
-/// states (contact stiffness, spring extremes) and the obstacles' velocities.
+/// states (contact stiffness, spring extremes) and the obstacles' velocities; updates the
+/// modern rule's held step (`hold`).
 ///
 /// # Errors
 /// [`SimError::UnstableTimestep`] for a fixed step above the bound;
@@ -78,6 +126,7 @@ pub(crate) fn choose_dt(
     bodies: &BodySet,
     states: &BodyStates,
     obstacles: impl IntoIterator<Item = Vector>,
+    hold: &mut StepHold,
 ) -> Result<Real, SimError> {
     let bound = stability_bound(bodies, states, Lattice::Stored, config);
     match config.timestep {
@@ -99,7 +148,8 @@ pub(crate) fn choose_dt(
                     reason: "no spring and no contact bounds the step: use a fixed step".into(),
                 });
             }
-            displacement_bound(bodies, states, obstacles).classic_step(trial, rho)
+            let allowed = displacement_bound(bodies, states, obstacles).classic_step(trial, rho)?;
+            Ok(hold.next(allowed))
         }
     }
 }
@@ -177,4 +227,33 @@ pub(crate) fn lattice_omega_sq(body: &Body, classic_extension: Option<Real>) -> 
         }
     }
     (w2, zeta)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_held_step_shrinks_at_once_and_grows_slowly() {
+        let mut hold = StepHold::default();
+        assert_eq!(hold.next(1.0), 1.0);
+        // Less: at once.
+        assert_eq!(hold.next(0.5), 0.5);
+        // More, but not by the growth factor: held.
+        for _ in 0..1000 {
+            assert_eq!(hold.next(0.6), 0.5);
+        }
+        // Room for 1.25×: only after HOLD_STEPS in a row, and a step without room restarts
+        // the count.
+        for _ in 0..HOLD_STEPS - 1 {
+            assert_eq!(hold.next(1.0), 0.5);
+        }
+        assert_eq!(hold.next(0.6), 0.5);
+        for _ in 0..HOLD_STEPS - 1 {
+            assert_eq!(hold.next(1.0), 0.5);
+        }
+        assert_eq!(hold.next(1.0), 0.5 * HOLD_GROWTH);
+        // Never above what the rule allows.
+        assert_eq!(hold.next(0.3), 0.3);
+    }
 }

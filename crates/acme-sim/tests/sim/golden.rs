@@ -221,6 +221,12 @@ fn modern_pair_on_the_parallel_paths_is_unchanged() {
     assert_eq!(h, GOLDEN_PAIR, "hash {h:#018x}");
 }
 
-const GOLDEN_PAIR: u64 = 0xb86c_2bc1_4847_2819;
-const GOLDEN_MODERN: u64 = 0x75d3_feac_d4a5_4076;
-const GOLDEN_CLASSIC: u64 = 0xcf60_087e_f35a_2b98;
+// Updated in session 5, meant: the modern step rule holds its step (pipeline/timestep.rs,
+// `StepHold`: it shrinks at once but grows only by 1.25 after 64 steps with room), because a
+// step that changed every step made leapfrog walk in energy (a resting disc gained a third of
+// its energy in 2.75 s with dissipation off). Before: pair 0xb86c_2bc1_4847_2819, modern
+// 0x75d3_feac_d4a5_4076, classic 0xcf60_087e_f35a_2b98 (this classic impact runs the modern
+// rule's `TimestepRule::Stable`).
+const GOLDEN_PAIR: u64 = 0xe095_96f9_1569_0b2d;
+const GOLDEN_MODERN: u64 = 0xce05_ed40_3537_527c;
+const GOLDEN_CLASSIC: u64 = 0x0849_e05f_9d41_5726;

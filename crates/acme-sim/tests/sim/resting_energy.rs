@@ -184,3 +184,46 @@ fn a_pile_of_discs_with_friction_comes_to_rest() {
     assert!(rise <= 1e-3 * released, "rise {rise:e} of {released:e}");
     assert!(late < 1e-6 * released, "kinetic {late:e} of {released:e}");
 }
+
+/// Issue 14's stress table: with dissipation off, a frictionless disc resting on the floor
+/// keeps its energy over 2.5·10⁵ steps (2.6 s). Before the modern step rule held its step
+/// (pipeline/timestep.rs, `StepHold`), the step followed the contact's flickering stiffness
+/// (±10 % from step to step), leapfrog's energy error walked instead of oscillating, and the
+/// disc gained a third of its energy by 2.75 s (the watchdog stopped it at 2.3 s); at a fixed
+/// step it kept it to 1e-4.
+#[test]
+fn a_disc_resting_without_dissipation_keeps_its_energy_for_a_quarter_million_steps() {
+    let config = SimConfig {
+        damping: acme_sim::ContactDamping::None,
+        internal_damping: acme_sim::InternalDamping::None,
+        gravity: Vector::new(0.0, -9.81, 0.0),
+        ..SimConfig::modern()
+    };
+    let mut sim = Simulation::new(Scene::new(Dim::Two), config).unwrap();
+    let rubber = Material::builder("disc")
+        .density(1100.0)
+        .young_modulus(10e6)
+        .build()
+        .unwrap();
+    let disc = Circle::new(DVec2::new(0.0, 0.0101), 0.01).unwrap();
+    sim.add_body(&Body::builder(&Solid::from_shell(disc), &rubber).cells(9))
+        .unwrap();
+    sim.add_obstacle(Obstacle::HalfSpace {
+        point: Vector::ZERO,
+        normal: Vector::Y,
+    })
+    .unwrap();
+    let e0 = sim.energy().total();
+    let mut worst: f64 = 0.0;
+    while sim.steps() < 250_000 {
+        sim.step().unwrap();
+        if sim.steps().is_multiple_of(1000) {
+            worst = worst.max((sim.energy().total() - e0).abs());
+        }
+    }
+    // Measured: 3e-8 J of 8.3e-5 J (3.6e-4); the bound is 1e-3 of the start.
+    assert!(
+        worst < 1e-3 * e0,
+        "|ΔE| reached {worst:.3e} J of {e0:.3e} J"
+    );
+}
