@@ -129,12 +129,13 @@ fn a_disc_with_friction_comes_to_rest_on_the_floor() {
 }
 
 /// The pile: 25 rubber discs (17 cells across, e = 0.5, μ = 0.5) dropped into a box of
-/// three half-spaces under the default configuration come to rest. Long (about 7 minutes in
-/// release): `cargo test -p acme-sim --release --test sim -- --ignored pile`. Fails at present:
-/// the pile reaches 6e-7 of the energy released at 0.54 s, then its energy rises by 1.3e-4 of
-/// it and comes back as motion (docs/contact.md, "At rest, with friction").
+/// three half-spaces under the default configuration come to rest. Long (about 2 minutes in
+/// release): `cargo test -p acme-sim --release --test sim -- --ignored pile`. Passes since the
+/// modern step rule holds its step (session 5: kinetic energy 3.6e-11 J at the end, 2.5e-8 of
+/// the 1.43e-3 J released); before, the pile reached 6e-7 of it at 0.54 s, then its energy
+/// rose by 1.3e-4 of it and came back as motion (docs/contact.md, "At rest, with friction").
 #[test]
-#[ignore = "about 7 minutes, and failing: see the doc comment; the scene is pile_probe 25 0.6 0 2d 0.5"]
+#[ignore = "about 2 minutes in release; the scene is pile_probe 25 0.6 0 2d 0.5"]
 fn a_pile_of_discs_with_friction_comes_to_rest() {
     let r = 0.01;
     let g = 9.81;
