@@ -166,6 +166,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             (o.impact.restitution / e_set - 1.0).abs() <= 0.02,
             format!("e = {} against {e_set}", o.impact.restitution),
         );
+        // The library's own table of the impact beside Hertz, as the examples print it.
+        let table = o.impact.table(&o.hertz).to_string();
+        println!("{table}");
+        check(
+            table.contains("contact duration") && table.contains("restitution e"),
+            format!("the impact table reads {table:?}"),
+        );
         if e_set == 1.0 {
             // At 10 cells per radius t_c is within 3 % of Hertz (docs/contact.md §4).
             check(
@@ -173,6 +180,16 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 format!("t_c = {tc} s against Hertz {}", o.hertz.contact_duration),
             );
         }
+    }
+    // Options a command line or a scene file names: parsed from their names, bad names typed.
+    check(
+        "wb".parse::<ContactDamping>() == Ok(ContactDamping::WaltonBraun)
+            && "classic".parse::<Mode>() == Ok(Mode::Classic),
+        "options parse from their names".into(),
+    );
+    match "thesis".parse::<Mode>() {
+        Err(UnknownName { option, .. }) => check(option == "mode", format!("option {option}")),
+        Ok(m) => check(false, format!("'thesis' parsed as {m:?}")),
     }
     println!("used-by: {passed} passed, {} failed", checks - passed);
     if failed.is_empty() {
