@@ -17,10 +17,8 @@ use acme::prelude::*;
 /// Dissipation off: the energy must stay where it started.
 fn elastic() -> SimConfig {
     SimConfig {
-        damping: ContactDamping::None,
-        internal_damping: InternalDamping::None,
         gravity: Vector::ZERO,
-        ..SimConfig::modern()
+        ..SimConfig::modern().without_dissipation()
     }
 }
 

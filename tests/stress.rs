@@ -6,10 +6,8 @@ use acme::prelude::*;
 
 fn elastic() -> SimConfig {
     SimConfig {
-        damping: ContactDamping::None,
-        internal_damping: InternalDamping::None,
         gravity: Vector::ZERO,
-        ..SimConfig::modern()
+        ..SimConfig::modern().without_dissipation()
     }
 }
 

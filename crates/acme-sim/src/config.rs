@@ -163,6 +163,25 @@ impl SimConfig {
             .map_or_else(|| a.friction().mix(b.friction()), |p| p.friction)
     }
 
+    /// This configuration with every dissipation off: no contact damping
+    /// ([`ContactDamping::None`]) and no springs' dashpots ([`InternalDamping::None`]), so that
+    /// the energy must stay where it started (what validation and stress runs check; friction
+    /// still acts where the materials have it).
+    ///
+    /// ```
+    /// use acme_sim::{ContactDamping, InternalDamping, SimConfig};
+    /// let c = SimConfig::modern().without_dissipation();
+    /// assert_eq!((c.damping, c.internal_damping), (ContactDamping::None, InternalDamping::None));
+    /// ```
+    #[must_use]
+    pub fn without_dissipation(self) -> Self {
+        Self {
+            damping: ContactDamping::None,
+            internal_damping: InternalDamping::None,
+            ..self
+        }
+    }
+
     /// The corrected model (the default).
     #[must_use]
     pub fn modern() -> Self {
