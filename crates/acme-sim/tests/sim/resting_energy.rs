@@ -222,7 +222,8 @@ fn a_disc_resting_without_dissipation_keeps_its_energy_for_a_quarter_million_ste
             worst = worst.max((sim.energy().total() - e0).abs());
         }
     }
-    // Measured: 3e-8 J of 8.3e-5 J (3.6e-4); the bound is 1e-3 of the start.
+    // Measured: 3e-8 J of 8.3e-5 J (3.6e-4); the bound is 1e-3 of the start. Issue 11's target
+    // for contact scenes with dissipation off, 1e-4, is not met yet (the old rule: 0.34).
     assert!(
         worst < 1e-3 * e0,
         "|ΔE| reached {worst:.3e} J of {e0:.3e} J"

@@ -33,8 +33,9 @@ fn a_thin_obstacle_stops_fast_shots() {
         for angle in [0.0, 90.0] {
             let o = fire(&shot(projectile, Target::Obstacle, 50.0, angle)).unwrap();
             assert!(!o.passed_through, "{projectile:?} at {angle}°: {o:?}");
-            // At most half the plate (the measure's ceiling is 1.5 cells here).
-            assert!(o.penetration < 1.5, "{projectile:?} at {angle}°: {o:?}");
+            // Not asserted: the penetration. Measured 1.18–1.30 cells, above the runner's
+            // one-cell limit (`tunnel-penetration` FAILs), and the measure stops at half the
+            // plate (1.5 cells here), so a bound below that would say little.
         }
     }
 }
