@@ -31,6 +31,13 @@ pub enum PrescribedMotion {
     /// It translates by `path(τ) − path(0)` (m), τ the simulated time since the motion was set;
     /// its velocity over a step is the displacement over the step divided by its length.
     Path(Arc<dyn Fn(Real) -> Vector + Send + Sync>),
+    /// It translates by a piecewise-linear displacement through `(τ, d)` points (s, m), τ the
+    /// simulated time since the motion was set: `d(τ) − d(0)`, linear between points, the
+    /// first point's before it and the last point's after it (the motion stops there). Times
+    /// strictly increasing, everything finite, at least one point. Unlike a
+    /// [`Path`](Self::Path) it is plain data: a scene file can give it and a checkpoint can
+    /// save it.
+    Keyframes(Vec<(Real, Vector)>),
 }
 
 impl fmt::Debug for PrescribedMotion {
@@ -39,6 +46,7 @@ impl fmt::Debug for PrescribedMotion {
             Self::Static => f.write_str("Static"),
             Self::Velocity(v) => f.debug_tuple("Velocity").field(v).finish(),
             Self::Path(_) => f.write_str("Path(..)"),
+            Self::Keyframes(k) => f.debug_tuple("Keyframes").field(k).finish(),
         }
     }
 }
@@ -50,6 +58,7 @@ impl PrescribedMotion {
             Self::Static => Vector::ZERO,
             Self::Velocity(v) => *v * tau,
             Self::Path(path) => path(tau) - path(0.0),
+            Self::Keyframes(points) => interpolate(points, tau) - interpolate(points, 0.0),
         }
     }
 
@@ -65,6 +74,7 @@ impl PrescribedMotion {
                 reason: format!("the velocity {v} is not finite"),
             }),
             Self::Velocity(v) => Ok(*v),
+            Self::Keyframes(points) => check_keyframes(points, field).map(|()| Vector::ZERO),
             _ => Ok(Vector::ZERO),
         }
     }
@@ -97,6 +107,46 @@ impl PrescribedMotion {
         };
         Ok((next, velocity))
     }
+}
+
+/// The displacement of piecewise-linear `points` at τ (the end points' outside them).
+fn interpolate(points: &[(Real, Vector)], tau: Real) -> Vector {
+    let Some(&(t0, d0)) = points.first() else {
+        return Vector::ZERO;
+    };
+    if tau <= t0 {
+        return d0;
+    }
+    // The first point at or after τ; the segment before it holds τ.
+    let k = points.partition_point(|&(t, _)| t < tau);
+    match (points.get(k.wrapping_sub(1)), points.get(k)) {
+        (Some(&(ta, da)), Some(&(tb, db))) => {
+            let s = (tau - ta) / (tb - ta);
+            da + (db - da) * s
+        }
+        _ => points[points.len() - 1].1,
+    }
+}
+
+/// Checks keyframes: at least one point, all finite, times strictly increasing.
+fn check_keyframes(points: &[(Real, Vector)], field: &'static str) -> Result<(), SimError> {
+    let bad = |reason: String| Err(SimError::InvalidParameter { field, reason });
+    if points.is_empty() {
+        return bad("the keyframes are empty: give at least one (time, displacement)".into());
+    }
+    for (k, &(t, d)) in points.iter().enumerate() {
+        if !t.is_finite() || !d.is_finite() {
+            return bad(format!("keyframe {k} ({t:e} s, {d}) is not finite"));
+        }
+        if k > 0 && t <= points[k - 1].0 {
+            return bad(format!(
+                "keyframe {k}'s time {t:e} s does not come after keyframe {}'s {:e} s",
+                k - 1,
+                points[k - 1].0
+            ));
+        }
+    }
+    Ok(())
 }
 
 /// The load the bodies put on one obstacle or hold in the last force evaluation: the force (N)

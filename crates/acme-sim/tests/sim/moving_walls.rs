@@ -160,3 +160,54 @@ fn a_path_moves_the_wall_and_a_bad_one_is_an_error() {
     .unwrap();
     assert_eq!(bad(sim.step().map(|_| ())), "obstacle motion");
 }
+
+#[test]
+fn keyframes_move_the_wall_piecewise_linearly_and_bad_ones_are_refused() {
+    let mut sim = Simulation::new(Scene::new(Dim::Two), SimConfig::modern()).unwrap();
+    disc(&mut sim, 0.0, 0.0);
+    let floor = Obstacle::HalfSpace {
+        point: Vector::new(0.0, -0.05, 0.0),
+        normal: Vector::Y,
+    };
+    // Up 1 mm over 2 ms, back down 0.5 mm by 4 ms, then at rest.
+    let keys = vec![
+        (0.0, Vector::ZERO),
+        (2e-3, Vector::new(0.0, 1e-3, 0.0)),
+        (4e-3, Vector::new(0.0, 0.5e-3, 0.0)),
+    ];
+    let lift = sim
+        .add_moving_obstacle(floor, PrescribedMotion::Keyframes(keys))
+        .unwrap();
+    let expected = |t: f64| {
+        if t <= 2e-3 {
+            0.5 * t
+        } else if t <= 4e-3 {
+            1e-3 - 0.25 * (t - 2e-3)
+        } else {
+            0.5e-3
+        }
+    };
+    while sim.time() < 5e-3 {
+        sim.step().unwrap();
+        let (travel, _) = sim.obstacle_travel(lift).unwrap();
+        let t = sim.time();
+        assert!((travel.y - expected(t)).abs() < 1e-15, "{t}: {travel}");
+    }
+    // After the last point it stays.
+    assert_eq!(sim.obstacle_travel(lift).unwrap().1, Vector::ZERO);
+    let mut field = |k: Vec<(f64, Vector)>| match sim
+        .set_obstacle_motion(lift, PrescribedMotion::Keyframes(k))
+    {
+        Err(SimError::InvalidParameter { field, reason }) => (field, reason),
+        other => panic!("{other:?}"),
+    };
+    assert!(field(vec![]).1.contains("empty"));
+    assert!(
+        field(vec![(0.0, Vector::ZERO), (0.0, Vector::X)])
+            .1
+            .contains("after")
+    );
+    let (f, reason) = field(vec![(f64::NAN, Vector::ZERO)]);
+    assert_eq!(f, "obstacle motion");
+    assert!(reason.contains("not finite"), "{reason}");
+}
