@@ -13,14 +13,17 @@ use glam::DQuat;
 use parry3d::math::Pose;
 use parry3d::query::{PointQuery, PointQueryWithLocation};
 use parry3d::shape::{SharedShape, TriMesh};
+use serde::{Deserialize, Serialize};
+use std::sync::Arc;
 
 use crate::CollideError;
 use crate::cloud::{Box64, PointCloud, Validator, check_tolerance};
 use crate::mesh::MeshCheck;
 
 /// A static obstacle. The fields are public for reading and building; every query validates
-/// them and names a bad one.
-#[derive(Clone, Debug)]
+/// them and names a bad one. Serializable (scene files, checkpoints): a mesh as the vertices
+/// and triangles it was built from, rebuilt and checked again when read.
+#[derive(Clone, Debug, Serialize, Deserialize)]
 pub enum Obstacle {
     /// Everything behind a plane: the points `x` with `(x − point)·normal ≤ 0` are inside. The
     /// normal need not be unit length (it is normalised in f64) but must be finite and not zero.
@@ -55,12 +58,65 @@ pub enum Obstacle {
 /// A **closed** mesh (every edge shared by exactly two triangles, consistently oriented,
 /// outward) is a solid: distances are signed, negative inside. An **open** mesh (a wall, a
 /// terrain) has no inside: distances are unsigned.
-#[derive(Clone)]
+#[derive(Clone, Serialize, Deserialize)]
+#[serde(into = "MeshData", try_from = "MeshData")]
 pub struct MeshObstacle {
     origin: Vector,
     mesh: TriMesh,
     closed: bool,
     bounds: Box64,
+    /// The vertices and triangles it was built from (what it is saved as).
+    source: Arc<(Vec<Vector>, Vec<[u32; 3]>)>,
+}
+
+/// A mesh obstacle as data: what it was built from, and where its frame and box are now
+/// (moved by a prescribed motion since it was built), so that it reads back bit for bit.
+#[derive(Serialize, Deserialize)]
+struct MeshData {
+    vertices: Vec<Vector>,
+    triangles: Vec<[u32; 3]>,
+    origin: Vector,
+    bounds: (Vector, Vector),
+}
+
+impl From<MeshObstacle> for MeshData {
+    fn from(m: MeshObstacle) -> Self {
+        Self {
+            vertices: m.source.0.clone(),
+            triangles: m.source.1.clone(),
+            origin: m.origin,
+            bounds: (m.bounds.min, m.bounds.max),
+        }
+    }
+}
+
+impl TryFrom<MeshData> for MeshObstacle {
+    type Error = CollideError;
+    fn try_from(d: MeshData) -> Result<Self, CollideError> {
+        let mut m = MeshObstacle::new(&d.vertices, &d.triangles)?;
+        // Where it has moved to: the same translation of its origin and of its box.
+        let shift = d.origin - m.origin;
+        let (lo, hi) = d.bounds;
+        let expected = (m.bounds.min + shift, m.bounds.max + shift);
+        let tolerance = 1e-9 * (1.0 + (m.bounds.max - m.bounds.min).max_element());
+        let off = (lo - expected.0)
+            .abs()
+            .max((hi - expected.1).abs())
+            .max_element();
+        if !shift.is_finite() || !off.is_finite() || off > tolerance + 1e-9 * d.origin.abs().max_element() {
+            return Err(CollideError::InvalidMesh {
+                field: "origin",
+                reason: format!(
+                    "the saved origin {} and box ({lo}, {hi}) are not the mesh's own moved \
+                     together",
+                    d.origin
+                ),
+            });
+        }
+        m.origin = d.origin;
+        m.bounds = Box64 { min: lo, max: hi };
+        Ok(m)
+    }
 }
 
 impl std::fmt::Debug for MeshObstacle {
@@ -89,7 +145,19 @@ impl MeshObstacle {
             closed: checked.closed,
             bounds: checked.bounds,
             mesh,
+            source: Arc::new((vertices.to_vec(), triangles.to_vec())),
         })
+    }
+
+    /// The same mesh moved by `offset`.
+    fn shifted(&self, offset: Vector) -> Self {
+        let mut m = self.clone();
+        m.origin += offset;
+        m.bounds = Box64 {
+            min: m.bounds.min + offset,
+            max: m.bounds.max + offset,
+        };
+        m
     }
 
     /// True when the mesh is closed (a solid with signed distances).
@@ -211,15 +279,7 @@ impl Obstacle {
                 centre: *centre + offset,
                 radius: *radius,
             },
-            Obstacle::TriMesh(mesh) => {
-                let mut m = mesh.clone();
-                m.origin += offset;
-                m.bounds = Box64 {
-                    min: m.bounds.min + offset,
-                    max: m.bounds.max + offset,
-                };
-                Obstacle::TriMesh(m)
-            }
+            Obstacle::TriMesh(mesh) => Obstacle::TriMesh(Box::new(mesh.shifted(offset))),
         }
     }
 

@@ -1,5 +1,7 @@
 //! Data kept beside a [`BodySet`](crate::BodySet) under the same generational handles.
 
+use serde::{Deserialize, Deserializer, Serialize, Serializer};
+
 use crate::BodyHandle;
 
 /// Values keyed by [`BodyHandle`], one slot per body slot: a `Vec` of (generation, value).
@@ -26,6 +28,21 @@ use crate::BodyHandle;
 pub struct Coarena<T> {
     slots: Vec<(u32, Option<T>)>,
     len: usize,
+}
+
+/// Serialized as its slots, (generation, value) in slot order; the count is recomputed when read.
+impl<T: Serialize> Serialize for Coarena<T> {
+    fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        self.slots.serialize(serializer)
+    }
+}
+
+impl<'de, T: Deserialize<'de>> Deserialize<'de> for Coarena<T> {
+    fn deserialize<D: Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        let slots: Vec<(u32, Option<T>)> = Vec::deserialize(deserializer)?;
+        let len = slots.iter().filter(|(_, v)| v.is_some()).count();
+        Ok(Self { slots, len })
+    }
 }
 
 impl<T> Default for Coarena<T> {

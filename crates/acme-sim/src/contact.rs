@@ -51,13 +51,14 @@
 //! This module holds the contact laws; the stages that find contacts and apply them are in
 //! `pipeline/contact.rs` and `pipeline/obstacles.rs`.
 
+use serde::{Deserialize, Serialize};
 use acme_shape::{Real, Vector};
 use glam::DMat3;
 
 use crate::dissipation::{ContactDamping, WaltonBraun, dashpot_ratio};
 
 /// History of one body pair (or body–obstacle) contact for pair-level damping.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, Serialize, Deserialize)]
 pub(crate) struct PairHistory {
     /// The approach δ so far: the shortening of the centres' separation along the contact
     /// normal, summed pass by pass since first touch (so motion along the contact, a slide or
@@ -307,7 +308,7 @@ pub(crate) fn centre_damping(lambda: Real, f_line: Real, rate: Real, dt: Real) -
 /// `ω = I⁻¹·L` about the centre (I the inertia tensor there, L the angular momentum). A force
 /// spread over the body as a rigid wrench ([`spread_rigid`]) does the power `F·u(P)` on it,
 /// `u(P) = v + ω × (P − c)` the rigid velocity at its point P.
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Copy, Debug, Serialize, Deserialize)]
 pub(crate) struct Rigid {
     pub mass: Real,
     pub com: Vector,

@@ -21,6 +21,7 @@
 //! bit for bit what the 3D kernels would give (a test compares them on a one-cell-thick slab),
 //! without the third component's work.
 
+use serde::{Deserialize, Serialize};
 use acme_core::Body;
 use acme_shape::{Dim, Real, Vector};
 
@@ -43,7 +44,7 @@ pub(crate) struct SpringLaw {
 
 /// Smallest and largest current spring length, largest spring constant in use, and the power
 /// of the spring dashpots.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub(crate) struct SpringExtremes {
     pub d_min: Real,
     pub d_max: Real,

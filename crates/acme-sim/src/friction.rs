@@ -11,6 +11,7 @@
 //! elastic energy of the contact layer. `k_t = k_n·2(1 − ν)/(2 − ν)` (Mindlin's ratio, ν = ¼ as the lattice's) with
 //! k_n the patch's normal penalty stiffness. The normal force is the patch's elastic one.
 
+use serde::{Deserialize, Serialize};
 use acme_core::Friction;
 use acme_shape::{Real, Vector};
 
@@ -18,7 +19,7 @@ use acme_shape::{Real, Vector};
 pub(crate) const TANGENTIAL_RATIO: Real = 6.0 / 7.0;
 
 /// One patch contact's tangential history.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub(crate) struct Slider {
     /// The tangential stretch ξ (m).
     pub xi: Vector,

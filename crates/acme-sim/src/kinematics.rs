@@ -51,6 +51,47 @@ impl fmt::Debug for PrescribedMotion {
     }
 }
 
+/// The data a [`PrescribedMotion`] is saved as: every variant but a closure
+/// [`Path`](PrescribedMotion::Path), which cannot be written (saving one is an error that says
+/// so; give the path as [`Keyframes`](PrescribedMotion::Keyframes) to save it).
+#[derive(Serialize, Deserialize)]
+enum MotionData {
+    Static,
+    Velocity(Vector),
+    Keyframes(Vec<(Real, Vector)>),
+}
+
+impl Serialize for PrescribedMotion {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        let data = match self {
+            Self::Static => MotionData::Static,
+            Self::Velocity(v) => MotionData::Velocity(*v),
+            Self::Keyframes(k) => MotionData::Keyframes(k.clone()),
+            Self::Path(_) => {
+                return Err(serde::ser::Error::custom(
+                    "a PrescribedMotion::Path is a closure and cannot be saved: give the path \
+                     as PrescribedMotion::Keyframes",
+                ));
+            }
+        };
+        data.serialize(serializer)
+    }
+}
+
+impl<'de> Deserialize<'de> for PrescribedMotion {
+    fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        let motion = match MotionData::deserialize(deserializer)? {
+            MotionData::Static => Self::Static,
+            MotionData::Velocity(v) => Self::Velocity(v),
+            MotionData::Keyframes(k) => Self::Keyframes(k),
+        };
+        motion
+            .checked_velocity("motion")
+            .map_err(|e| serde::de::Error::custom(e.to_string()))?;
+        Ok(motion)
+    }
+}
+
 impl PrescribedMotion {
     /// The displacement τ seconds after the motion was set.
     pub(crate) fn displacement(&self, tau: Real) -> Vector {
@@ -177,7 +218,7 @@ impl Reaction {
 }
 
 /// One obstacle: where it was placed, how it moves, where it is now.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, Serialize, Deserialize)]
 struct Placed {
     /// Where it was when its motion was last set.
     base: Obstacle,
@@ -193,7 +234,7 @@ struct Placed {
 }
 
 /// The scene's obstacles: what the contact stage reads (`current`, `velocity`, `offset`).
-#[derive(Clone, Debug, Default)]
+#[derive(Clone, Debug, Default, Serialize, Deserialize)]
 pub(crate) struct Obstacles {
     placed: Vec<Placed>,
     /// Friction set for an obstacle (else a body's own material's against it).
@@ -308,6 +349,48 @@ impl Obstacles {
         Ok(())
     }
 
+    /// Checks a read-back set (a checkpoint): one placement, friction and current shape per
+    /// obstacle, each valid; returns the count.
+    pub(crate) fn check(&self) -> Result<usize, SimError> {
+        let n = self.current.len();
+        if self.placed.len() != n || self.friction.len() != n {
+            return Err(SimError::InvalidParameter {
+                field: "obstacles",
+                reason: format!(
+                    "{} placements and {} frictions for {n} obstacles",
+                    self.placed.len(),
+                    self.friction.len()
+                ),
+            });
+        }
+        for f in self.friction.iter().flatten() {
+            f.validate()?;
+        }
+        for (p, current) in self.placed.iter().zip(&self.current) {
+            p.base.validate()?;
+            current.validate()?;
+            p.motion.checked_velocity("obstacle motion")?;
+            let finite = p.since.is_finite()
+                && p.offset.is_finite()
+                && p.travel_to_base.is_finite()
+                && p.velocity.is_finite();
+            if !finite {
+                return Err(SimError::InvalidParameter {
+                    field: "obstacles",
+                    reason: "a placement that is not finite".into(),
+                });
+            }
+        }
+        Ok(n)
+    }
+
+    /// The first obstacle that moves on a closure path (which a checkpoint cannot save).
+    pub(crate) fn closure_path(&self) -> Option<usize> {
+        self.placed
+            .iter()
+            .position(|p| matches!(p.motion, PrescribedMotion::Path(_)))
+    }
+
     /// Motion of obstacle `i`.
     pub(crate) fn motion(&self, i: usize) -> Option<&PrescribedMotion> {
         self.placed.get(i).map(|p| &p.motion)
@@ -327,7 +410,7 @@ impl HoldId {
 }
 
 /// Particles of one body held on a prescribed motion.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, Serialize, Deserialize)]
 struct Held {
     body: acme_core::BodyHandle,
     /// The held particles and where each was when the motion was set.
@@ -335,7 +418,7 @@ struct Held {
 }
 
 /// One hold: its particles (on one body, or on the pieces it broke into) and its motion.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, Serialize, Deserialize)]
 struct Hold {
     parts: Vec<Held>,
     motion: PrescribedMotion,
@@ -346,7 +429,7 @@ struct Hold {
 }
 
 /// Every hold of a simulation, by id (a released hold leaves a gap).
-#[derive(Clone, Debug, Default)]
+#[derive(Clone, Debug, Default, Serialize, Deserialize)]
 pub(crate) struct Holds {
     list: Vec<Option<Hold>>,
     /// Reactions by id, refreshed at every force pass (zero for a released hold).
@@ -521,6 +604,31 @@ impl Holds {
             *reaction = r;
         }
         power
+    }
+
+    /// The first hold that moves on a closure path (which a checkpoint cannot save).
+    pub(crate) fn closure_path(&self) -> Option<usize> {
+        self.list
+            .iter()
+            .position(|h| matches!(h, Some(h) if matches!(h.motion, PrescribedMotion::Path(_))))
+    }
+
+    /// Checks a read-back set (a checkpoint): one reaction per hold, motions valid.
+    pub(crate) fn check_own(&self) -> Result<(), SimError> {
+        if self.reactions.len() != self.list.len() {
+            return Err(SimError::InvalidParameter {
+                field: "hold",
+                reason: format!(
+                    "{} reactions for {} holds",
+                    self.reactions.len(),
+                    self.list.len()
+                ),
+            });
+        }
+        for hold in self.list.iter().flatten() {
+            hold.motion.checked_velocity("hold motion")?;
+        }
+        Ok(())
     }
 
     /// Checks that every held particle exists (after an edit of the scene).

@@ -74,6 +74,7 @@
 //! [`acme_collide::VoxelBroadphase`]).
 
 pub mod analysis;
+pub mod checkpoint;
 mod config;
 mod contact;
 pub mod damage;
@@ -92,6 +93,7 @@ mod validate;
 mod world;
 
 pub use analysis::AnalysisError;
+pub use checkpoint::{CHECKPOINT_VERSION, CheckpointError};
 pub use config::{ContactModel, FrictionPair, InternalDamping, SimConfig, TimestepRule};
 pub use dissipation::ContactDamping;
 pub use error::{BodyItem, EnergySource, SimError};

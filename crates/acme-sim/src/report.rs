@@ -8,7 +8,7 @@ use serde::{Deserialize, Serialize};
 use crate::events::Partner;
 
 /// Totals of one energy account (J).
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct Energy {
     /// Σ ½ m v².
     pub kinetic: f64,

@@ -3,6 +3,7 @@
 //! ([`ContactState`]), and the contact-force ledger ([`ContactLedger`]). A body that leaves
 //! the scene is dropped from all of them by one call, [`forget`].
 
+use serde::{Deserialize, Serialize};
 use std::collections::{BTreeMap, BTreeSet, HashMap};
 
 use acme_core::{BodyHandle, Coarena};
@@ -17,8 +18,19 @@ use crate::integrate::Integrator;
 use crate::kinematics::Reaction;
 use crate::report::ContactForce;
 
+/// Serializes a map in key order, so that the same state always gives the same checkpoint
+/// bytes (a `HashMap`'s own order changes from map to map).
+pub(crate) fn sorted<S, K, V>(map: &HashMap<K, V>, serializer: S) -> Result<S::Ok, S::Error>
+where
+    S: serde::Serializer,
+    K: Serialize + Ord,
+    V: Serialize,
+{
+    serializer.collect_map(map.iter().collect::<BTreeMap<_, _>>())
+}
+
 /// Per-body state the simulation keeps beside the body.
-#[derive(Clone, Debug, Default)]
+#[derive(Clone, Debug, Default, Serialize, Deserialize)]
 pub(crate) struct BodyState {
     /// Acceleration at the current positions.
     pub(crate) accel: Vec<Vector>,
@@ -48,7 +60,9 @@ pub(crate) struct BodyState {
     pub(crate) patch_ids: Vec<u32>,
     /// Spring extremes of the last force pass.
     pub(crate) extremes: Option<SpringExtremes>,
-    /// Scratch of the spring-force pass (kept so that a step allocates nothing).
+    /// Scratch of the spring-force pass (kept so that a step allocates nothing; rebuilt
+    /// after a checkpoint is read).
+    #[serde(skip)]
     pub(crate) spring_scratch: SpringScratch,
 }
 
@@ -67,20 +81,28 @@ pub(crate) type PatchKey = (BodyHandle, BodyHandle, u32);
 pub(crate) type PatchEntryKey = (BodyHandle, usize, u32);
 
 /// The faces that patches and overrun particles inside obstacles entered by.
-#[derive(Clone, Debug, Default)]
+#[derive(Clone, Debug, Default, Serialize, Deserialize)]
 pub(crate) struct ObstacleEntries {
     /// Per patch inside an obstacle.
+    #[serde(serialize_with = "sorted")]
     pub(crate) patches: HashMap<PatchEntryKey, Vector>,
     /// Per particle deeper than half a cell inside one (keyed by particle index).
+    #[serde(serialize_with = "sorted")]
     pub(crate) particles: HashMap<PatchEntryKey, Vector>,
 }
 
 /// The histories of bumper contacts under keys `K`: Walton–Braun state and overlap offsets.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(bound(
+    serialize = "K: Serialize + Ord",
+    deserialize = "K: Deserialize<'de> + Eq + std::hash::Hash"
+))]
 pub(crate) struct BumperMaps<K> {
     /// Walton–Braun history per bumper in contact.
+    #[serde(serialize_with = "sorted")]
     pub(crate) history: HashMap<K, WaltonBraun>,
     /// Per bumper in contact (modern mode): (offset, overlap), as for patches (contact.rs).
+    #[serde(serialize_with = "sorted")]
     pub(crate) offsets: HashMap<K, (Real, Real)>,
 }
 
@@ -97,7 +119,7 @@ impl<K> Default for BumperMaps<K> {
 pub(crate) type SliderKey = (BodyHandle, Partner, u32);
 
 /// What the contact stages remember from one force pass to the next.
-#[derive(Clone, Debug, Default)]
+#[derive(Clone, Debug, Default, Serialize, Deserialize)]
 pub(crate) struct ContactState {
     /// Body–partner contacts of the last pass (for the began/ended events).
     pub(crate) touching: BTreeSet<(BodyHandle, Partner)>,
@@ -107,10 +129,12 @@ pub(crate) struct ContactState {
     pub(crate) obstacle_bumpers: BumperMaps<ObstacleKey>,
     /// Per patch in contact: (offset, overlap) — the part of its overlap that no approach
     /// explains (surfaces that fracture brings together already overlapping), contact.rs.
+    #[serde(serialize_with = "sorted")]
     pub(crate) patch_offsets: HashMap<PatchKey, (Real, Real)>,
     /// Pair-level damping history per body pair or body–obstacle contact.
     pub(crate) pair_history: BTreeMap<(BodyHandle, Partner), PairHistory>,
     /// Friction sliders per patch in contact: (the patch's body, its partner, the patch).
+    #[serde(serialize_with = "sorted")]
     pub(crate) sliders: HashMap<SliderKey, Slider>,
     /// Per patch, and per particle deeper than half a cell, inside an obstacle: the outward
     /// normal of the face it entered by (pipeline/obstacles.rs).
@@ -158,7 +182,7 @@ pub(crate) fn forget(
 /// The contact forces of a force pass, per body pair and body–obstacle contact, with the
 /// impulses of the step that ends with it. Its buffers are kept, so a warm pass allocates
 /// nothing.
-#[derive(Clone, Debug, Default)]
+#[derive(Clone, Debug, Default, Serialize, Deserialize)]
 pub(crate) struct ContactLedger {
     /// This pass's forces as the contact stages record them.
     now: Vec<ContactForce>,
@@ -181,6 +205,17 @@ pub(crate) struct ContactLedger {
 }
 
 impl ContactLedger {
+    /// Checks a read-back ledger (a checkpoint) against the number of obstacles.
+    pub(crate) fn check(&self, obstacles: usize) -> Result<(), String> {
+        if self.obstacle_loads.len() > obstacles {
+            return Err(format!(
+                "loads on {} obstacles, there are {obstacles}",
+                self.obstacle_loads.len()
+            ));
+        }
+        Ok(())
+    }
+
     /// Starts a force pass.
     pub(crate) fn begin(&mut self) {
         self.now.clear();

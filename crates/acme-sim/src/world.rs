@@ -25,30 +25,30 @@ use crate::validate;
 
 /// A scene stepped in time. See the crate docs for an example and the order of a step.
 pub struct Simulation {
-    scene: Scene,
-    config: SimConfig,
-    obstacles: Obstacles,
+    pub(crate) scene: Scene,
+    pub(crate) config: SimConfig,
+    pub(crate) obstacles: Obstacles,
     /// The dimension the broadphases were made for.
-    dim: Dim,
-    time: Real,
-    step: u64,
+    pub(crate) dim: Dim,
+    pub(crate) time: Real,
+    pub(crate) step: u64,
     /// The states and forces match the scene (false before the first step and after an edit).
-    started: bool,
+    pub(crate) started: bool,
     /// The scene passed the invariants of the step (false after an edit until the next step).
-    checked: bool,
-    states: BodyStates,
-    contacts: ContactState,
-    pieces_named: PieceNames,
-    pipeline: Pipeline,
-    watchdog: Watchdog,
+    pub(crate) checked: bool,
+    pub(crate) states: BodyStates,
+    pub(crate) contacts: ContactState,
+    pub(crate) pieces_named: PieceNames,
+    pub(crate) pipeline: Pipeline,
+    pub(crate) watchdog: Watchdog,
     /// The springs' dashpot power of the last force pass (W, ≤ 0).
-    dashpot_power: Real,
-    holds: Holds,
+    pub(crate) dashpot_power: Real,
+    pub(crate) holds: Holds,
     /// The holds' power on the bodies at the last force pass (W).
-    hold_power: Real,
+    pub(crate) hold_power: Real,
     /// Scratch: the bodies that split in the last step.
-    splits: Vec<Split>,
-    events: Vec<Event>,
+    pub(crate) splits: Vec<Split>,
+    pub(crate) events: Vec<Event>,
 }
 
 impl Simulation {
@@ -576,7 +576,7 @@ impl Simulation {
     }
 }
 
-fn validate_config(c: &SimConfig) -> Result<(), SimError> {
+pub(crate) fn validate_config(c: &SimConfig) -> Result<(), SimError> {
     let bad =
         |field: &'static str, reason: String| Err(SimError::InvalidParameter { field, reason });
     match c.timestep {
@@ -661,7 +661,9 @@ fn validate_config(c: &SimConfig) -> Result<(), SimError> {
 }
 
 /// The scene box that classic mode's voxel broadphase divides into voxels.
-fn classic_extents(scene: &Scene) -> Result<(acme_shape::Vector, acme_shape::Vector), SimError> {
+pub(crate) fn classic_extents(
+    scene: &Scene,
+) -> Result<(acme_shape::Vector, acme_shape::Vector), SimError> {
     scene.extents().ok_or(SimError::InvalidParameter {
         field: "scene.extents",
         reason: "classic mode divides the scene box into voxels: give the scene extents \

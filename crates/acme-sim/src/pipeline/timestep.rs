@@ -1,6 +1,7 @@
 //! Stage: the step length — the configured rule against the stability bound 2/ω_max of the
 //! lattices and the contacts of the last force pass.
 
+use serde::{Deserialize, Serialize};
 use acme_core::{Body, BodySet};
 use acme_shape::{Real, Vector};
 
@@ -78,7 +79,7 @@ pub(crate) fn stability_bound(
 /// the step shrinks at once whenever the rule asks for less, but grows only by
 /// [`HOLD_GROWTH`], after the rule has allowed that much more for [`HOLD_STEPS`] steps in a
 /// row: a step that is never above the rule's, and that changes rarely.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub(crate) struct StepHold {
     /// The step held (0 before the first).
     dt: Real,

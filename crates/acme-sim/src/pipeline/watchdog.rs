@@ -1,5 +1,6 @@
 //! Stage: the instability watchdog, and the energy account it reads.
 
+use serde::{Deserialize, Serialize};
 use acme_core::BodySet;
 use acme_shape::Real;
 
@@ -28,7 +29,7 @@ pub(crate) fn scene_energy(bodies: &BodySet, config: &SimConfig) -> Energy {
 }
 
 /// The watchdog's memory: the largest energy seen and the energy account.
-#[derive(Clone, Copy, Debug, Default)]
+#[derive(Clone, Copy, Debug, Default, Serialize, Deserialize)]
 pub(crate) struct Watchdog {
     energy_peak: f64,
     /// Below this energy in play (J) the balance is not judged: a strain of 1e-6 in one cell

@@ -9,7 +9,7 @@ use acme_shape::{Dim, PolyMesh, RasterOptions, Solid, Sphere, Vector};
 use acme_sim::{Event, Integrator, InternalDamping, SimConfig, Simulation};
 
 /// FNV-1a over the bits of every position and velocity, in body then particle order.
-fn state_hash(sim: &Simulation) -> u64 {
+pub(crate) fn state_hash(sim: &Simulation) -> u64 {
     let mut h: u64 = 0xcbf2_9ce4_8422_2325;
     let mut eat = |x: f64| {
         for b in x.to_bits().to_le_bytes() {
@@ -43,7 +43,7 @@ fn body(solid: &Solid, cells: usize, material: &Material, mode: Mode) -> Body {
 }
 
 /// A spinning steel ball at `speed` onto a brittle plate (the `shatter` scene, coarse).
-fn impact(mode: Mode, speed: f64, spin: f64, steps: usize) -> (Simulation, usize) {
+pub(crate) fn impact(mode: Mode, speed: f64, spin: f64, steps: usize) -> (Simulation, usize) {
     let (side, cells) = (0.10, 12);
     let l = side / cells as f64;
     let thick = 2.0 * l;
@@ -116,7 +116,7 @@ fn modern_impact_with_fracture_is_unchanged() {
 
 /// Two spinning rubber spheres, slightly off-centre, in classic mode (bumper springs, the
 /// 6-stencil, the affected front), `steps` steps.
-fn classic_pair(steps: usize) -> Simulation {
+pub(crate) fn classic_pair(steps: usize) -> Simulation {
     let rubber = Material::builder("rubber")
         .density(1100.0)
         .young_modulus(10e6)

@@ -2,6 +2,7 @@
 //! regressions of a binary with a `main.rs` in `tests/proptest-regressions/<module>.txt`.
 
 mod affected;
+mod checkpoints;
 mod contact_2d;
 mod contact_forces;
 mod energy_account;
