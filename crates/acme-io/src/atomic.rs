@@ -24,17 +24,42 @@ pub(crate) fn tmp_path(path: &Path) -> PathBuf {
 /// Writes `bytes` to `path` atomically. With `sync`, the data reach the disk before the rename
 /// and the directory entry after it, so a power cut leaves the old file or the new one.
 pub(crate) fn write_atomic(path: &Path, bytes: &[u8], sync: bool) -> Result<(), FrameError> {
-    let tmp = tmp_path(path);
-    let result = (|| {
-        let mut file = OpenOptions::new()
+    write_atomic_with(path, bytes, sync, |tmp| {
+        OpenOptions::new()
             .write(true)
             .create(true)
             .truncate(true)
-            .open(&tmp)
-            .map_err(|e| FrameError::io(&tmp, e))?;
+            .open(tmp)
+    })
+}
+
+/// Where the bytes of a temporary file go: a file, or in tests a double that fails part way.
+pub(crate) trait Sink: Write {
+    /// Makes what was written durable.
+    fn sync(&mut self) -> std::io::Result<()>;
+}
+
+impl Sink for fs::File {
+    fn sync(&mut self) -> std::io::Result<()> {
+        self.sync_all()
+    }
+}
+
+/// [`write_atomic`] through the sink `open` makes for the temporary path. On any error the
+/// temporary file is removed and `path` is untouched.
+pub(crate) fn write_atomic_with<S: Sink>(
+    path: &Path,
+    bytes: &[u8],
+    sync: bool,
+    open: impl FnOnce(&Path) -> std::io::Result<S>,
+) -> Result<(), FrameError> {
+    let tmp = tmp_path(path);
+    let result = (|| {
+        let mut file = open(&tmp).map_err(|e| FrameError::io(&tmp, e))?;
         file.write_all(bytes).map_err(|e| FrameError::io(&tmp, e))?;
+        file.flush().map_err(|e| FrameError::io(&tmp, e))?;
         if sync {
-            file.sync_all().map_err(|e| FrameError::io(&tmp, e))?;
+            file.sync().map_err(|e| FrameError::io(&tmp, e))?;
         }
         drop(file);
         commit(&tmp, path, sync)
@@ -72,4 +97,69 @@ fn sync_dir(dir: &Path) {
     }
     #[cfg(not(unix))]
     let _ = dir;
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A file that takes `limit` bytes and then fails as a full disk does.
+    struct FullAfter {
+        file: fs::File,
+        left: usize,
+    }
+
+    impl Write for FullAfter {
+        fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
+            if self.left == 0 {
+                return Err(std::io::Error::from_raw_os_error(28)); // ENOSPC
+            }
+            let n = buf.len().min(self.left);
+            self.left -= n;
+            self.file.write(&buf[..n])
+        }
+        fn flush(&mut self) -> std::io::Result<()> {
+            self.file.flush()
+        }
+    }
+
+    impl Sink for FullAfter {
+        fn sync(&mut self) -> std::io::Result<()> {
+            self.file.sync_all()
+        }
+    }
+
+    #[test]
+    fn a_write_that_fails_part_way_leaves_the_old_file_and_no_temporary() {
+        let dir = std::env::temp_dir().join(format!("acme-atomic-{}", std::process::id()));
+        fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("frame_000001.txt");
+        write_atomic(&path, b"the old frame", true).unwrap();
+        for limit in [0, 1, 7, 4095] {
+            let new = vec![b'x'; 10_000];
+            let err = write_atomic_with(&path, &new, true, |tmp| {
+                Ok(FullAfter {
+                    file: fs::File::create(tmp)?,
+                    left: limit,
+                })
+            })
+            .unwrap_err();
+            match &err {
+                FrameError::Io { path: p, source } => {
+                    assert_eq!(p, &tmp_path(&path));
+                    assert_eq!(source.raw_os_error(), Some(28), "{err}");
+                }
+                other => panic!("{other}"),
+            }
+            assert_eq!(fs::read(&path).unwrap(), b"the old frame");
+            assert!(
+                !tmp_path(&path).exists(),
+                "a partial temporary file is left"
+            );
+        }
+        // A write that fits replaces the file.
+        write_atomic(&path, b"the new frame", false).unwrap();
+        assert_eq!(fs::read(&path).unwrap(), b"the new frame");
+        fs::remove_dir_all(&dir).unwrap();
+    }
 }

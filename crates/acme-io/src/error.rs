@@ -96,6 +96,16 @@ pub enum FrameError {
         /// The feature it needs (`vtk`, `png`).
         feature: &'static str,
     },
+    /// A checkpoint could not be saved or read: the simulation holds what cannot be saved, or
+    /// the file is not a checkpoint, of another version, truncated, corrupted or inconsistent.
+    #[error("checkpoint {path}: {source}")]
+    Checkpoint {
+        /// The checkpoint file.
+        path: PathBuf,
+        /// What acme-sim found.
+        #[source]
+        source: acme_sim::CheckpointError,
+    },
     /// vtkio could not build or encode the VTU file.
     ///
     /// Available with feature `vtk`.

@@ -110,6 +110,7 @@
 )]
 
 mod atomic;
+mod checkpoint;
 mod error;
 mod frame;
 mod plain;
@@ -122,6 +123,7 @@ mod schedule;
 mod vtk;
 mod writer;
 
+pub use checkpoint::{read_checkpoint, write_checkpoint};
 pub use error::FrameError;
 pub use frame::{Frame, FrameBody};
 pub use plain::{format_plain_frame, parse_plain_frame, read_plain_frame, write_plain_frame};

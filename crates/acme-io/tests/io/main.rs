@@ -5,6 +5,7 @@
 use std::fs;
 use std::path::{Path, PathBuf};
 
+mod faults;
 mod features;
 #[cfg(all(feature = "vtk", feature = "png", feature = "progress"))]
 mod frames;
