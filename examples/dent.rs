@@ -162,13 +162,7 @@ fn main() -> Result<(), Box<dyn Error>> {
     // The picture: a slice through the impact point (|y| < 1.5 cells), seen from the side.
     let mut slice = Frame::from_simulation(&sim, 0);
     for fb in &mut slice.bodies {
-        let keep: Vec<bool> = fb.positions.iter().map(|x| x.y.abs() < 1.5 * l).collect();
-        let mut k = keep.iter();
-        fb.positions.retain(|_| *k.next().unwrap_or(&false));
-        if let Some(p) = fb.peripheral.as_mut() {
-            let mut k = keep.iter();
-            p.retain(|_| *k.next().unwrap_or(&false));
-        }
+        fb.retain(|_, x| x.y.abs() < 1.5 * l);
     }
     let view = PngOptions::new(900, 600, View::Xz);
     recorder.write_png(&slice, "dent.png", &view)?;

@@ -3,10 +3,11 @@
 use acme_shape::{Dim, Real, Vector};
 use serde::{Deserialize, Serialize};
 
-use acme_core::ParticleClass;
+use acme_core::{ParticleClass, Scene};
 use acme_sim::Simulation;
 
-use crate::FrameError;
+use crate::fields::built_springs;
+use crate::{FrameError, FrameFields, ParticleFields};
 
 /// One saved frame: the scene at the end of a step.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -38,6 +39,10 @@ pub struct FrameBody {
     /// Optionally, per particle, whether it is peripheral (on the surface) or interior; when
     /// given, one flag per position.
     pub peripheral: Option<Vec<bool>>,
+    /// Per-particle physical fields (velocity, displacement, strain, damage, stress), each
+    /// optional; see [`ParticleFields`].
+    #[serde(default)]
+    pub fields: ParticleFields,
 }
 
 impl FrameBody {
@@ -49,6 +54,46 @@ impl FrameBody {
             color,
             positions,
             peripheral: None,
+            fields: ParticleFields::default(),
+        }
+    }
+
+    /// Keeps only the particles for which `keep(index, position)` is true, with their classes
+    /// and field values (a slice through a body, a subset to draw).
+    ///
+    /// ```
+    /// use acme_io::FrameBody;
+    /// use acme_shape::Vector;
+    /// let mut body = FrameBody::new("bar", [0; 3], vec![Vector::X, -Vector::X, Vector::Y]);
+    /// body.fields.damage = Some(vec![0.0, 0.5, 1.0]);
+    /// body.retain(|_, p| p.x >= 0.0);
+    /// assert_eq!(body.positions, vec![Vector::X, Vector::Y]);
+    /// assert_eq!(body.fields.damage, Some(vec![0.0, 1.0]));
+    /// ```
+    pub fn retain(&mut self, mut keep: impl FnMut(usize, Vector) -> bool) {
+        let keep: Vec<bool> = self
+            .positions
+            .iter()
+            .enumerate()
+            .map(|(i, p)| keep(i, *p))
+            .collect();
+        fn filter<T>(values: &mut Vec<T>, keep: &[bool]) {
+            let mut k = keep.iter();
+            values.retain(|_| *k.next().unwrap_or(&false));
+        }
+        filter(&mut self.positions, &keep);
+        if let Some(v) = self.peripheral.as_mut() {
+            filter(v, &keep);
+        }
+        let f = &mut self.fields;
+        for v in [f.velocity.as_mut(), f.displacement.as_mut()].into_iter().flatten() {
+            filter(v, &keep);
+        }
+        for v in [f.strain.as_mut(), f.damage.as_mut()].into_iter().flatten() {
+            filter(v, &keep);
+        }
+        if let Some(v) = f.stress.as_mut() {
+            filter(v, &keep);
         }
     }
 }
@@ -56,7 +101,8 @@ impl FrameBody {
 impl Frame {
     /// The scene of `sim` now, as frame number `index` (thesis ch. 6): the scene's dimension and
     /// extents, and per body in scene order its name, material color, particle positions and
-    /// particle classes (peripheral or interior), at the simulation's step and time.
+    /// particle classes (peripheral or interior), and the default [`FrameFields`] (velocity,
+    /// strain, damage), at the simulation's step and time.
     ///
     /// ```
     /// use acme_io::Frame;
@@ -85,14 +131,44 @@ impl Frame {
     /// assert_eq!(frame.bodies[0].name, "rubber");
     /// assert_eq!(frame.bodies[0].color, [200, 40, 40]);
     /// assert_eq!(frame.particle_count(), n);
+    /// // Nothing has moved or broken yet.
+    /// let damage = frame.bodies[0].fields.damage.as_ref().unwrap();
+    /// assert!(damage.iter().all(|&d| d == 0.0));
     /// # Ok::<(), Box<dyn std::error::Error>>(())
     /// ```
     #[must_use]
     pub fn from_simulation(sim: &Simulation, index: u64) -> Self {
-        let scene = sim.scene();
+        Self::from_simulation_with(sim, index, FrameFields::default())
+    }
+
+    /// [`from_simulation`](Self::from_simulation) with the fields `fields` selects.
+    #[must_use]
+    pub fn from_simulation_with(sim: &Simulation, index: u64, fields: FrameFields) -> Self {
+        Self::from_scene(sim.scene(), index, sim.steps(), sim.time(), fields)
+    }
+
+    /// The frame of `scene` as frame number `index` at step `step` and time `time` (s), with
+    /// the fields `fields` selects: what [`from_simulation`](Self::from_simulation) takes, for a
+    /// scene outside a simulation.
+    ///
+    /// Damage counts, for each particle, the springs it was built with from its lattice sites:
+    /// every stencil neighbour whose site is occupied in its body or in another piece split
+    /// from the same body (same lattice and name up to the `/k` suffixes). Bodies that are
+    /// edited by hand so that they break these rules (sites moved, springs added) get the
+    /// damage of that count, never below 0.
+    #[must_use]
+    pub fn from_scene(
+        scene: &Scene,
+        index: u64,
+        step: u64,
+        time: Real,
+        fields: FrameFields,
+    ) -> Self {
+        let built = fields.damage.then(|| built_springs(scene));
         let bodies: Vec<FrameBody> = scene
             .iter()
-            .map(|(_, b)| {
+            .enumerate()
+            .map(|(i, (_, b))| {
                 let mut fb = FrameBody::new(
                     b.name.clone(),
                     b.material.color(),
@@ -105,13 +181,15 @@ impl Frame {
                         .map(|c| *c == ParticleClass::Peripheral)
                         .collect(),
                 );
+                let built = built.as_ref().map(|all| all[i].as_slice());
+                fb.fields = ParticleFields::of_body(b, fields, built);
                 fb
             })
             .collect();
         Self {
             index,
-            step: sim.steps(),
-            time: sim.time(),
+            step,
+            time,
             dim: scene.dim(),
             extents: scene.extents().unwrap_or_else(|| particle_box(&bodies)),
             bodies,
@@ -125,7 +203,8 @@ impl Frame {
     }
 
     /// Checks what every writer relies on: finite time, finite and ordered extents, finite
-    /// positions, one class flag per particle when classes are given, names without line breaks.
+    /// positions, one class flag and one value of each field per particle when given, finite
+    /// field values, names without line breaks.
     ///
     /// # Errors
     /// [`FrameError::NonFinitePosition`] naming the body and particle, or
@@ -176,6 +255,9 @@ impl Frame {
                     particle: p,
                     position: format!("{:?}", body.positions[p]),
                 });
+            }
+            if let Err((field, reason)) = body.fields.check(body.positions.len()) {
+                return Err(bad(format!("bodies[{b}].fields.{field}"), reason));
             }
         }
         Ok(())

@@ -74,11 +74,19 @@
 //! [`FrameOptions::overwrite`] is set (then the old frame files are removed first, so two runs
 //! never mix).
 //!
-//! ## The plain format (version 1)
+//! ## Fields
+//! Besides positions, a frame can carry per particle its velocity (m/s), displacement from the
+//! reference configuration (m), the signed largest strain of its springs, its damage (the
+//! broken fraction of the springs it was built with) and the virial stress of its springs (Pa):
+//! [`FrameFields`] selects them (default velocity, strain and damage; [`RecorderOptions::fields`]),
+//! [`ParticleFields`] holds them. docs/frames.md gives each definition.
+//!
+//! ## The plain format (version 2)
 //! Text, one item per line, numbers in Rust's shortest round-trip form (`{:e}`), so reading a
-//! frame back gives the same `f64` bits ([`read_plain_frame`]):
+//! frame back gives the same `f64` bits ([`read_plain_frame`]); each body's `columns` line
+//! names its particle lines' columns:
 //! ```text
-//! acme-frame 1
+//! acme-frame 2
 //! index 42
 //! step 1000
 //! time 1.25e-3
@@ -88,15 +96,17 @@
 //! body 0
 //! name sphere A
 //! color 230 60 40
-//! particles 2 classes
-//! 1e-2 0e0 -3.5e-2 p
-//! 2e-2 0e0 -3.5e-2 i
+//! particles 2
+//! columns x y z class vx vy vz damage
+//! 1e-2 0e0 -3.5e-2 p 1e0 0e0 0e0 0e0
+//! 2e-2 0e0 -3.5e-2 i -5e-1 0e0 0e0 2.5e-1
 //! end
 //! ```
-//! `extents` is min x y z then max x y z; `dim` is 2 or 3 (2D frames still write z); each
-//! position line is x y z, followed by `p` (peripheral) or `i` (interior) when the `particles`
-//! line says `classes`. The name is the rest of its line, verbatim (no line breaks allowed).
-//! docs/frames.md has the full specification.
+//! `extents` is min x y z then max x y z; `dim` is 2 or 3 (2D frames still write z). Columns:
+//! `x y z` (always), `class` (`p` peripheral, `i` interior), `vx vy vz`, `ux uy uz`
+//! (displacement), `strain`, `damage`, `sxx syy szz syz sxz sxy` (stress). The name is the rest
+//! of its line, verbatim (no line breaks allowed). Version-1 files (`particles N [classes]`, no
+//! `columns` line) are still read. docs/frames.md has the full specification.
 //!
 //! ## Performance
 //! Writing is O(particles) per frame. The `.pvd` index is rewritten whole after each frame
@@ -112,6 +122,7 @@
 mod atomic;
 mod checkpoint;
 mod error;
+mod fields;
 mod frame;
 mod plain;
 #[cfg(feature = "progress")]
@@ -125,6 +136,7 @@ mod writer;
 
 pub use checkpoint::{read_checkpoint, write_checkpoint};
 pub use error::FrameError;
+pub use fields::{FrameFields, ParticleFields, Stress, von_mises};
 pub use frame::{Frame, FrameBody};
 pub use plain::{format_plain_frame, parse_plain_frame, read_plain_frame, write_plain_frame};
 #[cfg(feature = "progress")]
@@ -134,7 +146,9 @@ pub use render::{Background, PngOptions, View};
 #[cfg(feature = "png")]
 pub use render::{Camera, render_png};
 pub use schedule::{FrameClock, FrameInterval, FrameSchedule};
-pub use writer::{FrameFormats, FrameOptions, FrameSummary, FrameWriter, GifOptions};
+pub use writer::{
+    FrameFormats, FrameOptions, FrameSummary, FrameWriter, GifOptions, VtkCompression,
+};
 #[cfg(feature = "png")]
 pub use writer::{write_png, write_png_image};
 

@@ -1,5 +1,5 @@
-//! The plain text frame format (version 1), the thesis's frame file made self-describing. The
-//! specification is in the module doc of `frames` and in docs/frames.md.
+//! The plain text frame format (version 2; version 1 is still read), the thesis's frame file
+//! made self-describing. The specification is in the crate doc and in docs/frames.md.
 
 use std::fmt::Write as _;
 use std::path::Path;
@@ -10,8 +10,62 @@ use crate::{Frame, FrameBody, FrameError, atomic};
 
 /// The first word of every plain frame file.
 pub(crate) const MAGIC: &str = "acme-frame";
-/// The format version this code writes and reads.
-pub(crate) const VERSION: u32 = 1;
+/// The format version this code writes.
+pub(crate) const VERSION: u32 = 2;
+/// The versions this code reads: 1 (positions and classes) and 2 (named columns).
+const READS: [u32; 2] = [1, 2];
+
+/// One column group of a version-2 particle line: a name per component.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Column {
+    Position,
+    Class,
+    Velocity,
+    Displacement,
+    Strain,
+    Damage,
+    Stress,
+}
+
+impl Column {
+    /// Every group, in the order the writer puts them.
+    const ALL: [Column; 7] = [
+        Column::Position,
+        Column::Class,
+        Column::Velocity,
+        Column::Displacement,
+        Column::Strain,
+        Column::Damage,
+        Column::Stress,
+    ];
+
+    /// The column names of the group's components.
+    fn names(self) -> &'static [&'static str] {
+        match self {
+            Column::Position => &["x", "y", "z"],
+            Column::Class => &["class"],
+            Column::Velocity => &["vx", "vy", "vz"],
+            Column::Displacement => &["ux", "uy", "uz"],
+            Column::Strain => &["strain"],
+            Column::Damage => &["damage"],
+            Column::Stress => &["sxx", "syy", "szz", "syz", "sxz", "sxy"],
+        }
+    }
+
+    /// Whether `body` has this group.
+    fn present(self, body: &FrameBody) -> bool {
+        let f = &body.fields;
+        match self {
+            Column::Position => true,
+            Column::Class => body.peripheral.is_some(),
+            Column::Velocity => f.velocity.is_some(),
+            Column::Displacement => f.displacement.is_some(),
+            Column::Strain => f.strain.is_some(),
+            Column::Damage => f.damage.is_some(),
+            Column::Stress => f.stress.is_some(),
+        }
+    }
+}
 
 /// The frame as plain text. Numbers use `{:e}`, Rust's shortest representation that parses back
 /// to the same bits.
@@ -41,20 +95,32 @@ pub fn format_plain_frame(frame: &Frame) -> Result<String, FrameError> {
         let _ = writeln!(s, "body {b}");
         let _ = writeln!(s, "name {}", body.name);
         let _ = writeln!(s, "color {r} {g} {bl}");
-        match &body.peripheral {
-            None => {
-                let _ = writeln!(s, "particles {}", body.positions.len());
-                for p in &body.positions {
-                    let _ = writeln!(s, "{:e} {:e} {:e}", p.x, p.y, p.z);
+        let _ = writeln!(s, "particles {}", body.positions.len());
+        let groups: Vec<Column> = Column::ALL
+            .into_iter()
+            .filter(|c| c.present(body))
+            .collect();
+        let names: Vec<&str> = groups.iter().flat_map(|c| c.names()).copied().collect();
+        let _ = writeln!(s, "columns {}", names.join(" "));
+        let f = &body.fields;
+        for (i, p) in body.positions.iter().enumerate() {
+            let _ = write!(s, "{:e} {:e} {:e}", p.x, p.y, p.z);
+            // Validated above: every present field has one value per particle.
+            if let Some(flags) = &body.peripheral {
+                s.push_str(if flags[i] { " p" } else { " i" });
+            }
+            for v in [&f.velocity, &f.displacement].into_iter().flatten() {
+                let _ = write!(s, " {:e} {:e} {:e}", v[i].x, v[i].y, v[i].z);
+            }
+            for v in [&f.strain, &f.damage].into_iter().flatten() {
+                let _ = write!(s, " {:e}", v[i]);
+            }
+            if let Some(stress) = &f.stress {
+                for c in stress[i] {
+                    let _ = write!(s, " {c:e}");
                 }
             }
-            Some(flags) => {
-                let _ = writeln!(s, "particles {} classes", body.positions.len());
-                for (p, &peripheral) in body.positions.iter().zip(flags) {
-                    let class = if peripheral { 'p' } else { 'i' };
-                    let _ = writeln!(s, "{:e} {:e} {:e} {class}", p.x, p.y, p.z);
-                }
-            }
+            s.push('\n');
         }
     }
     s.push_str("end\n");
@@ -171,10 +237,10 @@ fn parse_inner(text: &str) -> ParseResult<Frame> {
         )
     })?;
     let version: u32 = number(n, rest.trim(), "format version")?;
-    if version != VERSION {
+    if !READS.contains(&version) {
         return Err((
             n,
-            format!("format version {version} is not supported (this reader knows {VERSION})"),
+            format!("format version {version} is not supported (this reader knows 1 and 2)"),
         ));
     }
     let (n, rest) = lines.keyed("index")?;
@@ -217,46 +283,16 @@ fn parse_inner(text: &str) -> ParseResult<Frame> {
             *v = number(n, w, "color (0 to 255)")?;
         }
         let (n, rest) = lines.keyed("particles")?;
-        let (count, classes) = match rest.split_ascii_whitespace().collect::<Vec<_>>()[..] {
-            [c] => (number::<usize>(n, c, "particles")?, false),
-            [c, "classes"] => (number::<usize>(n, c, "particles")?, true),
-            _ => {
-                return Err((
-                    n,
-                    format!(
-                        "expected `particles <count>` or `particles <count> classes`, found {rest:?}"
-                    ),
-                ));
-            }
+        let body = if version == 1 {
+            parse_v1_particles(&mut lines, n, rest)?
+        } else {
+            let count: usize = number(n, rest.trim(), "particles")?;
+            parse_columns(&mut lines, count)?
         };
-        let mut positions = Vec::with_capacity(count.min(1 << 20));
-        let mut flags = Vec::with_capacity(if classes { count.min(1 << 20) } else { 0 });
-        for _ in 0..count {
-            let (n, line) = lines.next_line("a particle position")?;
-            let w = words(n, line, if classes { 4 } else { 3 }, "particle")?;
-            positions.push(Vector::new(
-                real(n, w[0], "x")?,
-                real(n, w[1], "y")?,
-                real(n, w[2], "z")?,
-            ));
-            if classes {
-                flags.push(match w[3] {
-                    "p" => true,
-                    "i" => false,
-                    other => {
-                        return Err((
-                            n,
-                            format!("particle class must be `p` or `i`, found {other:?}"),
-                        ));
-                    }
-                });
-            }
-        }
         bodies.push(FrameBody {
             name: name.to_string(),
             color,
-            positions,
-            peripheral: classes.then_some(flags),
+            ..body
         });
     }
     let (n, rest) = lines.next_line("`end`")?;
@@ -276,4 +312,157 @@ fn parse_inner(text: &str) -> ParseResult<Frame> {
     };
     frame.validate().map_err(|e| (n, e.to_string()))?;
     Ok(frame)
+}
+
+/// A version-1 particle block: `particles N [classes]`, then `x y z [c]` lines.
+fn parse_v1_particles(lines: &mut Lines<'_>, n: usize, rest: &str) -> ParseResult<FrameBody> {
+    let (count, classes) = match rest.split_ascii_whitespace().collect::<Vec<_>>()[..] {
+        [c] => (number::<usize>(n, c, "particles")?, false),
+        [c, "classes"] => (number::<usize>(n, c, "particles")?, true),
+        _ => {
+            return Err((
+                n,
+                format!(
+                    "expected `particles <count>` or `particles <count> classes`, found {rest:?}"
+                ),
+            ));
+        }
+    };
+    let mut positions = Vec::with_capacity(count.min(1 << 20));
+    let mut flags = Vec::with_capacity(if classes { count.min(1 << 20) } else { 0 });
+    for _ in 0..count {
+        let (n, line) = lines.next_line("a particle position")?;
+        let w = words(n, line, if classes { 4 } else { 3 }, "particle")?;
+        positions.push(Vector::new(
+            real(n, w[0], "x")?,
+            real(n, w[1], "y")?,
+            real(n, w[2], "z")?,
+        ));
+        if classes {
+            flags.push(class(n, w[3])?);
+        }
+    }
+    let mut body = FrameBody::new("", [0; 3], positions);
+    body.peripheral = classes.then_some(flags);
+    Ok(body)
+}
+
+fn class(n: usize, word: &str) -> ParseResult<bool> {
+    match word {
+        "p" => Ok(true),
+        "i" => Ok(false),
+        other => Err((
+            n,
+            format!("particle class must be `p` or `i`, found {other:?}"),
+        )),
+    }
+}
+
+/// A version-2 particle block after `particles N`: the `columns` line, then N lines of those
+/// columns. Groups may come in any order; each must be complete, once, and x y z present.
+fn parse_columns(lines: &mut Lines<'_>, count: usize) -> ParseResult<FrameBody> {
+    let (n, rest) = lines.keyed("columns")?;
+    let names: Vec<&str> = rest.split_ascii_whitespace().collect();
+    // Each group's first column index; its components follow it in order.
+    let mut groups: Vec<(Column, usize)> = Vec::new();
+    let mut i = 0;
+    while i < names.len() {
+        let Some(group) = Column::ALL.into_iter().find(|c| c.names()[0] == names[i]) else {
+            return Err((
+                n,
+                format!(
+                    "unknown column {:?} (columns: x y z class vx vy vz ux uy uz strain damage \
+                     sxx syy szz syz sxz sxy)",
+                    names[i]
+                ),
+            ));
+        };
+        let want = group.names();
+        if names.get(i..i + want.len()) != Some(want) {
+            return Err((
+                n,
+                format!("column {:?} must be followed by {:?}", names[i], &want[1..]),
+            ));
+        }
+        if groups.iter().any(|(g, _)| *g == group) {
+            return Err((n, format!("column {:?} appears twice", names[i])));
+        }
+        groups.push((group, i));
+        i += want.len();
+    }
+    if !groups.iter().any(|(g, _)| *g == Column::Position) {
+        return Err((n, "the columns must include x y z".into()));
+    }
+    let cap = count.min(1 << 20);
+    fn vec_if<T>(groups: &[(Column, usize)], c: Column, cap: usize) -> Option<Vec<T>> {
+        groups
+            .iter()
+            .any(|(g, _)| *g == c)
+            .then(|| Vec::with_capacity(cap))
+    }
+    let mut body = FrameBody::new("", [0; 3], Vec::with_capacity(cap));
+    body.peripheral = vec_if(&groups, Column::Class, cap);
+    let f = &mut body.fields;
+    f.velocity = vec_if(&groups, Column::Velocity, cap);
+    f.displacement = vec_if(&groups, Column::Displacement, cap);
+    f.strain = vec_if(&groups, Column::Strain, cap);
+    f.damage = vec_if(&groups, Column::Damage, cap);
+    f.stress = vec_if(&groups, Column::Stress, cap);
+    for _ in 0..count {
+        let (n, line) = lines.next_line("a particle line")?;
+        let w = words(n, line, names.len(), "particle")?;
+        let vector = |at: usize, what: &str| -> ParseResult<Vector> {
+            Ok(Vector::new(
+                real(n, w[at], what)?,
+                real(n, w[at + 1], what)?,
+                real(n, w[at + 2], what)?,
+            ))
+        };
+        for &(group, at) in &groups {
+            let f = &mut body.fields;
+            match group {
+                Column::Position => body.positions.push(vector(at, "position")?),
+                Column::Class => {
+                    let flag = class(n, w[at])?;
+                    if let Some(all) = body.peripheral.as_mut() {
+                        all.push(flag);
+                    }
+                }
+                Column::Velocity => {
+                    let v = vector(at, "velocity")?;
+                    if let Some(all) = f.velocity.as_mut() {
+                        all.push(v);
+                    }
+                }
+                Column::Displacement => {
+                    let v = vector(at, "displacement")?;
+                    if let Some(all) = f.displacement.as_mut() {
+                        all.push(v);
+                    }
+                }
+                Column::Strain => {
+                    let x = real(n, w[at], "strain")?;
+                    if let Some(all) = f.strain.as_mut() {
+                        all.push(x);
+                    }
+                }
+                Column::Damage => {
+                    let x = real(n, w[at], "damage")?;
+                    if let Some(all) = f.damage.as_mut() {
+                        all.push(x);
+                    }
+                }
+                Column::Stress => {
+                    let mut t = [0.0; 6];
+                    for (k, c) in t.iter_mut().enumerate() {
+                        *c = real(n, w[at + k], "stress")?;
+                    }
+                    if let Some(all) = f.stress.as_mut() {
+                        all.push(t);
+                    }
+                }
+            }
+        }
+    }
+    Ok(body)
 }

@@ -12,8 +12,8 @@ use crate::Progress;
 #[cfg(feature = "png")]
 use crate::render::PngOptions;
 use crate::{
-    Frame, FrameClock, FrameError, FrameFormats, FrameOptions, FrameSchedule, FrameSummary,
-    FrameWriter,
+    Frame, FrameClock, FrameError, FrameFields, FrameFormats, FrameOptions, FrameSchedule,
+    FrameSummary, FrameWriter,
 };
 
 /// Options of a progress bar (`Progress`, feature `progress`).
@@ -35,6 +35,9 @@ pub struct RecorderOptions {
     /// The files each frame is written as (default: plain text, and VTK when feature `vtk` is
     /// on).
     pub formats: FrameFormats,
+    /// The per-particle fields each frame carries (default: velocity, strain and damage).
+    #[serde(default)]
+    pub fields: FrameFields,
     /// Replace the frames of an earlier run in the directory (see [`FrameOptions::overwrite`]).
     /// Default off.
     pub overwrite: bool,
@@ -56,6 +59,7 @@ impl RecorderOptions {
         Self {
             schedule,
             formats: FrameFormats::default(),
+            fields: FrameFields::default(),
             overwrite: false,
             no_sync: false,
             progress: None,
@@ -179,6 +183,8 @@ pub struct Recorder {
     /// `None` for a recorder without frames.
     writer: Option<FrameWriter>,
     clock: FrameClock,
+    /// The fields of each frame.
+    fields: FrameFields,
     /// Whether PNGs of [`Recorder::write_png`] are synced (as the frames).
     #[cfg(feature = "png")]
     sync: bool,
@@ -244,6 +250,7 @@ impl Recorder {
         Ok(Self {
             writer,
             clock: options.schedule.clock()?,
+            fields: options.fields,
             #[cfg(feature = "png")]
             sync: !options.no_sync,
             #[cfg(feature = "progress")]
@@ -266,7 +273,7 @@ impl Recorder {
         if let Some(writer) = self.writer.as_mut()
             && let Some(index) = self.clock.poll(step, time)
         {
-            writer.write(&Frame::from_simulation(sim, index))?;
+            writer.write(&Frame::from_simulation_with(sim, index, self.fields))?;
             written = Some(index);
         }
         #[cfg(feature = "progress")]

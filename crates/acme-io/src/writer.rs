@@ -56,6 +56,19 @@ impl Default for GifOptions {
     }
 }
 
+/// How the data arrays of a `.vtu` file are compressed (VTK XML's own block compression,
+/// which ParaView and VTK's readers undo).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub enum VtkCompression {
+    /// Raw arrays (base64 of the binary values).
+    None,
+    /// zlib (`vtkZLibDataCompressor`), level 6: the smallest files. The default.
+    #[default]
+    Zlib,
+    /// LZ4 (`vtkLZ4DataCompressor`): faster to write and read, larger files.
+    Lz4,
+}
+
 /// Which files each frame is written as.
 ///
 /// Every field is there whatever the features; a format whose feature is off is refused by
@@ -67,6 +80,9 @@ pub struct FrameFormats {
     /// VTK unstructured grid, `frame_NNNNNN.vtu`, and the `frames.pvd` index (feature `vtk`).
     /// Default on when the feature is, off otherwise.
     pub vtk: bool,
+    /// How the `.vtu` data arrays are compressed. Default [`VtkCompression::Zlib`].
+    #[serde(default)]
+    pub vtk_compression: VtkCompression,
     /// A rendered picture per frame, `frame_NNNNNN.png` (feature `png`). Default off.
     pub png: Option<PngOptions>,
     /// An animated GIF of the run, `frames.gif`, completed by [`FrameWriter::finish`] (feature
@@ -79,6 +95,7 @@ impl Default for FrameFormats {
         Self {
             plain: true,
             vtk: cfg!(feature = "vtk"),
+            vtk_compression: VtkCompression::default(),
             png: None,
             gif: None,
         }
@@ -298,7 +315,7 @@ impl FrameWriter {
         #[cfg(feature = "vtk")]
         if formats.vtk {
             let path = self.frame_path(frame.index, "vtu");
-            let bytes = vtk::vtu_bytes(frame, &path)?;
+            let bytes = vtk::vtu_bytes(frame, formats.vtk_compression, &path)?;
             atomic::write_atomic(&path, &bytes, sync)?;
             self.pvd_entries.push((frame.time, file_name(&path)));
             self.summary.files.push(path);

@@ -3,7 +3,9 @@
 
 #[cfg(not(all(feature = "vtk", feature = "png")))]
 use acme_io::{FrameError, FrameWriter};
-use acme_io::{FrameFormats, FrameOptions, FrameSchedule, Recorder, RecorderOptions};
+use acme_io::{
+    FrameFormats, FrameOptions, FrameSchedule, Recorder, RecorderOptions, VtkCompression,
+};
 
 use crate::Scratch;
 
@@ -112,6 +114,7 @@ fn write_png_writes_what_render_png_draws() {
         vtk: false,
         png: None,
         gif: None,
+        vtk_compression: VtkCompression::default(),
     };
     let out = Scratch::new("features-recorder-png");
     let mut recorder = Recorder::create(out.path(), ro).unwrap();

@@ -5,8 +5,9 @@ use std::path::{Path, PathBuf};
 
 use acme_io::{
     Background, Camera, Frame, FrameBody, FrameError, FrameFormats, FrameInterval, FrameOptions,
-    FrameSchedule, FrameWriter, GifOptions, PngOptions, Progress, ProgressOptions, View,
-    format_plain_frame, parse_plain_frame, read_plain_frame, render_png, write_plain_frame,
+    FrameSchedule, FrameWriter, GifOptions, ParticleFields, PngOptions, Progress, ProgressOptions,
+    View, VtkCompression, format_plain_frame, parse_plain_frame, read_plain_frame, render_png,
+    write_plain_frame,
 };
 use acme_shape::{Dim, Real, Vector};
 
@@ -47,6 +48,7 @@ fn two_bodies(dim: Dim) -> Frame {
             color,
             positions,
             peripheral: Some(peripheral),
+            fields: Default::default(),
         }
     };
     Frame {
@@ -72,6 +74,7 @@ fn plain_only() -> FrameOptions {
             vtk: false,
             png: None,
             gif: None,
+            vtk_compression: VtkCompression::default(),
         },
         ..FrameOptions::default()
     }
@@ -97,6 +100,29 @@ fn assert_bit_equal(a: &Frame, b: &Frame) {
         for (p, q) in x.positions.iter().zip(&y.positions) {
             assert_eq!(bits(*p), bits(*q), "position {p} vs {q}");
         }
+        let (f, g) = (&x.fields, &y.fields);
+        assert_eq!(f.selection(), g.selection(), "the same fields");
+        let vectors = |v: &Option<Vec<Vector>>| {
+            v.as_ref()
+                .map(|v| v.iter().map(|x| bits(*x)).collect::<Vec<_>>())
+        };
+        let scalars = |v: &Option<Vec<Real>>| {
+            v.as_ref()
+                .map(|v| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>())
+        };
+        assert_eq!(vectors(&f.velocity), vectors(&g.velocity), "velocity");
+        assert_eq!(
+            vectors(&f.displacement),
+            vectors(&g.displacement),
+            "displacement"
+        );
+        assert_eq!(scalars(&f.strain), scalars(&g.strain), "strain");
+        assert_eq!(scalars(&f.damage), scalars(&g.damage), "damage");
+        let tensors = |v: &Option<Vec<[Real; 6]>>| {
+            v.as_ref()
+                .map(|v| v.iter().map(|t| t.map(Real::to_bits)).collect::<Vec<_>>())
+        };
+        assert_eq!(tensors(&f.stress), tensors(&g.stress), "stress");
     }
 }
 
@@ -257,6 +283,22 @@ fn awkward_frame() -> Frame {
         .map(|c| Vector::new(c[0], c[1], c[2]))
         .collect();
     let flags = (0..positions.len()).map(|i| i % 3 == 0).collect();
+    // Every field, filled with the same awkward values.
+    let n = positions.len();
+    let value = |i: usize| values[i % values.len()];
+    let fields = ParticleFields {
+        velocity: Some(positions.iter().rev().copied().collect()),
+        displacement: Some(positions.clone()),
+        strain: Some((0..n).map(value).collect()),
+        damage: Some((0..n).map(|i| value(i + 7)).collect()),
+        stress: Some(
+            (0..n)
+                .map(|i| [0, 1, 2, 3, 4, 5].map(|k| value(i + k)))
+                .collect(),
+        ),
+    };
+    let mut velocity_only = FrameBody::new("velocity only", [9, 9, 9], positions.clone());
+    velocity_only.fields.velocity = Some(positions.clone());
     Frame {
         index: 42,
         step: 123_456_789_012,
@@ -269,7 +311,9 @@ fn awkward_frame() -> Frame {
                 color: [0, 128, 255],
                 positions: positions.clone(),
                 peripheral: Some(flags),
+                fields,
             },
+            velocity_only,
             FrameBody::new("", [255, 255, 255], Vec::new()),
             FrameBody::new("name with classes off", [1, 2, 3], positions),
         ],
@@ -280,7 +324,14 @@ fn awkward_frame() -> Frame {
 fn plain_format_round_trips_bit_for_bit() {
     let frame = awkward_frame();
     let text = format_plain_frame(&frame).unwrap();
-    assert!(text.starts_with("acme-frame 1\n"), "self-describing header");
+    assert!(text.starts_with("acme-frame 2\n"), "self-describing header");
+    assert!(
+        text.contains(
+            "\ncolumns x y z class vx vy vz ux uy uz strain damage sxx syy szz syz sxz sxy\n"
+        ),
+        "the header line names every column"
+    );
+    assert!(text.contains("\ncolumns x y z vx vy vz\n"));
     assert!(text.ends_with("end\n"));
     let back = parse_plain_frame(&text).unwrap();
     assert_bit_equal(&frame, &back);
@@ -309,15 +360,53 @@ fn plain_format_matches_the_documented_example() {
                 Vector::new(0.02, 0.0, -0.035),
             ],
             peripheral: Some(vec![true, false]),
+            fields: ParticleFields {
+                velocity: Some(vec![Vector::X, Vector::new(-0.5, 0.0, 0.0)]),
+                damage: Some(vec![0.0, 0.25]),
+                ..ParticleFields::default()
+            },
         }],
     };
-    let expected = "acme-frame 1\nindex 42\nstep 1000\ntime 1.25e-3\ndim 3\n\
+    let expected = "acme-frame 2\nindex 42\nstep 1000\ntime 1.25e-3\ndim 3\n\
         extents -1e-1 -1e-1 -1e-1 1e-1 1e-1 1e-1\nbodies 1\nbody 0\nname sphere A\n\
-        color 230 60 40\nparticles 2 classes\n1e-2 0e0 -3.5e-2 p\n2e-2 0e0 -3.5e-2 i\nend\n";
+        color 230 60 40\nparticles 2\ncolumns x y z class vx vy vz damage\n\
+        1e-2 0e0 -3.5e-2 p 1e0 0e0 0e0 0e0\n2e-2 0e0 -3.5e-2 i -5e-1 0e0 0e0 2.5e-1\nend\n";
     assert_eq!(format_plain_frame(&frame).unwrap(), expected);
     // Windows line endings read the same.
     let crlf = expected.replace('\n', "\r\n");
     assert_bit_equal(&frame, &parse_plain_frame(&crlf).unwrap());
+    // Columns may come in any order.
+    let shuffled = expected
+        .replace("x y z class vx vy vz damage", "damage vx vy vz x y z class")
+        .replace(
+            "1e-2 0e0 -3.5e-2 p 1e0 0e0 0e0 0e0",
+            "0e0 1e0 0e0 0e0 1e-2 0e0 -3.5e-2 p",
+        )
+        .replace(
+            "2e-2 0e0 -3.5e-2 i -5e-1 0e0 0e0 2.5e-1",
+            "2.5e-1 -5e-1 0e0 0e0 2e-2 0e0 -3.5e-2 i",
+        );
+    assert_bit_equal(&frame, &parse_plain_frame(&shuffled).unwrap());
+}
+
+#[test]
+fn version_1_plain_files_still_read() {
+    // The version-1 form of the documented example: classes after `particles`, no fields.
+    let v1 = "acme-frame 1\nindex 42\nstep 1000\ntime 1.25e-3\ndim 3\n\
+        extents -1e-1 -1e-1 -1e-1 1e-1 1e-1 1e-1\nbodies 2\nbody 0\nname sphere A\n\
+        color 230 60 40\nparticles 2 classes\n1e-2 0e0 -3.5e-2 p\n2e-2 0e0 -3.5e-2 i\n\
+        body 1\nname plain\ncolor 1 2 3\nparticles 1\n1e0 2e0 3e0\nend\n";
+    let frame = parse_plain_frame(v1).unwrap();
+    assert_eq!(frame.bodies[0].peripheral, Some(vec![true, false]));
+    assert_eq!(frame.bodies[0].positions[1], Vector::new(0.02, 0.0, -0.035));
+    assert_eq!(frame.bodies[1].positions, vec![Vector::new(1.0, 2.0, 3.0)]);
+    assert!(frame.bodies.iter().all(|b| b.fields.selection().is_empty()));
+    // A version-1 file has no `columns` line: one in it is an error, not a silent misreading.
+    let mixed = v1.replace("particles 1\n", "particles 1\ncolumns x y z\n");
+    assert!(matches!(
+        parse_plain_frame(&mixed),
+        Err(FrameError::Parse { line: 18, .. })
+    ));
 }
 
 #[test]
@@ -334,7 +423,17 @@ fn truncated_or_foreign_plain_files_are_refused_with_the_line() {
     }
     let cases = [
         ("hello\n", 1),
-        ("acme-frame 2\n", 1),
+        ("acme-frame 3\n", 1),
+        (&*text.replacen("columns x y z", "columns x y", 1), 0),
+        (&*text.replacen("columns x y z", "columns x y z vx", 1), 0),
+        (
+            &*text.replacen("columns x y z", "columns x y z x y z", 1),
+            0,
+        ),
+        (
+            &*text.replacen("columns x y z", "columns x y z pressure", 1),
+            0,
+        ),
         (&*text.replacen("dim 2", "dim 4", 1), 5),
         (&*text.replacen(" p\n", " q\n", 1), 0),
         (&*text.replacen("particles", "particle", 1), 0),
@@ -469,6 +568,7 @@ fn writer_writes_numbered_files_a_valid_pvd_and_vtu_that_vtkio_reads_back() {
                 ..PngOptions::default()
             }),
             gif: None,
+            vtk_compression: VtkCompression::default(),
         },
         ..FrameOptions::default()
     };
@@ -642,6 +742,7 @@ fn bad_writer_options_are_refused_naming_the_field() {
             vtk: false,
             png: None,
             gif: None,
+            vtk_compression: VtkCompression::default(),
         },
         ..FrameOptions::default()
     };
@@ -684,6 +785,7 @@ fn gif_holds_every_nth_frame_and_a_dropped_writer_leaves_no_temporary_file() {
             vtk: false,
             png: None,
             gif: Some(gif),
+            vtk_compression: VtkCompression::default(),
         },
         ..FrameOptions::default()
     };
@@ -1062,6 +1164,7 @@ fn timing_of_a_sphere60_frame() {
         vtk: false,
         png: None,
         gif: None,
+        vtk_compression: VtkCompression::default(),
     };
     let cases = [
         ("plain", FrameFormats { plain: true, ..off }),

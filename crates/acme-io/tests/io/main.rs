@@ -7,6 +7,7 @@ use std::path::{Path, PathBuf};
 
 mod faults;
 mod features;
+mod fields;
 #[cfg(all(feature = "vtk", feature = "png", feature = "progress"))]
 mod frames;
 mod recorder;

@@ -1,0 +1,299 @@
+//! The per-particle fields of a frame, each checked on a case with a known answer: a lattice
+//! stretched uniformly (strain, displacement, virial stress against E·ε), a body moving
+//! rigidly (zero strain and stress, its velocity), a body with springs removed and a body split
+//! into pieces (damage k/n).
+
+use acme_core::statics::block_grid;
+use acme_core::{Body, LatticeOptions, Material, Scene, Stencil};
+use acme_io::{Frame, FrameFields, von_mises};
+use acme_shape::{Dim, Real, Vector};
+use acme_sim::damage::{components, split_body};
+
+const YOUNG: Real = 2e6;
+const L: Real = 0.01;
+
+fn block(dim: Dim, cells: [usize; 3]) -> Body {
+    let m = Material::builder("block")
+        .density(1000.0)
+        .young_modulus(YOUNG)
+        .build()
+        .unwrap();
+    Body::from_grid(&block_grid(dim, cells, L), &m, &LatticeOptions::modern()).unwrap()
+}
+
+/// The fields of the bodies, in order, as a frame takes them.
+fn frame_of(bodies: Vec<Body>, dim: Dim, fields: FrameFields) -> Frame {
+    let mut scene = Scene::new(dim);
+    for b in bodies {
+        scene.insert(b).unwrap();
+    }
+    Frame::from_scene(&scene, 0, 0, 0.0, fields)
+}
+
+/// Rotation of `x` by `angle` about the unit `axis` (Rodrigues).
+fn rotate(x: Vector, axis: Vector, angle: Real) -> Vector {
+    let (s, c) = angle.sin_cos();
+    x * c + axis.cross(x) * s + axis * axis.dot(x) * (1.0 - c)
+}
+
+/// The particle at `site`.
+fn at(body: &Body, site: [i32; 3]) -> usize {
+    body.particles.site.iter().position(|s| *s == site).unwrap()
+}
+
+/// Every particle moved to `lattice_origin + map(site·l)`.
+fn deform(body: &mut Body, map: impl Fn(Vector) -> Vector) {
+    for p in 0..body.particle_count() {
+        let x = body.reference_position(p) - body.lattice_origin;
+        body.particles.position[p] = body.lattice_origin + map(x);
+    }
+}
+
+/// Stretched by ε along x with the stencil's lateral contraction −νε: uniaxial stress, so the
+/// virial stress of an interior particle is E·ε along x and nothing else, and its largest
+/// spring strain is the axis spring's ε.
+fn check_uniaxial(dim: Dim, cells: [usize; 3], centre: [i32; 3], eps: Real) {
+    let nu = Stencil::FaceDiagonal.poisson_ratio(dim).unwrap();
+    let mut body = block(dim, cells);
+    let lateral = |x: Real| (1.0 - nu * eps) * x;
+    deform(&mut body, |x| {
+        let z = if dim == Dim::Three { lateral(x.z) } else { x.z };
+        Vector::new((1.0 + eps) * x.x, lateral(x.y), z)
+    });
+    let p = at(&body, centre);
+    let reference = body.reference_position(p) - body.lattice_origin;
+    let frame = frame_of(vec![body], dim, FrameFields::ALL);
+    let f = &frame.bodies[0].fields;
+
+    let strain = f.strain.as_ref().unwrap()[p];
+    assert!(
+        (strain / eps - 1.0).abs() < 1e-9,
+        "strain {strain:e}, applied {eps:e}"
+    );
+
+    let u = f.displacement.as_ref().unwrap()[p];
+    let expected = Vector::new(eps * reference.x, -nu * eps * reference.y, 0.0);
+    assert!(
+        (u.x - expected.x).abs() < 1e-12 && (u.y - expected.y).abs() < 1e-12,
+        "displacement {u}, expected {expected}"
+    );
+
+    let s = f.stress.as_ref().unwrap()[p];
+    let e_eps = YOUNG * eps;
+    // Springs are linear in their length, not in ε: the error is of order ε.
+    assert!(
+        (s[0] / e_eps - 1.0).abs() < 10.0 * eps.abs(),
+        "σxx {:e} vs E·ε {e_eps:e}",
+        s[0]
+    );
+    for (name, v) in ["σyy", "σzz", "σyz", "σxz", "σxy"].iter().zip(&s[1..]) {
+        assert!(
+            v.abs() < 10.0 * (eps * e_eps).abs(),
+            "{name} = {v:e} (E·ε = {e_eps:e})"
+        );
+    }
+    assert!((von_mises(&s) / s[0].abs() - 1.0).abs() < 10.0 * eps.abs());
+    assert_eq!(f.damage.as_ref().unwrap()[p], 0.0);
+}
+
+#[test]
+fn a_uniformly_stretched_lattice_gives_the_applied_strain_and_e_times_strain() {
+    check_uniaxial(Dim::Three, [5, 5, 5], [2, 2, 2], 1e-4);
+    check_uniaxial(Dim::Two, [5, 5, 1], [2, 2, 0], 1e-4);
+    // Compression is negative.
+    check_uniaxial(Dim::Three, [5, 5, 5], [2, 2, 2], -2e-4);
+}
+
+#[test]
+fn a_body_moving_rigidly_has_its_velocity_and_no_strain_or_stress() {
+    let mut body = block(Dim::Three, [4, 3, 5]);
+    let axis = Vector::new(1.0, 2.0, 3.0).normalize();
+    let turn = |x| rotate(x, axis, 0.7);
+    let shift = Vector::new(0.3, -0.2, 0.1);
+    deform(&mut body, |x| turn(x) + shift);
+    body.set_velocity(Vector::new(1.0, -2.0, 0.5), Vector::new(0.0, 3.0, -1.0))
+        .unwrap();
+    let velocity = body.particles.velocity.clone();
+    let frame = frame_of(vec![body.clone()], Dim::Three, FrameFields::ALL);
+    let f = &frame.bodies[0].fields;
+    assert_eq!(f.velocity.as_ref().unwrap(), &velocity);
+    let strain = f.strain.as_ref().unwrap();
+    assert!(strain.iter().all(|e| e.abs() < 1e-12), "{strain:?}");
+    let stress = f.stress.as_ref().unwrap();
+    assert!(stress.iter().flatten().all(|s| s.abs() < 1e-9 * YOUNG));
+    assert!(f.damage.as_ref().unwrap().iter().all(|&d| d == 0.0));
+    for (p, u) in f.displacement.as_ref().unwrap().iter().enumerate() {
+        let x = body.reference_position(p);
+        let moved = body.lattice_origin + turn(x - body.lattice_origin) + shift;
+        assert!((*u - (moved - x)).length() < 1e-14);
+    }
+}
+
+#[test]
+fn a_particle_with_k_of_n_springs_broken_has_damage_k_over_n() {
+    let mut body = block(Dim::Three, [5, 5, 5]);
+    let built: Vec<usize> = (0..body.particle_count() as u32)
+        .map(|p| body.spring_table.of(p).len())
+        .collect();
+    let p = at(&body, [2, 2, 2]);
+    let mine = body.spring_table.of(p as u32).to_vec();
+    assert_eq!(mine.len(), 18);
+    let k = 5;
+    let ends: Vec<[u32; 2]> = mine[..k]
+        .iter()
+        .map(|&s| body.springs.ends[s as usize])
+        .collect();
+    body.remove_springs(&mine[..k]).unwrap();
+    let frame = frame_of(vec![body], Dim::Three, FrameFields::default());
+    let damage = frame.bodies[0].fields.damage.as_ref().unwrap();
+    assert_eq!(damage[p], k as Real / 18.0);
+    for (q, d) in damage.iter().enumerate() {
+        let lost = ends.iter().filter(|e| e.contains(&(q as u32))).count();
+        let want = if q == p {
+            k as Real / 18.0
+        } else {
+            lost as Real / built[q] as Real
+        };
+        // Surface particles were built with fewer springs: intact, they show no damage.
+        assert_eq!(*d, want, "particle {q}");
+    }
+}
+
+#[test]
+fn the_pieces_of_a_split_body_count_the_springs_across_the_crack_as_broken() {
+    let mut body = block(Dim::Three, [6, 3, 3]);
+    let built: Vec<usize> = (0..body.particle_count() as u32)
+        .map(|p| body.spring_table.of(p).len())
+        .collect();
+    let sites = body.particles.site.clone();
+    // Every spring across the plane between x-sites 2 and 3.
+    let across: Vec<u32> = (0..body.spring_count() as u32)
+        .filter(|&s| {
+            let [a, b] = body.springs.ends[s as usize];
+            (sites[a as usize][0] <= 2) != (sites[b as usize][0] <= 2)
+        })
+        .collect();
+    let mut cut = vec![0usize; body.particle_count()];
+    for &s in &across {
+        for e in body.springs.ends[s as usize] {
+            cut[e as usize] += 1;
+        }
+    }
+    body.remove_springs(&across).unwrap();
+    let pieces = split_body(&body, &components(&body)).unwrap();
+    assert_eq!(pieces.len(), 2);
+    let parents: Vec<Vec<u32>> = pieces.iter().map(|p| p.parent_particles.clone()).collect();
+    let frame = frame_of(
+        pieces.into_iter().map(|p| p.body).collect(),
+        Dim::Three,
+        FrameFields::default(),
+    );
+    let mut damaged = 0;
+    for (fb, parent) in frame.bodies.iter().zip(&parents) {
+        let damage = fb.fields.damage.as_ref().unwrap();
+        for (d, &q) in damage.iter().zip(parent) {
+            let q = q as usize;
+            assert_eq!(*d, cut[q] as Real / built[q] as Real, "parent particle {q}");
+            damaged += usize::from(*d > 0.0);
+        }
+    }
+    // Both crack faces: 3 × 3 particles on each side.
+    assert_eq!(damaged, 18);
+}
+
+/// A point-data array of a VTU file read back by vtkio, and its component count.
+#[cfg(feature = "vtk")]
+fn vtu_array(path: &std::path::Path, name: &str) -> (Vec<f64>, usize) {
+    let vtk = vtkio::Vtk::import(path).unwrap();
+    let vtkio::model::DataSet::UnstructuredGrid { pieces, .. } = vtk.data else {
+        panic!("not an unstructured grid");
+    };
+    let piece = pieces[0].load_piece_data(None).unwrap();
+    let a = piece.data.point.iter().find(|a| a.name() == name);
+    let Some(vtkio::model::Attribute::DataArray(d)) = a else {
+        panic!("no point data {name}");
+    };
+    (d.data.clone().cast_into().unwrap(), d.num_comp())
+}
+
+#[cfg(feature = "vtk")]
+#[test]
+fn vtu_frames_carry_the_fields_compressed_and_vtkio_reads_them_back() {
+    use acme_io::{FrameFormats, FrameOptions, FrameWriter, VtkCompression};
+
+    let mut body = block(Dim::Three, [6, 5, 4]);
+    deform(&mut body, |x| Vector::new(1.001 * x.x, x.y, x.z));
+    body.set_velocity(Vector::new(0.5, 0.0, -0.25), Vector::new(0.0, 0.0, 2.0))
+        .unwrap();
+    let frame = frame_of(vec![body], Dim::Three, FrameFields::ALL);
+    let f = &frame.bodies[0].fields;
+    let mut sizes = Vec::new();
+    for compression in [
+        VtkCompression::None,
+        VtkCompression::Zlib,
+        VtkCompression::Lz4,
+    ] {
+        let dir = crate::Scratch::new(&format!("fields-vtu-{compression:?}"));
+        let formats = FrameFormats {
+            plain: false,
+            vtk: true,
+            vtk_compression: compression,
+            ..FrameFormats::default()
+        };
+        let options = FrameOptions {
+            formats,
+            ..FrameOptions::default()
+        };
+        let mut writer = FrameWriter::create(dir.path(), options).unwrap();
+        writer.write(&frame).unwrap();
+        let path = dir.path().join("frame_000000.vtu");
+        let text = std::fs::read_to_string(&path).unwrap();
+        let named = match compression {
+            VtkCompression::None => None,
+            VtkCompression::Zlib => Some("vtkZLibDataCompressor"),
+            VtkCompression::Lz4 => Some("vtkLZ4DataCompressor"),
+        };
+        assert_eq!(named.map(|n| text.contains(n)), named.map(|_| true));
+        sizes.push(text.len());
+
+        // The velocity comes back bit for bit, three components per particle.
+        let (velocity, components) = vtu_array(&path, "velocity");
+        assert_eq!(components, 3);
+        let expected: Vec<u64> = f
+            .velocity
+            .as_ref()
+            .unwrap()
+            .iter()
+            .flat_map(|v| v.to_array())
+            .map(f64::to_bits)
+            .collect();
+        assert_eq!(
+            velocity.iter().map(|x| x.to_bits()).collect::<Vec<_>>(),
+            expected
+        );
+        // The stress is the full tensor, row-major, beside its von Mises value.
+        let (stress, components) = vtu_array(&path, "stress");
+        assert_eq!(components, 9);
+        let s = f.stress.as_ref().unwrap();
+        assert_eq!(
+            stress[9..18],
+            [
+                s[1][0], s[1][5], s[1][4], s[1][5], s[1][1], s[1][3], s[1][4], s[1][3], s[1][2]
+            ]
+        );
+        let (vm, _) = vtu_array(&path, "von_mises");
+        assert_eq!(vm[1], von_mises(&s[1]));
+        for name in ["strain", "damage"] {
+            let (values, components) = vtu_array(&path, name);
+            assert_eq!(
+                (values.len(), components),
+                (frame.particle_count(), 1),
+                "{name}"
+            );
+        }
+    }
+    assert!(
+        sizes[1] < sizes[0] && sizes[2] < sizes[0],
+        "compressed {sizes:?}"
+    );
+}
