@@ -86,7 +86,10 @@ impl FrameBody {
             filter(v, &keep);
         }
         let f = &mut self.fields;
-        for v in [f.velocity.as_mut(), f.displacement.as_mut()].into_iter().flatten() {
+        for v in [f.velocity.as_mut(), f.displacement.as_mut()]
+            .into_iter()
+            .flatten()
+        {
             filter(v, &keep);
         }
         for v in [f.strain.as_mut(), f.damage.as_mut()].into_iter().flatten() {
