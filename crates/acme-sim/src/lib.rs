@@ -81,6 +81,7 @@ pub mod damage;
 pub mod dissipation;
 mod error;
 mod events;
+mod footprint;
 mod forces;
 mod friction;
 pub mod integrate;
@@ -98,6 +99,7 @@ pub use config::{ContactModel, FrictionPair, InternalDamping, SimConfig, Timeste
 pub use dissipation::ContactDamping;
 pub use error::{BodyItem, EnergySource, SimError};
 pub use events::{Event, Partner};
+pub use footprint::Footprint;
 pub use integrate::Integrator;
 pub use kinematics::{HoldId, PrescribedMotion, Reaction};
 pub use report::{ContactForce, Energy, StepReport, WorkAccount};
