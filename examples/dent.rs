@@ -10,6 +10,10 @@ use std::{error::Error, path::PathBuf, time::Instant};
 use acme::prelude::*;
 use clap::Parser;
 
+#[path = "setup/dent.rs"]
+mod setup;
+use setup::{Dent, dent};
+
 /// A hard ball dents a soft plate on the ground; prints the dent and the rebound.
 #[derive(Parser)]
 struct Args {
@@ -30,43 +34,14 @@ struct Args {
 fn main() -> Result<(), Box<dyn Error>> {
     let args = Args::parse();
 
-    // Set-up: a plate on the ground, the ball on the same spacing half a cell above it.
-    let (side, thick, r) = (0.08, 0.02, 0.015);
-    let l = side / args.cells as f64;
-    let plate = Material::builder("plate")
-        .color([170, 170, 180])
-        .density(2700.0)
-        .young_modulus(2e8)
-        .dent(DentThreshold::YieldStress(2e6))
-        .build()?;
-    let steel = Material::builder("ball")
-        .color([200, 60, 40])
-        .density(7800.0)
-        .young_modulus(2e9)
-        .build()?;
-    let (lo, hi) = (
-        Vector::new(-0.06, -0.06, -0.01),
-        Vector::new(0.06, 0.06, 0.06),
-    );
-    let mut sim = Simulation::new(
-        Scene::with_extents(Dim::Three, (lo, hi))?,
-        SimConfig::modern(),
-    )?;
-    let slab = PolyMesh::cuboid(
-        Vector::new(0.0, 0.0, 0.5 * thick),
-        Vector::new(0.5 * side, 0.5 * side, 0.5 * thick),
-    )?;
-    let hp = sim.add_body(&Body::builder(&Solid::from_shell(slab), &plate).cells(args.cells))?;
-    let ball = Sphere::new(Vector::new(0.0, 0.0, thick + r + 0.5 * l), r)?;
-    let hb = sim.add_body(
-        &Body::builder(&Solid::from_shell(ball), &steel)
-            .cells(((2.0 * r / l).round() as usize).max(3))
-            .velocity(Vector::new(0.0, 0.0, -args.speed)),
-    )?;
-    sim.add_obstacle(Obstacle::HalfSpace {
-        point: Vector::ZERO,
-        normal: Vector::Z,
-    })?;
+    // Set-up: a plate on the ground, the ball on the same spacing half a cell above it
+    // (examples/setup/dent.rs, the same scene as examples/scenes/dent.ron).
+    let Dent {
+        mut sim,
+        plate: hp,
+        ball: hb,
+        cell: l,
+    } = dent(args.cells, args.speed)?;
     let particles: usize = sim.scene().iter().map(|(_, b)| b.particle_count()).sum();
     let ball_mass = sim.scene().get(hb).ok_or("ball")?.total_mass();
 

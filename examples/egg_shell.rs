@@ -17,6 +17,10 @@ use std::{error::Error, path::PathBuf, time::Instant};
 use acme::prelude::*;
 use clap::Parser;
 
+#[path = "setup/egg_shell.rs"]
+mod setup;
+use setup::{EggShell, egg_shell};
+
 /// A hollow egg falls onto the ground and cracks; prints the cracks and the pieces.
 #[derive(Parser)]
 struct Args {
@@ -40,59 +44,19 @@ struct Args {
 fn main() -> Result<(), Box<dyn Error>> {
     let args = Args::parse();
 
-    // Set-up: the shell between two eggs (the inner one's top `wall` below the outer one's),
-    // its lowest point half a cell above the ground (z = 0), falling.
-    let g = 9.81;
-    let (r, elongation, wall) = (0.02, 1.3, 0.003);
-    let ri = r - wall;
-    let egg = Material::builder("egg")
-        .color([235, 215, 170])
-        .density(2000.0)
-        .young_modulus(5e9)
-        .fracture(FractureThreshold::Energy(15.0))
-        .build()?;
-    let lift = 0.5 * (2.0 * r * (1.0 + elongation)) / args.cells as f64;
-    let centre = Vector::new(0.0, 0.0, r + lift);
-    let shell = Solid::new(vec![
-        Shell::from(NurbsSurface::egg(centre, r, elongation)?),
-        Shell::from(NurbsSurface::egg(centre, ri, (r * elongation - wall) / ri)?),
-    ])?;
-    let v = (2.0 * g * args.height).sqrt();
-    let mut config = SimConfig::modern();
-    config.gravity = Vector::new(0.0, 0.0, -g);
-    let (lo, hi) = (
-        Vector::new(-0.05, -0.05, -0.02),
-        Vector::new(0.05, 0.05, 0.07),
-    );
-    let mut sim = Simulation::new(Scene::with_extents(Dim::Three, (lo, hi))?, config)?;
-    let he = sim.add_body(
-        &Body::builder(&shell, &egg)
-            .cells(args.cells)
-            .velocity(Vector::new(0.0, 0.0, -v)),
-    )?;
+    // Set-up: the shell between two eggs above a slab on the ground, falling
+    // (examples/setup/egg_shell.rs, the same scene as examples/scenes/egg_shell.ron).
+    let EggShell {
+        mut sim,
+        egg: he,
+        slab: hs,
+        material: egg,
+        speed: v,
+    } = egg_shell(args.cells, args.height)?;
     let body = sim.scene().get(he).ok_or("egg")?;
     let (particles, mass, l) = (body.particle_count(), body.total_mass(), body.cell_size);
     let s0 = (egg.fracture_strain(body.options.stencil, Dim::Three, l)?).unwrap_or(f64::NAN);
-    // The ground: a stone slab (6 × 6 cm, two cells thick, E = 20 GPa) on a half-space. Its
-    // cells are no larger than the egg's: the bumper tolerance of fragments is the largest
-    // cell size in the scene.
-    let stone = Material::builder("ground")
-        .color([120, 120, 120])
-        .density(2500.0)
-        .young_modulus(2e10)
-        .build()?;
-    let slab_cells = (0.06 / l).ceil() as usize;
-    let slab_l = 0.06 / slab_cells as f64;
-    let slab = PolyMesh::cuboid(
-        Vector::new(0.0, 0.0, -slab_l),
-        Vector::new(0.03, 0.03, slab_l),
-    )?;
-    let hs = sim.add_body(&Body::builder(&Solid::from_shell(slab), &stone).cells(slab_cells))?;
     let slab_particles = sim.scene().get(hs).ok_or("slab")?.particle_count();
-    sim.add_obstacle(Obstacle::HalfSpace {
-        point: Vector::new(0.0, 0.0, -2.0 * slab_l),
-        normal: Vector::Z,
-    })?;
 
     // Run: 1.5 ms, 31 evenly spaced frames.
     let end = 1.5e-3;

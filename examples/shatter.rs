@@ -16,6 +16,10 @@ use std::{error::Error, path::PathBuf, time::Instant};
 use acme::prelude::*;
 use clap::Parser;
 
+#[path = "setup/shatter.rs"]
+mod setup;
+use setup::{Shatter, shatter};
+
 /// A ball breaks a brittle plate on two bars; prints the pieces.
 #[derive(Parser)]
 struct Args {
@@ -46,48 +50,17 @@ fn main() -> Result<(), Box<dyn Error>> {
     let args = Args::parse();
 
     // Set-up: the plate on two bars 1 cm in from its edges, the ball on the same spacing half
-    // a cell above it.
-    let (side, r) = (0.10, 0.015);
-    let l = side / args.cells as f64;
-    let thick = 3.0 * l;
-    let glass = Material::builder("plate")
-        .color([90, 160, 210])
-        .density(2500.0)
-        .young_modulus(2e9)
-        .fracture(FractureThreshold::Energy(args.gc))
-        .build()?;
-    let steel = Material::builder("ball")
-        .color([200, 60, 40])
-        .density(7800.0)
-        .young_modulus(5e9)
-        .build()?;
-    let (lo, hi) = (
-        Vector::new(-0.07, -0.07, -0.03),
-        Vector::new(0.07, 0.07, 0.05),
-    );
-    let mut sim = Simulation::new(
-        Scene::with_extents(Dim::Three, (lo, hi))?,
-        SimConfig::modern(),
-    )?;
-    let slab = PolyMesh::cuboid(
-        Vector::new(0.0, 0.0, 0.5 * thick),
-        Vector::new(0.5 * side, 0.5 * side, 0.5 * thick),
-    )?;
-    let hp = sim.add_body(&Body::builder(&Solid::from_shell(slab), &glass).cells(args.cells))?;
-    let ball = Sphere::new(Vector::new(0.0, 0.0, thick + r + 0.5 * l), r)?;
-    let hb = sim.add_body(
-        &Body::builder(&Solid::from_shell(ball), &steel)
-            .cells(((2.0 * r / l).round() as usize).max(3))
-            .velocity(Vector::new(0.0, 0.0, -args.speed)),
-    )?;
-    for x in [-0.04, 0.04] {
-        sim.add_obstacle(Obstacle::aabb(
-            Vector::new(x, 0.0, -0.005),
-            Vector::new(0.005, 0.06, 0.005),
-        ))?;
-    }
+    // a cell above it (examples/setup/shatter.rs, the same scene as
+    // examples/scenes/shatter.ron).
+    let Shatter {
+        mut sim,
+        plate: hp,
+        ball: hb,
+        glass,
+        thick,
+    } = shatter(args.cells, args.speed, args.gc)?;
     let plate = sim.scene().get(hp).ok_or("plate")?;
-    let (plate_mass, stencil) = (plate.total_mass(), plate.options.stencil);
+    let (plate_mass, stencil, l) = (plate.total_mass(), plate.options.stencil, plate.cell_size);
     let s0 = (glass.fracture_strain(stencil, Dim::Three, plate.cell_size)?).unwrap_or(f64::NAN);
     let particles: usize = sim.scene().iter().map(|(_, b)| b.particle_count()).sum();
 

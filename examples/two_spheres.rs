@@ -15,6 +15,10 @@ use std::{error::Error, path::PathBuf, time::Instant};
 use acme::prelude::*;
 use clap::Parser;
 
+#[path = "setup/two_spheres.rs"]
+mod setup;
+use setup::{TwoSpheres, two_spheres};
+
 /// Two rubber spheres collide head-on at 1 m/s; prints the impact beside Hertz.
 #[derive(Parser)]
 struct Args {
@@ -49,40 +53,24 @@ fn main() -> Result<(), Box<dyn Error>> {
         Mode::Modern
     };
 
-    // Set-up: two spheres half a cell apart, closing at 1 m/s.
-    let (r, v) = (0.05, 1.0);
-    let ball = ElasticSphere {
-        radius: r,
-        young_modulus: 10e6,
-        poisson: 0.25,
-        density: 1100.0,
-    };
-    let hertz = HertzReference::identical_spheres(&ball, v)?;
-    let cells = 2 * args.cells_per_radius + usize::from(args.align == "site");
-    let gap = 0.5 * 2.0 * r / cells as f64;
-    let mut config = SimConfig::for_mode(mode);
-    config.damping = args.damping.unwrap_or(config.damping);
-    let extent = Vector::new(3.0 * r, 1.5 * r, 1.5 * r);
-    let mut sim = Simulation::new(Scene::with_extents(Dim::Three, (-extent, extent))?, config)?;
-    let mut handles = Vec::new();
-    for (name, color, side) in [
-        ("left", [220, 60, 50], -1.0),
-        ("right", [50, 110, 220], 1.0),
-    ] {
-        let rubber = Material::builder(name)
-            .color(color)
-            .density(1100.0)
-            .young_modulus(10e6);
-        let sphere = Sphere::new(Vector::new(side * (r + 0.5 * gap), 0.0, 0.0), r)?;
-        let material = rubber.restitution(args.restitution).build()?;
-        let body = Body::builder(&Solid::from_shell(sphere), &material)
-            .cells(cells)
-            .velocity(Vector::new(-side * 0.5 * v, 0.0, 0.0));
-        handles.push(sim.add_body(&body)?);
-    }
+    // Set-up: two spheres half a cell apart, closing at 1 m/s (examples/setup/two_spheres.rs,
+    // the same scene as examples/scenes/two_spheres.ron).
+    let TwoSpheres {
+        mut sim,
+        handles,
+        hertz,
+        gap,
+        end,
+        cells,
+    } = two_spheres(
+        args.cells_per_radius,
+        args.align == "site",
+        mode,
+        args.restitution,
+        args.damping,
+    )?;
 
     // Run: through contact and rebound, 41 frames and a progress bar.
-    let end = 2.0 * hertz.contact_duration + gap / v;
     let mut options = RecorderOptions::new(FrameSchedule::evenly(end, 41));
     (options.overwrite, options.progress, options.end_time) =
         (true, Some(ProgressOptions::default()), Some(end));

@@ -5,11 +5,14 @@
 //! - `two_spheres`: a whole impact through the facade's paths (shape → body → scene →
 //!   simulation → analysis), checked for momentum conservation and against Hertz.
 //! - `glam_parry`: the workspace's glam is the one parry3d re-exports.
+//! - `scenes` (feature `scene`): examples/scenes/*.ron build the examples' scenes (examples/setup/).
 //! - `stress`: fast versions of the stress table's scenes (examples/stress.rs,
 //!   docs/reliability.md).
 //!
 //! Each crate's own integration tests stay with it (`crates/*/tests`).
 
 mod glam_parry;
+#[cfg(feature = "scene")]
+mod scenes;
 mod stress;
 mod two_spheres;

@@ -13,6 +13,7 @@
 //! | [`collide`] | `acme-collide` | broadphase, collision lists, obstacles |
 //! | [`sim`] | `acme-sim` | timestep, forces, integrators, damping, fracture |
 //! | `io` | `acme-io` | frames (plain text, VTK, PNG, GIF), schedules, the recorder, the progress bar (feature `io`) |
+//! | `scene` | `acme-scene` | RON scene files: read, built into a simulation, run step by step with edits and reports (feature `scene`) |
 //!
 //! ## Feature flags
 //! - `parallel` (default): rayon in the force loop and the pair search; results are identical
@@ -22,6 +23,8 @@
 //! - `vtk` (default): `io` with VTK frames and the ParaView `.pvd` index (vtkio).
 //! - `png` (default): `io` with the PNG renderer, PNG frames and the animated GIF (image).
 //! - `progress` (default): `io` with the progress bar (indicatif).
+//! - `scene` (default): `io` with the `scene` module (acme-scene: ron, tobj, stl_io): scene
+//!   files (docs/scenes.md).
 //!
 //! With `default-features = false` no I/O crate is compiled: the simulation alone.
 
@@ -35,14 +38,18 @@ pub use acme_sim as sim;
 #[cfg(feature = "io")]
 pub use acme_io as io;
 
+/// Scenes as data: the acme-scene crate (feature `scene`).
+#[cfg(feature = "scene")]
+pub use acme_scene as scene;
+
 /// glam, the vector library of every acme type (`Vector` is `glam::DVec3`), at the version
 /// parry3d uses: depend on it through here rather than pinning glam yourself.
 pub use glam;
 
 /// The names a program needs to build a scene, run it and measure it, in one
 /// `use acme::prelude::*;`: shapes, materials, bodies and their builder, the scene, obstacles,
-/// the simulation and its configuration, events, the analysis types, glam's vectors, and with
-/// the `io` feature the recorder.
+/// the simulation and its configuration, events, the analysis types, glam's vectors, with
+/// the `io` feature the recorder, and with the `scene` feature scene files and their runner.
 pub mod prelude {
     pub use acme_collide::Obstacle;
     pub use acme_core::{
@@ -69,4 +76,7 @@ pub mod prelude {
         Frame, FrameError, FrameFormats, FrameSchedule, PngOptions, ProgressOptions, Recorder,
         RecorderOptions, View,
     };
+
+    #[cfg(feature = "scene")]
+    pub use acme_scene::{Edit, Run, RunSummary, SceneError, SceneFile, Setup};
 }

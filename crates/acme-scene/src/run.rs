@@ -1,0 +1,450 @@
+//! Running a built scene one step at a time: edits applied when their time comes, frames
+//! recorded, reports gathered; the summary at the end.
+
+use std::collections::VecDeque;
+use std::fmt;
+use std::path::Path;
+
+use acme_core::BodyHandle;
+use acme_io::{Frame, PngOptions, Recorder, RecorderOptions, RecorderSummary};
+use acme_shape::Real;
+use acme_sim::analysis::{
+    HertzReference, ImpactMeasurement, ImpactMeter, Piece, Tally, pieces, pieces_table,
+};
+use acme_sim::{Event, Simulation, StepReport, WorkAccount};
+
+use crate::Setup;
+use crate::edit::{EditError, Names, ScheduledEdit};
+use crate::error::{Cause, SceneError};
+
+/// A report the summary gives, its bodies resolved.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Report {
+    /// The impact of bodies `a` and `b` beside Hertz ([`ImpactMeter`]).
+    Impact {
+        /// One body.
+        a: BodyHandle,
+        /// The other.
+        b: BodyHandle,
+        /// The gap between their surfaces at the start (m).
+        gap: Real,
+        /// Hertz's values.
+        hertz: HertzReference,
+    },
+    /// The energy account.
+    Energy,
+    /// Springs broken, splits, dents.
+    Events,
+    /// The bodies at the end, heaviest first, but those excluded.
+    Pieces {
+        /// Left out.
+        excluding: Vec<BodyHandle>,
+        /// Listed one by one.
+        largest: usize,
+    },
+}
+
+/// What one report found.
+#[derive(Clone, Debug, PartialEq)]
+pub enum ReportOutcome {
+    /// An impact and its Hertz reference.
+    Impact {
+        /// The measurement.
+        measured: ImpactMeasurement,
+        /// Hertz's values.
+        hertz: HertzReference,
+    },
+    /// The energy account at the end.
+    Energy(WorkAccount),
+    /// The damage events of the run.
+    Events(Tally),
+    /// The pieces at the end and how many to list.
+    Pieces {
+        /// Heaviest first.
+        pieces: Vec<Piece>,
+        /// Listed one by one.
+        largest: usize,
+    },
+}
+
+/// A scene running: call [`step`](Self::step) until [`is_done`](Self::is_done), then
+/// [`finish`](Self::finish).
+///
+/// ```
+/// use acme_scene::{Run, SceneFile};
+///
+/// let text = r#"Scene(
+///     materials: [(name: "rubber", density: 1100, young_modulus: 1e7)],
+///     bodies: [
+///         (name: "a", material: "rubber", shape: Sphere(centre: (-0.011, 0, 0), radius: 0.01),
+///          resolution: Cells(5), velocity: (1, 0, 0)),
+///         (name: "b", material: "rubber", shape: Sphere(centre: (0.011, 0, 0), radius: 0.01),
+///          resolution: Cells(5)),
+///     ],
+///     end: 2e-4,
+///     report: [Energy],
+///     edits: [(time: 1e-4, action: Delete(body: "b"))],
+/// )"#;
+/// let setup = SceneFile::from_str(text, "doc.ron")?.build()?;
+/// let mut run = Run::new(setup, None, false)?;
+/// while !run.is_done() {
+///     run.step()?;
+/// }
+/// assert_eq!(run.simulation().scene().len(), 1);
+/// let summary = run.finish()?;
+/// assert!(summary.to_string().contains("energy account"));
+/// # Ok::<(), acme_scene::SceneError>(())
+/// ```
+pub struct Run {
+    sim: Simulation,
+    names: Names,
+    end: Real,
+    recorder: Recorder,
+    pictures: Vec<(String, PngOptions)>,
+    reports: Vec<Report>,
+    /// One meter per impact report, by its index in `reports`.
+    meters: Vec<(usize, ImpactMeter)>,
+    tally: Tally,
+    edits: VecDeque<ScheduledEdit>,
+    events: Vec<Event>,
+    file: String,
+    description: Option<String>,
+    particles: usize,
+}
+
+impl Run {
+    /// Starts the run of `setup`: applies the edits due at t = 0, opens the frames in
+    /// `out_dir` (none when `None` or when the scene asks for none; `overwrite` replaces an
+    /// earlier run's frames there) and records the first frame.
+    ///
+    /// # Errors
+    /// [`SceneError::Run`] when the frames cannot be opened or written, or an impact meter
+    /// refuses its bodies; [`SceneError::Edit`] for an edit due at the start that fails.
+    pub fn new(setup: Setup, out_dir: Option<&Path>, overwrite: bool) -> Result<Self, SceneError> {
+        let Setup {
+            simulation,
+            names,
+            end_time,
+            frames,
+            reports,
+            edits,
+            description,
+            file,
+        } = setup;
+        let (options, pictures, dir) = match frames {
+            Some(f) => (f.options, f.pictures, out_dir),
+            None => (placeholder_options(end_time), Vec::new(), None),
+        };
+        let mut options = options;
+        options.overwrite = overwrite;
+        let recorder = Recorder::open(dir, options);
+        let mut run = Self {
+            sim: simulation,
+            names,
+            end: end_time,
+            recorder: match recorder {
+                Ok(r) => r,
+                Err(e) => {
+                    return Err(SceneError::Run {
+                        file,
+                        path: "frames".into(),
+                        time: 0.0,
+                        step: 0,
+                        source: Box::new(e.into()),
+                    });
+                }
+            },
+            pictures,
+            reports,
+            meters: Vec::new(),
+            tally: Tally::default(),
+            edits: edits.into(),
+            events: Vec::new(),
+            file,
+            description,
+            particles: 0,
+        };
+        run.apply_due_edits()?;
+        for (i, r) in run.reports.iter().enumerate() {
+            if let Report::Impact { a, b, gap, .. } = r {
+                let meter = ImpactMeter::new(&run.sim, *a, *b, *gap);
+                let meter = meter.map_err(|e| run.fail(format!("report[{i}]"), e))?;
+                run.meters.push((i, meter));
+            }
+        }
+        run.particles = count_particles(&run.sim);
+        run.recorder
+            .record(&run.sim)
+            .map_err(|e| run.fail("frames", e))?;
+        Ok(run)
+    }
+
+    fn fail(&self, path: impl Into<String>, cause: impl Into<Cause>) -> SceneError {
+        SceneError::Run {
+            file: self.file.clone(),
+            path: path.into(),
+            time: self.sim.time(),
+            step: self.sim.steps(),
+            source: Box::new(cause.into()),
+        }
+    }
+
+    /// Applies every edit whose time has come.
+    fn apply_due_edits(&mut self) -> Result<(), SceneError> {
+        while self
+            .edits
+            .front()
+            .is_some_and(|e| e.time <= self.sim.time())
+        {
+            let Some(e) = self.edits.pop_front() else {
+                break;
+            };
+            match e.edit.apply(&mut self.sim, &mut self.names) {
+                Ok(()) => {}
+                Err(EditError::Name(reason)) => {
+                    return Err(SceneError::Edit {
+                        file: self.file.clone(),
+                        path: e.path,
+                        time: self.sim.time(),
+                        reason,
+                    });
+                }
+                Err(EditError::Refused(cause)) => return Err(self.fail(e.path, cause)),
+            }
+        }
+        Ok(())
+    }
+
+    /// One step: the edits due applied first, then the step, the meters, the event tally
+    /// and the frame if one is due.
+    ///
+    /// # Errors
+    /// [`SceneError::Run`] for a step the simulation refuses (naming why, e.g. an unstable
+    /// run), a frame that cannot be written or a meter whose body is gone;
+    /// [`SceneError::Edit`] for an edit that cannot be applied.
+    pub fn step(&mut self) -> Result<StepReport, SceneError> {
+        self.apply_due_edits()?;
+        let report = self.sim.step().map_err(|e| self.fail("step", e))?;
+        for k in 0..self.meters.len() {
+            let (i, meter) = &mut self.meters[k];
+            let i = *i;
+            if let Err(e) = meter.observe(&self.sim, &report) {
+                return Err(self.fail(format!("report[{i}]"), e));
+            }
+        }
+        self.events = self.sim.drain_events();
+        self.tally.record(report.time, &self.events);
+        self.recorder
+            .record(&self.sim)
+            .map_err(|e| self.fail("frames", e))?;
+        Ok(report)
+    }
+
+    /// True once the simulated time has reached the end time.
+    #[must_use]
+    pub fn is_done(&self) -> bool {
+        self.sim.time() >= self.end
+    }
+
+    /// The simulation (to draw progress, write a checkpoint, look at the bodies).
+    #[must_use]
+    pub fn simulation(&self) -> &Simulation {
+        &self.sim
+    }
+
+    /// The end time (s).
+    #[must_use]
+    pub fn end_time(&self) -> Real {
+        self.end
+    }
+
+    /// The bodies and obstacles by name (bodies added by edits included).
+    #[must_use]
+    pub fn names(&self) -> &Names {
+        &self.names
+    }
+
+    /// The events of the last step.
+    #[must_use]
+    pub fn last_events(&self) -> &[Event] {
+        &self.events
+    }
+
+    /// The edits still to come.
+    #[must_use]
+    pub fn pending_edits(&self) -> usize {
+        self.edits.len()
+    }
+
+    /// Ends the run: writes the pictures of the end state, closes the frames and gathers the
+    /// reports.
+    ///
+    /// # Errors
+    /// [`SceneError::Run`] when a picture or the frames cannot be written, or an impact's body
+    /// is gone.
+    pub fn finish(mut self) -> Result<RunSummary, SceneError> {
+        #[cfg(feature = "png")]
+        for (file, options) in std::mem::take(&mut self.pictures) {
+            let frame = Frame::from_simulation(&self.sim, 0);
+            self.recorder
+                .write_png(&frame, &file, &options)
+                .map_err(|e| self.fail("frames.pictures", e))?;
+        }
+        #[cfg(not(feature = "png"))]
+        if !self.pictures.is_empty() && self.recorder.dir().is_some() {
+            return Err(self.fail(
+                "frames.pictures",
+                acme_io::FrameError::FeatureDisabled {
+                    field: "frames.pictures",
+                    feature: "png",
+                },
+            ));
+        }
+        let mut outcomes = Vec::with_capacity(self.reports.len());
+        for (i, r) in self.reports.iter().enumerate() {
+            outcomes.push(match r {
+                Report::Impact { hertz, .. } => {
+                    let meter = self
+                        .meters
+                        .iter()
+                        .find(|(k, _)| *k == i)
+                        .map(|(_, m)| m.finish(&self.sim));
+                    match meter {
+                        Some(Ok(measured)) => ReportOutcome::Impact {
+                            measured,
+                            hertz: *hertz,
+                        },
+                        Some(Err(e)) => return Err(self.fail(format!("report[{i}]"), e)),
+                        None => continue,
+                    }
+                }
+                Report::Energy => ReportOutcome::Energy(self.sim.work()),
+                Report::Events => ReportOutcome::Events(self.tally),
+                Report::Pieces { excluding, largest } => ReportOutcome::Pieces {
+                    pieces: pieces(&self.sim, excluding),
+                    largest: *largest,
+                },
+            });
+        }
+        let Self {
+            sim,
+            recorder,
+            file,
+            description,
+            particles,
+            ..
+        } = self;
+        let written = match recorder.finish() {
+            Ok(w) => w,
+            Err(e) => {
+                return Err(SceneError::Run {
+                    file,
+                    path: "frames".into(),
+                    time: sim.time(),
+                    step: sim.steps(),
+                    source: Box::new(e.into()),
+                });
+            }
+        };
+        Ok(RunSummary {
+            title: description.unwrap_or(file),
+            bodies: sim.scene().len(),
+            particles,
+            steps: sim.steps(),
+            time: sim.time(),
+            reports: outcomes,
+            written,
+        })
+    }
+}
+
+/// Options for a recorder that writes nothing (a scene without frames).
+fn placeholder_options(end: Real) -> RecorderOptions {
+    let mut o = RecorderOptions::new(acme_io::FrameSchedule::every_steps(1));
+    o.end_time = Some(end);
+    o
+}
+
+fn count_particles(sim: &Simulation) -> usize {
+    sim.scene().iter().map(|(_, b)| b.particle_count()).sum()
+}
+
+/// What a run did and found: counts, the reports, the files written. Its `Display` prints
+/// them, the reports with the library's own tables (the lines the matching example prints).
+#[derive(Clone, Debug, PartialEq)]
+pub struct RunSummary {
+    /// The scene's description, or its file's name.
+    pub title: String,
+    /// Bodies at the end.
+    pub bodies: usize,
+    /// Particles at the start.
+    pub particles: usize,
+    /// Steps done.
+    pub steps: u64,
+    /// Simulated time at the end (s).
+    pub time: Real,
+    /// What each report found, in the scene's order.
+    pub reports: Vec<ReportOutcome>,
+    /// The frames and pictures written.
+    pub written: RecorderSummary,
+}
+
+impl fmt::Display for RunSummary {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        writeln!(f, "{}", self.title)?;
+        write!(
+            f,
+            "  {} particles, {} steps, {:.3} ms simulated, {} {} at the end",
+            self.particles,
+            self.steps,
+            1e3 * self.time,
+            self.bodies,
+            if self.bodies == 1 { "body" } else { "bodies" }
+        )?;
+        for r in &self.reports {
+            writeln!(f)?;
+            match r {
+                ReportOutcome::Impact { measured, hertz } => {
+                    write!(f, "{}", measured.table(hertz))?;
+                }
+                ReportOutcome::Energy(work) => {
+                    let text = work.to_string();
+                    let mut lines = text.lines().peekable();
+                    while let Some(line) = lines.next() {
+                        write!(f, "  {line}")?;
+                        if lines.peek().is_some() {
+                            writeln!(f)?;
+                        }
+                    }
+                }
+                ReportOutcome::Events(t) => write!(
+                    f,
+                    "  {} springs broke (first at {:.3} ms), {} splits, {} dent events ({} \
+                     spring dents)",
+                    t.broken,
+                    1e3 * t.first_break.unwrap_or(Real::NAN),
+                    t.splits,
+                    t.dent_events,
+                    t.dented_springs
+                )?,
+                ReportOutcome::Pieces { pieces, largest } => {
+                    let total: Real = pieces.iter().map(|p| p.mass).sum();
+                    write!(
+                        f,
+                        "  {} {}, {:.3} g in all; the largest:",
+                        pieces.len(),
+                        if pieces.len() == 1 { "piece" } else { "pieces" },
+                        1e3 * total
+                    )?;
+                    if !pieces.is_empty() {
+                        write!(f, "\n{}", pieces_table(pieces, *largest))?;
+                    }
+                }
+            }
+        }
+        if self.written.dir().is_some() {
+            write!(f, "\n  {}", self.written)?;
+        }
+        Ok(())
+    }
+}

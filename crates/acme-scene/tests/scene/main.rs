@@ -1,0 +1,21 @@
+//! acme-scene's integration tests, one binary (`cargo test -p acme-scene --test scene`):
+//!
+//! - `errors`: every error names the file, the line and column, the field path and what was
+//!   expected (parse errors and entries the API refuses).
+//! - `shapes`: every shape kind a scene file can give builds the body the API builds.
+//! - `edits`: edits between steps keep the simulation consistent.
+//! - `documents`: documents round-trip through RON; holds, moving obstacles, frames.
+
+mod documents;
+mod edits;
+mod errors;
+mod shapes;
+
+/// A scene document with these materials and bodies and `rest` (more fields), ending at
+/// `end`.
+pub fn scene(bodies: &str, rest: &str, end: f64) -> String {
+    format!(
+        "Scene(\n    materials: [(name: \"rubber\", density: 1100, young_modulus: 1e7)],\n    \
+         bodies: [\n{bodies}\n    ],\n{rest}\n    end: {end:e},\n)\n"
+    )
+}

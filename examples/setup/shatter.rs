@@ -1,0 +1,72 @@
+//! The set-up of the shatter example, shared with the test that checks
+//! examples/scenes/shatter.ron against it (tests/scenes.rs).
+
+use std::error::Error;
+
+use acme::prelude::*;
+
+/// The plate on its two bars and the ball above it, ready to run.
+pub struct Shatter {
+    /// The simulation at t = 0.
+    pub sim: Simulation,
+    /// The plate.
+    pub plate: BodyHandle,
+    /// The ball.
+    pub ball: BodyHandle,
+    /// The plate's material.
+    pub glass: Material,
+    /// The plate's thickness (m).
+    pub thick: f64,
+}
+
+/// A brittle plate (10 × 10 cm, three cells thick, `cells` across, E = 2 GPa, fracture energy
+/// `gc` J/m²) on two bars 1 cm in from its edges, and a ball (r = 1.5 cm, E = 5 GPa) on the
+/// same spacing half a cell above it, moving down at `speed` (m/s).
+pub fn shatter(cells: usize, speed: f64, gc: f64) -> Result<Shatter, Box<dyn Error>> {
+    let (side, r) = (0.10, 0.015);
+    let l = side / cells as f64;
+    let thick = 3.0 * l;
+    let glass = Material::builder("plate")
+        .color([90, 160, 210])
+        .density(2500.0)
+        .young_modulus(2e9)
+        .fracture(FractureThreshold::Energy(gc))
+        .build()?;
+    let steel = Material::builder("ball")
+        .color([200, 60, 40])
+        .density(7800.0)
+        .young_modulus(5e9)
+        .build()?;
+    let (lo, hi) = (
+        Vector::new(-0.07, -0.07, -0.03),
+        Vector::new(0.07, 0.07, 0.05),
+    );
+    let mut sim = Simulation::new(
+        Scene::with_extents(Dim::Three, (lo, hi))?,
+        SimConfig::modern(),
+    )?;
+    let slab = PolyMesh::cuboid(
+        Vector::new(0.0, 0.0, 0.5 * thick),
+        Vector::new(0.5 * side, 0.5 * side, 0.5 * thick),
+    )?;
+    let hp = sim.add_body(&Body::builder(&Solid::from_shell(slab), &glass).cells(cells))?;
+    let ball = Sphere::new(Vector::new(0.0, 0.0, thick + r + 0.5 * l), r)?;
+    let hb = sim.add_body(
+        &Body::builder(&Solid::from_shell(ball), &steel)
+            .cells(((2.0 * r / l).round() as usize).max(3))
+            .velocity(Vector::new(0.0, 0.0, -speed)),
+    )?;
+    for x in [-0.04, 0.04] {
+        sim.add_obstacle(Obstacle::aabb(
+            Vector::new(x, 0.0, -0.005),
+            Vector::new(0.005, 0.06, 0.005),
+        ))?;
+    }
+    Ok(Shatter {
+        sim,
+        plate: hp,
+        ball: hb,
+        glass,
+        thick,
+    })
+}
