@@ -25,6 +25,23 @@ pub trait Broadphase {
         clouds: &[PointCloud<'_>],
         d_t: Real,
     ) -> Result<CollisionList, CollideError>;
+
+    /// As [`find_contacts`](Self::find_contacts), into `out` (its contents replaced): a
+    /// method that keeps its scratch memory reuses `out`'s too, so that a query like the last
+    /// one allocates nothing.
+    ///
+    /// # Errors
+    /// As [`find_contacts`](Self::find_contacts); `out` is then empty.
+    fn find_contacts_into(
+        &mut self,
+        clouds: &[PointCloud<'_>],
+        d_t: Real,
+        out: &mut CollisionList,
+    ) -> Result<(), CollideError> {
+        out.contacts.clear();
+        *out = self.find_contacts(clouds, d_t)?;
+        Ok(())
+    }
 }
 
 /// The oracle: every active point against every active point of every other body, O(N²).

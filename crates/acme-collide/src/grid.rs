@@ -6,7 +6,7 @@ use parry3d::bounding_volume::Aabb;
 use parry3d::partitioning::{Bvh, BvhBuildStrategy, BvhWorkspace};
 
 use crate::cloud::{Box64, PointCloud, RawPair, Validator, test_pair};
-use crate::par::gather_pairs;
+use crate::par::gather_pairs_into;
 use crate::{Broadphase, CollideError, CollisionList};
 
 /// The largest span, in cells of size d_t, that the points near contact may cover along one
@@ -78,6 +78,8 @@ pub struct GridBroadphase {
     starts: Vec<u32>,
     sorted: Vec<Slot>,
     fill: Vec<u32>,
+    /// The pairs found, before sorting into the list.
+    raw: Vec<RawPair>,
 }
 
 impl std::fmt::Debug for GridBroadphase {
@@ -112,6 +114,7 @@ impl GridBroadphase {
             starts: Vec::new(),
             sorted: Vec::new(),
             fill: Vec::new(),
+            raw: Vec::new(),
         }
     }
 
@@ -200,13 +203,30 @@ impl Broadphase for GridBroadphase {
         clouds: &[PointCloud<'_>],
         d_t: Real,
     ) -> Result<CollisionList, CollideError> {
+        let mut out = CollisionList::default();
+        self.find_contacts_into(clouds, d_t, &mut out)?;
+        Ok(out)
+    }
+
+    fn find_contacts_into(
+        &mut self,
+        clouds: &[PointCloud<'_>],
+        d_t: Real,
+        list: &mut CollisionList,
+    ) -> Result<(), CollideError> {
+        // The list's entries are refilled in place at the end (their pair buffers reused);
+        // every early return empties it.
         let dim = self.dim;
-        self.validator.validate(dim, clouds, d_t, &mut self.boxes)?;
+        if let Err(e) = self.validator.validate(dim, clouds, d_t, &mut self.boxes) {
+            list.contacts.clear();
+            return Err(e);
+        }
         self.stats = GridStats::default();
         self.overlapping_bodies(d_t);
         self.stats.body_pairs = self.body_pairs.len();
         if self.body_pairs.is_empty() {
-            return Ok(CollisionList::default());
+            list.contacts.clear();
+            return Ok(());
         }
 
         // Per cloud, its partners' boxes inflated by d_t (CSR): a point of the cloud outside all
@@ -276,12 +296,14 @@ impl Broadphase for GridBroadphase {
         }
         self.stats.candidates = self.slots.len();
         if self.slots.is_empty() {
-            return Ok(CollisionList::default());
+            list.contacts.clear();
+            return Ok(());
         }
 
         let cell = d_t * (1.0 + CELL_MARGIN);
         let span = ((hi - lo) / cell).max_element();
         if span > MAX_GRID_SPAN {
+            list.contacts.clear();
             return Err(CollideError::GridSpanTooLarge {
                 cells: span,
                 limit: MAX_GRID_SPAN,
@@ -329,30 +351,38 @@ impl Broadphase for GridBroadphase {
         let z_range = if dim == Dim::Three { -1..=1 } else { 0..=0 };
         let (sorted, starts) = (&self.sorted, &self.starts);
         // About a microsecond per point: below a few thousand, threads cost more than they save.
-        let raw = gather_pairs(sorted, 4096, |p: &Slot, out: &mut Vec<RawPair>| {
-            if !p.searches {
-                return;
-            }
-            for dz in z_range.clone() {
-                for dy in -1..=1 {
-                    for dx in -1..=1 {
-                        let c = [p.cell[0] + dx, p.cell[1] + dy, p.cell[2] + dz];
-                        let b = bucket(c, mask);
-                        for q in &sorted[starts[b] as usize..starts[b + 1] as usize] {
-                            // Each pair once: from the lower body's point.
-                            if q.cell == c
-                                && q.body > p.body
-                                && let Some(pair) = test_pair(
-                                    p.body, p.point, p.position, q.body, q.point, q.position, d_t,
-                                )
-                            {
-                                out.push(pair);
+        let raw = &mut self.raw;
+        gather_pairs_into(
+            sorted,
+            4096,
+            |p: &Slot, out: &mut Vec<RawPair>| {
+                if !p.searches {
+                    return;
+                }
+                for dz in z_range.clone() {
+                    for dy in -1..=1 {
+                        for dx in -1..=1 {
+                            let c = [p.cell[0] + dx, p.cell[1] + dy, p.cell[2] + dz];
+                            let b = bucket(c, mask);
+                            for q in &sorted[starts[b] as usize..starts[b + 1] as usize] {
+                                // Each pair once: from the lower body's point.
+                                if q.cell == c
+                                    && q.body > p.body
+                                    && let Some(pair) = test_pair(
+                                        p.body, p.point, p.position, q.body, q.point, q.position,
+                                        d_t,
+                                    )
+                                {
+                                    out.push(pair);
+                                }
                             }
                         }
                     }
                 }
-            }
-        });
-        Ok(CollisionList::from_raw(raw))
+            },
+            raw,
+        );
+        list.refill(raw);
+        Ok(())
     }
 }

@@ -66,6 +66,42 @@ impl CollisionList {
         Self { contacts }
     }
 
+    /// Refills this list from unsorted pairs (sorted in place), reusing its memory: the body
+    /// contacts and their pair buffers of the last query are kept, so a query of the same
+    /// shape allocates nothing.
+    pub(crate) fn refill(&mut self, raw: &mut [RawPair]) {
+        raw.sort_unstable_by_key(|p| (p.body_a, p.body_b, p.a, p.b));
+        let mut used = 0;
+        for p in raw.iter() {
+            let pair = ContactPair {
+                a: p.a,
+                b: p.b,
+                distance: p.distance,
+                normal: p.normal,
+            };
+            let same = used > 0 && {
+                let c = &self.contacts[used - 1];
+                c.a == p.body_a && c.b == p.body_b
+            };
+            if !same {
+                if used == self.contacts.len() {
+                    self.contacts.push(BodyContact {
+                        a: p.body_a,
+                        b: p.body_b,
+                        pairs: Vec::new(),
+                    });
+                }
+                let c = &mut self.contacts[used];
+                c.a = p.body_a;
+                c.b = p.body_b;
+                c.pairs.clear();
+                used += 1;
+            }
+            self.contacts[used - 1].pairs.push(pair);
+        }
+        self.contacts.truncate(used);
+    }
+
     /// True when no bodies are in contact.
     #[inline]
     #[must_use]

@@ -103,7 +103,10 @@ impl TryFrom<MeshData> for MeshObstacle {
             .abs()
             .max((hi - expected.1).abs())
             .max_element();
-        if !shift.is_finite() || !off.is_finite() || off > tolerance + 1e-9 * d.origin.abs().max_element() {
+        if !shift.is_finite()
+            || !off.is_finite()
+            || off > tolerance + 1e-9 * d.origin.abs().max_element()
+        {
             return Err(CollideError::InvalidMesh {
                 field: "origin",
                 reason: format!(

@@ -11,6 +11,22 @@ where
     T: Sync,
     F: Fn(&T, &mut Vec<RawPair>) + Sync,
 {
+    let mut out = Vec::new();
+    gather_pairs_into(items, min_parallel, work, &mut out);
+    out
+}
+
+/// As [`gather_pairs`], into `out` (cleared first, its memory reused on the serial path).
+pub(crate) fn gather_pairs_into<T, F>(
+    items: &[T],
+    min_parallel: usize,
+    work: F,
+    out: &mut Vec<RawPair>,
+) where
+    T: Sync,
+    F: Fn(&T, &mut Vec<RawPair>) + Sync,
+{
+    out.clear();
     #[cfg(not(feature = "parallel"))]
     let _ = min_parallel;
     #[cfg(feature = "parallel")]
@@ -33,12 +49,13 @@ where
                     out
                 })
                 .collect();
-            return parts.concat();
+            for part in parts {
+                out.extend_from_slice(&part);
+            }
+            return;
         }
     }
-    let mut out = Vec::new();
     for item in items {
-        work(item, &mut out);
+        work(item, out);
     }
-    out
 }

@@ -335,6 +335,22 @@ impl EmbeddedSurface {
             .collect()
     }
 
+    /// As [`current_patches`](Self::current_patches), into `out` (its contents replaced, its
+    /// memory reused: a step that asks every pass allocates nothing once warm).
+    pub fn current_patches_into(&self, particles: &Particles, out: &mut Vec<SurfacePatch>) {
+        out.clear();
+        #[cfg(feature = "parallel")]
+        if self.len() > 2048 {
+            use rayon::prelude::*;
+            (0..self.len())
+                .into_par_iter()
+                .map(|k| self.current_patch(k, particles))
+                .collect_into_vec(out);
+            return;
+        }
+        out.extend((0..self.len()).map(|k| self.current_patch(k, particles)));
+    }
+
     /// Adds the share `w_i · force` of a force acting on patch `patch` to each of its
     /// particles in `out_forces` (indexed by particle).
     ///

@@ -8,6 +8,7 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 static CURRENT: AtomicUsize = AtomicUsize::new(0);
 static PEAK: AtomicUsize = AtomicUsize::new(0);
 static REQUEST_MAX: AtomicUsize = AtomicUsize::new(0);
+static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
 
 /// Print every request's peak (the driver's `replay` sets it).
 pub static VERBOSE: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
@@ -16,6 +17,7 @@ pub static VERBOSE: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBoo
 pub struct Counting;
 
 fn grew(n: usize) {
+    ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
     let now = CURRENT.fetch_add(n, Ordering::Relaxed) + n;
     // A plain load first: the peak rarely moves, and a read-modify-write on every
     // allocation doubles the cost of allocation-heavy code.
@@ -64,6 +66,13 @@ unsafe impl GlobalAlloc for Counting {
         }
         p
     }
+}
+
+/// Heap allocations (and reallocations) so far, on every thread: a test that installs
+/// [`Counting`] counts what a piece of code allocates by the difference around it.
+#[must_use]
+pub fn allocations() -> usize {
+    ALLOCATIONS.load(Ordering::Relaxed)
 }
 
 /// Bytes in use now, and the peak restarted from here.

@@ -4,7 +4,7 @@
 //! the scene is dropped from all of them by one call, [`forget`].
 
 use serde::{Deserialize, Serialize};
-use std::collections::{BTreeMap, BTreeSet, HashMap};
+use std::collections::{BTreeMap, HashMap};
 
 use acme_core::{BodyHandle, Coarena};
 use acme_shape::{Real, SurfacePatch, Vector};
@@ -64,6 +64,9 @@ pub(crate) struct BodyState {
     /// after a checkpoint is read).
     #[serde(skip)]
     pub(crate) spring_scratch: SpringScratch,
+    /// Scratch: the half-step velocities the spring dashpots see (spring stage).
+    #[serde(skip)]
+    pub(crate) half_velocity: Vec<Vector>,
 }
 
 /// The state of every body, by handle.
@@ -118,11 +121,44 @@ impl<K> Default for BumperMaps<K> {
 /// A friction slider: the patch's body, its partner, the patch.
 pub(crate) type SliderKey = (BodyHandle, Partner, u32);
 
+/// Body–partner contacts of a pass: a list sorted when the pass closes ([`close`](Self::close)),
+/// not a set, so that its memory is kept from pass to pass.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub(crate) struct Touching(Vec<(BodyHandle, Partner)>);
+
+impl Touching {
+    /// Records a contact of this pass (repeats are merged by [`close`](Self::close)).
+    pub(crate) fn insert(&mut self, key: (BodyHandle, Partner)) {
+        self.0.push(key);
+    }
+
+    /// Sorts and merges the contacts recorded.
+    pub(crate) fn close(&mut self) {
+        self.0.sort_unstable();
+        self.0.dedup();
+    }
+
+    /// Whether a closed list holds `key`.
+    pub(crate) fn contains(&self, key: &(BodyHandle, Partner)) -> bool {
+        self.0.binary_search(key).is_ok()
+    }
+
+    /// The contacts, in order once closed.
+    pub(crate) fn iter(&self) -> std::slice::Iter<'_, (BodyHandle, Partner)> {
+        self.0.iter()
+    }
+
+    /// Empties the list, keeping its memory.
+    pub(crate) fn clear(&mut self) {
+        self.0.clear();
+    }
+}
+
 /// What the contact stages remember from one force pass to the next.
 #[derive(Clone, Debug, Default, Serialize, Deserialize)]
 pub(crate) struct ContactState {
     /// Body–partner contacts of the last pass (for the began/ended events).
-    pub(crate) touching: BTreeSet<(BodyHandle, Partner)>,
+    pub(crate) touching: Touching,
     /// Bumper pairs between bodies.
     pub(crate) bumpers: BumperMaps<BumperKey>,
     /// Particle bumpers against obstacles.

@@ -11,7 +11,6 @@ use crate::config::{ContactModel, InternalDamping, SimConfig, TimestepRule};
 use crate::dissipation::ContactDamping;
 use crate::events::Event;
 use crate::kinematics::{HoldId, Holds, Obstacles, PrescribedMotion, Reaction};
-use crate::pipeline::contact::Touching;
 use crate::pipeline::damage::PieceNames;
 use crate::pipeline::damage::Split;
 use crate::pipeline::timestep::Lattice;
@@ -534,8 +533,13 @@ impl Simulation {
         let c = &mut self.contacts;
         self.dashpot_power = springs::spring_pass(bodies, &mut self.states, &self.config, dt);
         c.ledger.begin();
-        let mut touching = Touching::new();
-        let sliders_then = std::mem::take(&mut c.sliders);
+        let mut touching = std::mem::take(&mut self.pipeline.touching);
+        // The sliders of the last pass are read while this pass's are written into the spare
+        // map (its memory kept from pass to pass).
+        let sliders_then = std::mem::replace(
+            &mut c.sliders,
+            std::mem::take(&mut self.pipeline.spare_sliders),
+        );
         contact::body_contacts(
             bodies,
             &mut self.states,
@@ -564,11 +568,15 @@ impl Simulation {
         )?;
         events::update_touching(
             &mut c.touching,
-            touching,
+            &mut touching,
             &mut c.pair_history,
             &mut self.events,
             self.step,
         );
+        self.pipeline.touching = touching;
+        let mut spare = sliders_then;
+        spare.clear();
+        self.pipeline.spare_sliders = spare;
         c.ledger.close(dt, self.config.integrator);
         springs::accelerations(bodies, &mut self.states, self.config.gravity);
         self.hold_power = self.holds.react(&self.scene, &mut self.states);

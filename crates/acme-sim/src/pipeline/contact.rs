@@ -2,9 +2,11 @@
 //! embedded-surface traction between bodies that carry patches (the laws are in
 //! `contact.rs`).
 
-use std::collections::{BTreeMap, BTreeSet, HashMap};
+use std::collections::{BTreeMap, HashMap};
 
-use acme_collide::{Broadphase, GridBroadphase, PointCloud, VoxelBroadphase, classic_tolerance};
+use acme_collide::{
+    Broadphase, CollisionList, GridBroadphase, PointCloud, VoxelBroadphase, classic_tolerance,
+};
 use acme_core::{Body, BodyHandle, BodySet, Mode, PatchBinding};
 use acme_shape::{Real, Vector};
 use glam::DMat3;
@@ -30,10 +32,29 @@ pub(crate) struct Broadphases {
     pub(crate) patch_grid: GridBroadphase,
     /// The thesis's voxel broadphase over the scene extents (classic mode).
     pub(crate) voxel: Option<VoxelBroadphase>,
+    /// The surface stage's buffers, kept so that a steady pass allocates nothing.
+    pub(crate) surface: SurfaceScratch,
+}
+
+/// Buffers of [`surface_contacts`], reused from pass to pass.
+#[derive(Default)]
+pub(crate) struct SurfaceScratch {
+    handles: Vec<BodyHandle>,
+    list: CollisionList,
+    /// Per patch of the pair's body A (B), its nearest partner and their distance; reset to
+    /// infinity after each pair.
+    best_a: Vec<(u32, Real)>,
+    best_b: Vec<(u32, Real)>,
+    /// The patches of A (B) with a partner, ascending.
+    near_a: Vec<(u32, u32)>,
+    near_b: Vec<(u32, u32)>,
+    pushes: Vec<Push>,
+    /// The offsets of this pass, swapped with the state's at the end.
+    offsets_now: HashMap<PatchKey, (Real, Real)>,
 }
 
 /// Contacts found by a pass: which body touches what (for the began/ended events).
-pub(crate) type Touching = BTreeSet<(BodyHandle, Partner)>;
+pub(crate) use crate::state::Touching;
 
 /// The contact tolerance d_t of the bumper model.
 pub(crate) fn tolerance(config: &SimConfig, bodies: &BodySet) -> Result<Real, SimError> {
@@ -92,6 +113,7 @@ pub(crate) fn body_contacts(
             sliders,
             ledger,
             &mut broadphase.patch_grid,
+            &mut broadphase.surface,
             config,
             beta,
             dt,
@@ -114,15 +136,22 @@ fn bumper_contacts(
     dt: Real,
     touching: &mut Touching,
 ) -> Result<(), SimError> {
+    // Bumpers need two bodies without patches: counted first, so that a scene of surface
+    // bodies costs (and allocates) nothing here.
+    if bodies
+        .iter()
+        .filter(|(_, b)| !uses_surface(config, b))
+        .nth(1)
+        .is_none()
+    {
+        return Ok(());
+    }
     let d_t = tolerance(config, bodies)?;
     let handles: Vec<BodyHandle> = bodies
         .iter()
         .filter(|(_, b)| !uses_surface(config, b))
         .map(|(h, _)| h)
         .collect();
-    if handles.len() < 2 {
-        return Ok(());
-    }
     let list = {
         let clouds: Vec<PointCloud<'_>> = handles
             .iter()
@@ -211,54 +240,93 @@ fn surface_contacts(
     sliders: (&HashMap<SliderKey, Slider>, &mut HashMap<SliderKey, Slider>),
     ledger: &mut ContactLedger,
     patch_grid: &mut GridBroadphase,
+    scratch: &mut SurfaceScratch,
     config: &SimConfig,
     beta: Real,
     dt: Real,
     touching: &mut Touching,
 ) -> Result<(), SimError> {
-    let handles: Vec<BodyHandle> = bodies
-        .iter()
-        .filter(|(_, b)| uses_surface(config, b))
-        .map(|(h, _)| h)
-        .collect();
+    let SurfaceScratch {
+        handles,
+        list,
+        best_a,
+        best_b,
+        near_a,
+        near_b,
+        pushes,
+        offsets_now,
+    } = scratch;
+    handles.clear();
+    handles.extend(
+        bodies
+            .iter()
+            .filter(|(_, b)| uses_surface(config, b))
+            .map(|(h, _)| h),
+    );
     if handles.len() < 2 {
         return Ok(());
     }
     let mut search: Real = 0.0;
-    for h in &handles {
+    for h in handles.iter() {
         let body = bodies.get(*h).expect("a live body");
         let st = states.get_mut(*h).expect("state of a live body");
-        st.patches = body.surface.current_patches(&body.particles);
-        st.patch_pos = st.patches.iter().map(|p| p.centroid).collect();
-        st.patch_ids = (0..st.patches.len() as u32).collect();
+        body.surface
+            .current_patches_into(&body.particles, &mut st.patches);
+        st.patch_pos.clear();
+        st.patch_pos.extend(st.patches.iter().map(|p| p.centroid));
+        st.patch_ids.clear();
+        st.patch_ids.extend(0..st.patches.len() as u32);
         search = search.max(body.cell_size);
     }
-    let list = {
-        let clouds: Vec<PointCloud<'_>> = handles
+    {
+        // Few bodies carry patches at once: a small array, not a heap list, names their clouds.
+        let mut clouds = CloudList::new();
+        for h in handles.iter() {
+            let st = states.get(*h).expect("state of a live body");
+            clouds.push(PointCloud::new(h.index, &st.patch_pos, &st.patch_ids));
+        }
+        patch_grid.find_contacts_into(clouds.as_slice(), search, list)?;
+    }
+    let by_index = |i: u32| {
+        *handles
             .iter()
-            .map(|h| {
-                let st = states.get(*h).expect("state of a live body");
-                PointCloud::new(h.index, &st.patch_pos, &st.patch_ids)
-            })
-            .collect();
-        patch_grid.find_contacts(&clouds, search)?
+            .find(|h| h.index == i)
+            .expect("the broadphase names bodies it was given")
     };
-    let by_index: HashMap<u32, BodyHandle> = handles.iter().map(|h| (h.index, *h)).collect();
-    let mut offsets_now: HashMap<PatchKey, (Real, Real)> = HashMap::new();
+    offsets_now.clear();
     let (sliders_then, sliders_now) = sliders;
     for bc in &list.contacts {
-        let (ha, hb) = (by_index[&bc.a], by_index[&bc.b]);
-        // Nearest partner of each patch on either side.
-        let mut near_a: BTreeMap<u32, (u32, Real)> = BTreeMap::new();
-        let mut near_b: BTreeMap<u32, (u32, Real)> = BTreeMap::new();
+        let (ha, hb) = (by_index(bc.a), by_index(bc.b));
+        // Nearest partner of each patch on either side (the first at the least distance, in
+        // the list's order), the patches ascending.
+        let n_a = states.get(ha).map_or(0, |s| s.patches.len());
+        let n_b = states.get(hb).map_or(0, |s| s.patches.len());
+        best_a.resize(n_a.max(best_a.len()), (0, Real::INFINITY));
+        best_b.resize(n_b.max(best_b.len()), (0, Real::INFINITY));
+        near_a.clear();
+        near_b.clear();
         for p in &bc.pairs {
-            let ea = near_a.entry(p.a).or_insert((p.b, Real::INFINITY));
+            let ea = &mut best_a[p.a as usize];
+            if ea.1 == Real::INFINITY {
+                near_a.push((p.a, 0));
+            }
             if p.distance < ea.1 {
                 *ea = (p.b, p.distance);
             }
-            let eb = near_b.entry(p.b).or_insert((p.a, Real::INFINITY));
+            let eb = &mut best_b[p.b as usize];
+            if eb.1 == Real::INFINITY {
+                near_b.push((p.b, 0));
+            }
             if p.distance < eb.1 {
                 *eb = (p.a, p.distance);
+            }
+        }
+        near_a.sort_unstable();
+        near_b.sort_unstable();
+        for (near, best) in [(&mut *near_a, &mut *best_a), (&mut *near_b, &mut *best_b)] {
+            for (p, q) in near.iter_mut() {
+                *q = best[*p as usize].0;
+                best[*p as usize] = (0, Real::INFINITY);
             }
         }
         let ba = bodies.get(ha).expect("a live body");
@@ -268,7 +336,7 @@ fn surface_contacts(
         let kappa = ka * kb / (ka + kb);
         let (sa, sb) = states.get2_mut(ha, hb).expect("states of two live bodies");
         // Elastic patch forces first; the pair's damping then scales them.
-        let mut pushes: Vec<Push> = Vec::new();
+        pushes.clear();
         let offsets = &*patch_offsets;
         let mut live_a = |p: u32| offsets.get(&(ha, hb, p)).copied();
         collect_pushes(
@@ -276,12 +344,12 @@ fn surface_contacts(
             sa,
             bb,
             sb,
-            &near_a,
+            near_a,
             kappa,
             dt,
             Side::A,
             &mut live_a,
-            &mut pushes,
+            pushes,
         );
         let mut live_b = |p: u32| offsets.get(&(hb, ha, p)).copied();
         collect_pushes(
@@ -289,14 +357,14 @@ fn surface_contacts(
             sb,
             ba,
             sa,
-            &near_b,
+            near_b,
             kappa,
             dt,
             Side::B,
             &mut live_b,
-            &mut pushes,
+            pushes,
         );
-        for push in &pushes {
+        for push in pushes.iter() {
             let key = match push.side {
                 Side::A => (ha, hb, push.patch),
                 Side::B => (hb, ha, push.patch),
@@ -319,7 +387,7 @@ fn surface_contacts(
         let (ma, mb) = (ra.mass, rb.mass);
         let mut elastic_on_a = Vector::ZERO;
         let (mut point, mut weight) = (Vector::ZERO, 0.0);
-        for push in &pushes {
+        for push in pushes.iter() {
             let f = push.force.length();
             point += f * push.point;
             weight += f;
@@ -352,7 +420,7 @@ fn surface_contacts(
         let damped = c != 0.0 && c * w <= 0.0;
         let factor = if damped { lambda.max(0.0) } else { 1.0 };
         let mut on_a = Vector::ZERO;
-        for push in &pushes {
+        for push in pushes.iter() {
             let mut f = push.force;
             let mut k_extra = 0.0;
             // Friction: a spring–slider per patch (friction.rs), on the motion of the own
@@ -370,7 +438,8 @@ fn surface_contacts(
                         v + *wi * (b.particles.velocity[i] + st.accel_old[i] * dt)
                     })
                 };
-                let v_rel = at(own_b, own_s, &push.own) - at(other_b, other_s, &push.other);
+                let v_rel = at(own_b, own_s, push.own.as_slice())
+                    - at(other_b, other_s, push.other.as_slice());
                 let skey = (own_h, Partner::Body(other_h), push.patch);
                 let mut slider = sliders_then.get(&skey).copied().unwrap_or_default();
                 let k_t = TANGENTIAL_RATIO * push.stiffness;
@@ -391,11 +460,11 @@ fn surface_contacts(
                     (&mut *sb, &mut *sa)
                 }
             };
-            for (c, w) in push.own.iter() {
+            for (c, w) in push.own.as_slice() {
                 on.force[*c as usize] += *w * f;
                 on.contact_k[*c as usize] += w.abs() * (push.stiffness + k_extra);
             }
-            for (c, w) in push.other.iter() {
+            for (c, w) in push.other.as_slice() {
                 other.force[*c as usize] -= *w * f;
                 other.contact_k[*c as usize] += w.abs() * (push.stiffness + k_extra);
             }
@@ -413,8 +482,8 @@ fn surface_contacts(
         ledger.body_total += f_el * lambda;
         ledger.record(ha, Partner::Body(hb), on_a, f_el * lambda);
     }
-    // Offsets of patches that left contact are forgotten.
-    *patch_offsets = offsets_now;
+    // Offsets of patches that left contact are forgotten (the old map is next pass's buffer).
+    std::mem::swap(patch_offsets, offsets_now);
     Ok(())
 }
 
@@ -439,8 +508,73 @@ struct Push {
     /// Where it acts: the own patch's centroid.
     point: Vector,
     stiffness: Real,
-    own: Vec<(u32, Real)>,
-    other: Vec<(u32, Real)>,
+    own: Corners,
+    other: Corners,
+}
+
+/// Up to eight (particle, weight) pairs of a patch, in place (a push allocates nothing).
+#[derive(Clone, Copy)]
+struct Corners {
+    items: [(u32, Real); 8],
+    len: usize,
+}
+
+impl Corners {
+    fn from_iter(iter: impl Iterator<Item = (u32, Real)>) -> Self {
+        let mut c = Self {
+            items: [(0, 0.0); 8],
+            len: 0,
+        };
+        for item in iter.take(8) {
+            c.items[c.len] = item;
+            c.len += 1;
+        }
+        c
+    }
+
+    fn as_slice(&self) -> &[(u32, Real)] {
+        &self.items[..self.len]
+    }
+}
+
+/// The clouds of the bodies that carry patches, in place for up to [`CloudList::INLINE`]
+/// bodies (a scene with more spills to the heap).
+struct CloudList<'a> {
+    inline: [PointCloud<'a>; CloudList::INLINE],
+    len: usize,
+    spill: Vec<PointCloud<'a>>,
+}
+
+impl<'a> CloudList<'a> {
+    const INLINE: usize = 8;
+
+    fn new() -> Self {
+        Self {
+            inline: [PointCloud::new(0, &[], &[]); Self::INLINE],
+            len: 0,
+            spill: Vec::new(),
+        }
+    }
+
+    fn push(&mut self, cloud: PointCloud<'a>) {
+        if self.len < Self::INLINE {
+            self.inline[self.len] = cloud;
+        } else {
+            if self.spill.is_empty() {
+                self.spill.extend_from_slice(&self.inline);
+            }
+            self.spill.push(cloud);
+        }
+        self.len += 1;
+    }
+
+    fn as_slice(&self) -> &[PointCloud<'a>] {
+        if self.len <= Self::INLINE {
+            &self.inline[..self.len]
+        } else {
+            &self.spill
+        }
+    }
 }
 
 /// The pushes of `own`'s patches against `other`'s surface.
@@ -461,14 +595,14 @@ fn collect_pushes(
     own_state: &BodyState,
     other: &Body,
     other_state: &BodyState,
-    nearest: &BTreeMap<u32, (u32, Real)>,
+    nearest: &[(u32, u32)],
     kappa: Real,
     dt: Real,
     side: Side,
     offset_of: &mut dyn FnMut(u32) -> Option<(Real, Real)>,
     out: &mut Vec<Push>,
 ) {
-    for (&p, &(q, _)) in nearest {
+    for &(p, q) in nearest {
         let (p, q) = (p as usize, q as usize);
         let pp = &own_state.patches[p];
         let pq = &other_state.patches[q];
@@ -494,12 +628,13 @@ fn collect_pushes(
         let offset = grown_offset(last_offset, last_overlap, overlap, allowed);
         let stiffness = 0.5 * kappa * contact_area(own, pp.area);
         let force = pq.normal * (stiffness * (overlap - offset));
-        let own_w: Vec<(u32, Real)> = own.surface.corners[p]
-            .iter()
-            .zip(&own.surface.weights[p])
-            .filter(|(_, w)| **w != 0.0)
-            .map(|(c, w)| (*c, *w))
-            .collect();
+        let own_w = Corners::from_iter(
+            own.surface.corners[p]
+                .iter()
+                .zip(&own.surface.weights[p])
+                .filter(|(_, w)| **w != 0.0)
+                .map(|(c, w)| (*c, *w)),
+        );
         // The reaction acts at x_p: q's weights linearised to x_p's reference point.
         let dx = if exact_binding(own, p) && exact_binding(other, q) {
             let f = other.surface.deformation_gradient(q, &other.particles);
@@ -523,14 +658,15 @@ fn collect_pushes(
         if w.iter().map(|w| w.abs()).sum::<Real>() > 2.0 * own_sum + 1.0 {
             w = other.surface.weights[q];
         }
-        let other_w: Vec<(u32, Real)> = other.surface.corners[q]
-            .iter()
-            .zip(&w)
-            .zip(&other.surface.weights[q])
-            .zip(&other.surface.gradients[q])
-            .filter(|(((_, _), w0), g)| **w0 != 0.0 || **g != Vector::ZERO)
-            .map(|(((c, w), _), _)| (*c, *w))
-            .collect();
+        let other_w = Corners::from_iter(
+            other.surface.corners[q]
+                .iter()
+                .zip(&w)
+                .zip(&other.surface.weights[q])
+                .zip(&other.surface.gradients[q])
+                .filter(|(((_, _), w0), g)| **w0 != 0.0 || **g != Vector::ZERO)
+                .map(|(((c, w), _), _)| (*c, *w)),
+        );
         out.push(Push {
             side,
             patch: p as u32,

@@ -10,22 +10,24 @@ use crate::events::{Event, Partner};
 
 /// Stage: a [`Event::ContactBegan`] for each contact in `now` and not in `last`, a
 /// [`Event::ContactEnded`] for each the other way round (whose pair history is dropped), then
-/// `last` becomes `now`. Writes the events, the pair histories and `last`.
+/// `last` becomes `now` (and `now` is emptied for the next pass). Writes the events, the pair
+/// histories and both lists.
 pub(crate) fn update_touching(
     last: &mut Touching,
-    now: Touching,
+    now: &mut Touching,
     pair_history: &mut BTreeMap<(BodyHandle, Partner), PairHistory>,
     events: &mut Vec<Event>,
     step: u64,
 ) {
-    for key in now.difference(last) {
+    now.close();
+    for key in now.iter().filter(|k| !last.contains(k)) {
         events.push(Event::ContactBegan {
             body: key.0,
             partner: key.1,
             step,
         });
     }
-    for key in last.difference(&now) {
+    for key in last.iter().filter(|k| !now.contains(k)) {
         events.push(Event::ContactEnded {
             body: key.0,
             partner: key.1,
@@ -33,5 +35,7 @@ pub(crate) fn update_touching(
         });
         pair_history.remove(key);
     }
-    *last = now;
+    // `now` keeps the last list's memory for the next pass.
+    std::mem::swap(last, now);
+    now.clear();
 }

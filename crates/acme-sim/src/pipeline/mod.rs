@@ -29,6 +29,11 @@ pub(crate) struct Pipeline {
     pub(crate) broadphase: Broadphases,
     /// The step the modern rule holds (timestep.rs, [`timestep::StepHold`]).
     pub(crate) hold: timestep::StepHold,
+    /// The contacts of the pass being made (the lists' memory, reused).
+    pub(crate) touching: crate::state::Touching,
+    /// An empty slider map with the memory of an earlier pass's, for the next pass to fill.
+    pub(crate) spare_sliders:
+        std::collections::HashMap<crate::state::SliderKey, crate::friction::Slider>,
 }
 
 impl Pipeline {
@@ -47,8 +52,11 @@ impl Pipeline {
                 grid: GridBroadphase::new(dim),
                 patch_grid: GridBroadphase::new(dim),
                 voxel,
+                surface: Default::default(),
             },
             hold: timestep::StepHold::default(),
+            touching: Default::default(),
+            spare_sliders: Default::default(),
         })
     }
 }

@@ -32,15 +32,21 @@ pub(crate) fn spring_pass(
             classic_extension: classic.then(|| body.material.restitution()),
             dashpot: zeta,
         };
-        let half_v: Vec<Vector>;
-        let velocity: &[Vector] = if zeta.is_some() && dt > 0.0 {
-            half_v = body
-                .particles
-                .velocity
-                .iter()
-                .zip(&st.accel_old)
-                .map(|(v, a)| *v + *a * (0.5 * dt))
-                .collect();
+        // The half-step velocities live in the state's buffer (a steady step allocates
+        // nothing); taken out while the forces are written into the state.
+        let mut half_v = std::mem::take(&mut st.half_velocity);
+        let dashpot_on = zeta.is_some() && dt > 0.0;
+        if dashpot_on {
+            half_v.clear();
+            half_v.extend(
+                body.particles
+                    .velocity
+                    .iter()
+                    .zip(&st.accel_old)
+                    .map(|(v, a)| *v + *a * (0.5 * dt)),
+            );
+        }
+        let velocity: &[Vector] = if dashpot_on {
             &half_v
         } else {
             &body.particles.velocity
@@ -54,6 +60,7 @@ pub(crate) fn spring_pass(
             &mut st.spring_scratch,
             &mut st.force,
         );
+        st.half_velocity = half_v;
         power += extremes.dashpot_power;
         st.extremes = Some(extremes);
         st.contact_k.iter_mut().for_each(|k| *k = 0.0);

@@ -1,9 +1,9 @@
 //! Stage: the step length — the configured rule against the stability bound 2/ω_max of the
 //! lattices and the contacts of the last force pass.
 
-use serde::{Deserialize, Serialize};
 use acme_core::{Body, BodySet};
 use acme_shape::{Real, Vector};
+use serde::{Deserialize, Serialize};
 
 use super::contact::bumper_stiffness;
 use crate::SimError;

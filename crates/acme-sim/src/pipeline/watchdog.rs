@@ -1,8 +1,8 @@
 //! Stage: the instability watchdog, and the energy account it reads.
 
-use serde::{Deserialize, Serialize};
 use acme_core::BodySet;
 use acme_shape::Real;
+use serde::{Deserialize, Serialize};
 
 use crate::SimError;
 use crate::config::SimConfig;
