@@ -8,6 +8,21 @@ use acme_sim::Simulation;
 
 use crate::{FrameError, atomic};
 
+/// Writes `bytes` to `path` atomically, as every frame and checkpoint is: through a hidden
+/// temporary file in the same directory renamed over `path`, so that a reader sees the old file
+/// or the new one, never a part (with `sync`, on disk before this returns). For a caller's own
+/// files beside a run's (a run checkpoint that wraps [`Simulation::save`], a summary).
+///
+/// # Errors
+/// [`FrameError::Io`] naming the file; `path` is then as it was and no temporary file is left.
+pub fn write_bytes_atomic(
+    path: impl AsRef<Path>,
+    bytes: &[u8],
+    sync: bool,
+) -> Result<(), FrameError> {
+    atomic::write_atomic(path.as_ref(), bytes, sync)
+}
+
 /// Writes `sim`'s whole state to `path` atomically: a reader (or a run that crashes while
 /// writing) sees the previous checkpoint at `path` or the new one, never a part. With `sync`
 /// the file is on disk before this returns. Returns the bytes written.

@@ -134,7 +134,7 @@ mod schedule;
 mod vtk;
 mod writer;
 
-pub use checkpoint::{read_checkpoint, write_checkpoint};
+pub use checkpoint::{read_checkpoint, write_bytes_atomic, write_checkpoint};
 pub use error::FrameError;
 pub use fields::{FrameFields, ParticleFields, Stress, von_mises};
 pub use frame::{Frame, FrameBody};
