@@ -3,14 +3,15 @@
 //! A fuzz harness for acme that runs on the stable toolchain (docs/reliability.md). Inputs are
 //! drawn from a byte stream ([`source::Source`]): a seeded generator in the driver, proptest's
 //! bytes in the tests. Each [`targets`] entry turns one input into calls of the public API of
-//! acme-shape and acme-core, with non-finite, zero, huge and tiny numbers, random vertex lists
-//! and extreme weights and knots among them.
+//! acme-shape and acme-core, and scene files through acme-scene, with non-finite, zero, huge
+//! and tiny numbers, random vertex lists and extreme weights and knots among them.
 //!
 //! The driver (`cargo run --release -p acme-fuzz -- run`) runs every input in a child process
 //! under an address-space limit (`ulimit -v`, 1 GiB) and a watchdog (1 s per input), and
 //! classifies each as Ok, a typed error, a panic, an abort or a hang.
 
 pub mod alloc;
+mod scene_file;
 pub mod source;
 pub mod targets;
 

@@ -26,7 +26,7 @@ pub type Outcome = Result<(), String>;
 pub type Target = fn(&mut Source) -> Outcome;
 
 /// Every target, by name.
-pub const TARGETS: [(&str, Target); 10] = [
+pub const TARGETS: [(&str, Target); 11] = [
     ("circle", circle),
     ("sphere", sphere),
     ("polygon", polygon),
@@ -37,6 +37,7 @@ pub const TARGETS: [(&str, Target); 10] = [
     ("material", material),
     ("body_grid", body_grid),
     ("body_builder", body_builder),
+    ("scene_file", crate::scene_file::scene_file),
 ];
 
 /// The target called `name`.

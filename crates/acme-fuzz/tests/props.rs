@@ -46,6 +46,7 @@ targets! {
     material: 300,
     body_grid: 300,
     body_builder: 200,
+    scene_file: 100,
 }
 
 /// Every target is tested above.
@@ -62,6 +63,7 @@ fn every_target_is_covered() {
         "material",
         "body_grid",
         "body_builder",
+        "scene_file",
     ];
     for (name, _) in TARGETS {
         assert!(covered.contains(&name), "{name} has no property test");

@@ -314,7 +314,19 @@ impl ObstacleEntry {
             ObstacleShapeEntry::Mesh {
                 vertices,
                 triangles,
-            } => mesh(vertices.iter().map(|v| v3(*v)).collect(), triangles)?,
+            } => {
+                let mut tris = Vec::with_capacity(triangles.len());
+                for (i, t) in triangles.iter().enumerate() {
+                    let &[a, b, c] = t.as_slice() else {
+                        return Err(ctx.invalid(
+                            &shape_path.field("triangles").index(i),
+                            format!("a triangle has three vertex indices, not {}", t.len()),
+                        ));
+                    };
+                    tris.push([a, b, c]);
+                }
+                mesh(vertices.iter().map(|v| v3(*v)).collect(), &tris)?
+            }
             ObstacleShapeEntry::MeshFile { path: file } => {
                 let (vertices, faces) = crate::mesh_file::read(&ctx.origin.dir.join(file))
                     .map_err(|e| ctx.refused(&shape_path, e))?;

@@ -344,8 +344,8 @@ pub enum ObstacleShapeEntry {
     Mesh {
         /// Vertices (m).
         vertices: Vec<Vec3>,
-        /// Triangles, counter-clockwise seen from outside.
-        triangles: Vec<[u32; 3]>,
+        /// Triangles `[i, j, k]`, counter-clockwise seen from outside.
+        triangles: Vec<Vec<u32>>,
     },
     /// A triangle mesh from an OBJ or STL file (faces of more than three vertices are split
     /// into fans); a relative path is taken from the scene file's folder.

@@ -6,7 +6,9 @@ use std::fmt;
 use std::path::Path;
 
 use acme_core::BodyHandle;
-use acme_io::{Frame, PngOptions, Recorder, RecorderOptions, RecorderSummary};
+#[cfg(feature = "png")]
+use acme_io::Frame;
+use acme_io::{PngOptions, Recorder, RecorderOptions, RecorderSummary};
 use acme_shape::Real;
 use acme_sim::analysis::{
     HertzReference, ImpactMeasurement, ImpactMeter, Piece, Tally, pieces, pieces_table,
@@ -276,13 +278,8 @@ impl Run {
         self.edits.len()
     }
 
-    /// Ends the run: writes the pictures of the end state, closes the frames and gathers the
-    /// reports.
-    ///
-    /// # Errors
-    /// [`SceneError::Run`] when a picture or the frames cannot be written, or an impact's body
-    /// is gone.
-    pub fn finish(mut self) -> Result<RunSummary, SceneError> {
+    /// Writes the pictures of the state now (needs feature `png`).
+    fn write_pictures(&mut self) -> Result<(), SceneError> {
         #[cfg(feature = "png")]
         for (file, options) in std::mem::take(&mut self.pictures) {
             let frame = Frame::from_simulation(&self.sim, 0);
@@ -300,6 +297,17 @@ impl Run {
                 },
             ));
         }
+        Ok(())
+    }
+
+    /// Ends the run: writes the pictures of the end state, closes the frames and gathers the
+    /// reports.
+    ///
+    /// # Errors
+    /// [`SceneError::Run`] when a picture or the frames cannot be written, or an impact's body
+    /// is gone.
+    pub fn finish(mut self) -> Result<RunSummary, SceneError> {
+        self.write_pictures()?;
         let mut outcomes = Vec::with_capacity(self.reports.len());
         for (i, r) in self.reports.iter().enumerate() {
             outcomes.push(match r {
