@@ -34,7 +34,7 @@ use super::{AnalysisError, positive};
 pub const HERTZ_TIME_CONSTANT: Real = 2.94328;
 
 /// A homogeneous elastic sphere.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct ElasticSphere {
     /// Radius R (m).
     pub radius: Real,
@@ -84,7 +84,7 @@ fn series(x1: Real, x2: Real) -> Real {
 }
 
 /// Hertz's values for one impact.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct HertzReference {
     /// Contact time t_c (s).
     pub contact_duration: Real,

@@ -52,7 +52,7 @@ use super::{AnalysisError, HertzReference};
 use crate::{Simulation, StepReport};
 
 /// Follows two bodies through an impact; see the module docs for what it measures.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct ImpactMeter {
     a: BodyHandle,
     b: BodyHandle,
@@ -72,7 +72,7 @@ pub struct ImpactMeter {
 }
 
 /// What an [`ImpactMeter`] measured.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct ImpactMeasurement {
     /// Contact time t_c (s); `None` while the contact has not both begun and ended.
     pub contact_duration: Option<Real>,

@@ -18,7 +18,7 @@ use crate::Event;
 /// assert_eq!((tally.dent_events, tally.dented_springs, tally.broken), (1, 4, 1));
 /// assert_eq!(tally.first_break, Some(2e-3));
 /// ```
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Tally {
     /// Springs broken.
     pub broken: usize,
