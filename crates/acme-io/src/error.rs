@@ -106,7 +106,7 @@ pub enum FrameError {
         #[source]
         source: acme_sim::CheckpointError,
     },
-    /// vtkio could not build or encode the VTU file.
+    /// The VTU file could not be encoded (its compressor failed).
     ///
     /// Available with feature `vtk`.
     #[cfg(feature = "vtk")]
@@ -114,7 +114,7 @@ pub enum FrameError {
     Vtk {
         /// The file being written.
         path: PathBuf,
-        /// vtkio's message.
+        /// The compressor's message.
         message: String,
     },
     /// The image crate could not encode a PNG or GIF.
@@ -128,6 +128,26 @@ pub enum FrameError {
         /// The image crate's error.
         #[source]
         source: image::ImageError,
+    },
+    /// The data of a plot are unusable (names the series and the reason).
+    ///
+    /// Available with feature `plot`.
+    #[cfg(feature = "plot")]
+    #[error("plot series {series:?}: {reason}")]
+    BadPlotData {
+        /// The series' label (empty for the plot as a whole).
+        series: String,
+        /// What is wrong.
+        reason: String,
+    },
+    /// plotters could not draw a plot.
+    ///
+    /// Available with feature `plot`.
+    #[cfg(feature = "plot")]
+    #[error("plot: {message}")]
+    Plot {
+        /// plotters' message.
+        message: String,
     },
     /// A progress-bar template was rejected by indicatif.
     ///

@@ -6,14 +6,15 @@
 //!
 //! ## Features
 //!
-//! Plain-text frames, schedules, the recorder, atomic writing and [`FrameError`] are always
-//! there; the heavy parts are Cargo features, all three on by default:
+//! Plain-text frames, fields, schedules, the recorder, atomic writing and [`FrameError`] are
+//! always there; the heavy parts are Cargo features, all four on by default:
 //!
 //! | feature | adds | through |
 //! |---|---|---|
-//! | `vtk` | VTK frames (`.vtu`) and the ParaView `frames.pvd` index ([`FrameFormats::vtk`]) | vtkio |
-//! | `png` | [`render_png`], [`Camera`], [`write_png`], [`write_png_image`], [`Recorder::write_png`], PNG frames and the GIF ([`FrameFormats::png`], [`FrameFormats::gif`]); re-exports `image` | image |
+//! | `vtk` | VTK frames (`.vtu`, compressed: [`VtkCompression`]) and the ParaView `frames.pvd` index ([`FrameFormats::vtk`]) | base64, flate2, lz4_flex |
+//! | `png` | [`render_png`] (particles by body or by a field, [`ColorBy`], with a legend), [`Camera`], [`write_png`], [`write_png_image`], [`Recorder::write_png`], PNG frames and the GIF ([`FrameFormats::png`], [`FrameFormats::gif`]); re-exports `image` | image, font8x8 |
 //! | `progress` | [`Progress`], the bar a [`Recorder`] draws for [`RecorderOptions::progress`] | indicatif |
+//! | `plot` | [`Plot`], [`Series`], [`Recorder::write_plot`]: quantities against time as SVG (and PNG with `png`) | plotters (its SVG backend only) |
 //!
 //! Items that need a feature say so in their docs ("Available with feature ..."). The option
 //! types (formats, [`PngOptions`], [`GifOptions`], [`ProgressOptions`]) exist whatever the
@@ -115,34 +116,47 @@
 
 // The docs name feature-gated items; a build without them keeps the text, not the links.
 #![cfg_attr(
-    not(all(feature = "vtk", feature = "png", feature = "progress")),
+    not(all(
+        feature = "vtk",
+        feature = "png",
+        feature = "progress",
+        feature = "plot"
+    )),
     allow(rustdoc::broken_intra_doc_links)
 )]
 
 mod atomic;
 mod checkpoint;
+mod colormap;
 mod error;
 mod fields;
 mod frame;
 mod plain;
+#[cfg(feature = "plot")]
+mod plot;
 #[cfg(feature = "progress")]
 mod progress;
 mod recorder;
 mod render;
 mod schedule;
+#[cfg(feature = "png")]
+mod text;
 #[cfg(feature = "vtk")]
 mod vtk;
 mod writer;
 
 pub use checkpoint::{read_checkpoint, write_bytes_atomic, write_checkpoint};
+pub use colormap::ColorMap;
 pub use error::FrameError;
 pub use fields::{FrameFields, ParticleFields, Stress, von_mises};
 pub use frame::{Frame, FrameBody};
 pub use plain::{format_plain_frame, parse_plain_frame, read_plain_frame, write_plain_frame};
+#[cfg(feature = "plot")]
+pub use plot::{Plot, Series};
 #[cfg(feature = "progress")]
 pub use progress::Progress;
 pub use recorder::{ProgressOptions, Recorder, RecorderOptions, RecorderSummary};
-pub use render::{Background, PngOptions, View};
+pub use render::{Background, ColorBy, PngOptions, View};
 #[cfg(feature = "png")]
 pub use render::{Camera, render_png};
 pub use schedule::{FrameClock, FrameInterval, FrameSchedule};

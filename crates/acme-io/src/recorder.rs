@@ -322,6 +322,30 @@ impl Recorder {
         Ok(Some(path))
     }
 
+    /// Writes `plot` as `file_name` (`.svg`, or `.png` with feature `png`) in the output
+    /// directory, `width` × `height` pixels, atomically; listed among the pictures. Writes
+    /// nothing without frames. Returns the file's path.
+    ///
+    /// Available with feature `plot`.
+    ///
+    /// # Errors
+    /// As [`Plot::write`](crate::Plot::write).
+    #[cfg(feature = "plot")]
+    pub fn write_plot(
+        &mut self,
+        plot: &crate::Plot<'_>,
+        file_name: impl AsRef<Path>,
+        (width, height): (u32, u32),
+    ) -> Result<Option<PathBuf>, FrameError> {
+        let Some(dir) = self.dir() else {
+            return Ok(None);
+        };
+        let path = dir.join(file_name);
+        plot.write(&path, width, height)?;
+        self.pictures.push(path.clone());
+        Ok(Some(path))
+    }
+
     /// Closes the progress bar (left on screen in its final state) and the frame writer
     /// (completing the GIF, if any), and says what was written.
     ///

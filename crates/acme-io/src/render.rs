@@ -8,6 +8,10 @@
 //! same picture as drawing back to front, without sorting. 2D frames are drawn flat, in the
 //! body colors exactly.
 //!
+//! Particles are coloured by their body (the material colour) or by a field ([`ColorBy`]):
+//! speed, displacement, strain, damage or stress, through a [`ColorMap`], with a legend (a
+//! colour bar with the field's name, unit and range) in a strip on the right.
+//!
 //! The options are always there (a [`FrameFormats`](crate::FrameFormats) names them); the
 //! drawing, [`Camera`] and [`render_png`] are feature `png`.
 
@@ -18,8 +22,156 @@ use image::{Rgb, RgbImage};
 use serde::{Deserialize, Serialize};
 
 #[cfg(feature = "png")]
-use crate::Frame;
-use crate::FrameError;
+use crate::text::{GLYPH, draw_text, text_width};
+use crate::{ColorMap, Frame, FrameBody, FrameError, von_mises};
+
+/// What colours the particles of a picture.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub enum ColorBy {
+    /// Each body in its material colour (shaded in 3D). The default.
+    #[default]
+    Body,
+    /// |velocity| (m/s), viridis from 0.
+    Speed,
+    /// |displacement from the reference| (m), viridis from 0.
+    Displacement,
+    /// The signed largest spring strain (1), cool–warm symmetric about 0: compression blue,
+    /// tension red.
+    Strain,
+    /// The broken fraction of the springs (0 to 1), viridis.
+    Damage,
+    /// The von Mises stress of the springs' virial stress (Pa), viridis from 0.
+    Stress,
+}
+
+impl ColorBy {
+    /// Every choice, in the order of its names.
+    pub const ALL: [ColorBy; 6] = [
+        ColorBy::Body,
+        ColorBy::Speed,
+        ColorBy::Displacement,
+        ColorBy::Strain,
+        ColorBy::Damage,
+        ColorBy::Stress,
+    ];
+
+    /// The name a command line or scene file uses: `body`, `speed`, `displacement`, `strain`,
+    /// `damage`, `stress`.
+    #[must_use]
+    pub fn name(self) -> &'static str {
+        match self {
+            ColorBy::Body => "body",
+            ColorBy::Speed => "speed",
+            ColorBy::Displacement => "displacement",
+            ColorBy::Strain => "strain",
+            ColorBy::Damage => "damage",
+            ColorBy::Stress => "stress",
+        }
+    }
+
+    /// The legend's title: the quantity and its unit.
+    #[must_use]
+    pub fn title(self) -> &'static str {
+        match self {
+            ColorBy::Body => "body",
+            ColorBy::Speed => "speed (m/s)",
+            ColorBy::Displacement => "displacement (m)",
+            ColorBy::Strain => "strain (tension +)",
+            ColorBy::Damage => "damage (broken fraction)",
+            ColorBy::Stress => "von Mises stress (Pa)",
+        }
+    }
+
+    /// The colour map of the quantity ([`ColorMap::CoolWarm`] for strain, viridis otherwise).
+    #[must_use]
+    pub fn color_map(self) -> ColorMap {
+        match self {
+            ColorBy::Strain => ColorMap::CoolWarm,
+            _ => ColorMap::Viridis,
+        }
+    }
+
+    /// The field of [`FrameFields`](crate::FrameFields) the quantity needs (`None` for
+    /// [`ColorBy::Body`]).
+    fn field_name(self) -> Option<&'static str> {
+        match self {
+            ColorBy::Body => None,
+            ColorBy::Speed => Some("velocity"),
+            ColorBy::Displacement => Some("displacement"),
+            ColorBy::Strain => Some("strain"),
+            ColorBy::Damage => Some("damage"),
+            ColorBy::Stress => Some("stress"),
+        }
+    }
+
+    /// The quantity per particle of `body`, or `None` when the body does not carry the field
+    /// (or for [`ColorBy::Body`]).
+    #[must_use]
+    pub fn values(self, body: &FrameBody) -> Option<Vec<f64>> {
+        let f = &body.fields;
+        let lengths = |v: &Vec<acme_shape::Vector>| v.iter().map(|x| x.length()).collect();
+        match self {
+            ColorBy::Body => None,
+            ColorBy::Speed => f.velocity.as_ref().map(lengths),
+            ColorBy::Displacement => f.displacement.as_ref().map(lengths),
+            ColorBy::Strain => f.strain.clone(),
+            ColorBy::Damage => f.damage.clone(),
+            ColorBy::Stress => f.stress.as_ref().map(|s| s.iter().map(von_mises).collect()),
+        }
+    }
+
+    /// The colour range a picture of `frame` uses when none is given: damage 0 to 1; strain
+    /// symmetric about 0 out to the largest |strain|; the others 0 to the largest value.
+    /// `None` for [`ColorBy::Body`].
+    ///
+    /// # Errors
+    /// [`FrameError::BadOption`] (`PngOptions::color_by`) when a body of `frame` lacks the
+    /// field.
+    pub fn range(self, frame: &Frame) -> Result<Option<(f64, f64)>, FrameError> {
+        let Some(field) = self.field_name() else {
+            return Ok(None);
+        };
+        let mut largest: f64 = 0.0;
+        for (b, body) in frame.bodies.iter().enumerate() {
+            let values = self.values(body).ok_or_else(|| missing(self, field, b))?;
+            largest = values.iter().fold(largest, |m, v| m.max(v.abs()));
+        }
+        Ok(Some(match self {
+            ColorBy::Damage => (0.0, 1.0),
+            ColorBy::Strain => (-largest, largest),
+            _ => (0.0, largest),
+        }))
+    }
+}
+
+fn missing(by: ColorBy, field: &str, body: usize) -> FrameError {
+    FrameError::BadOption {
+        field: "PngOptions::color_by",
+        reason: format!(
+            "colouring by {} needs the {field} field, which body {body} of the frame does not \
+             carry (take frames with FrameFields::{field})",
+            by.name()
+        ),
+    }
+}
+
+impl std::str::FromStr for ColorBy {
+    type Err = FrameError;
+
+    /// A [`name`](ColorBy::name) back to its choice.
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        ColorBy::ALL
+            .into_iter()
+            .find(|c| c.name() == s)
+            .ok_or_else(|| FrameError::BadOption {
+                field: "ColorBy",
+                reason: format!(
+                    "unknown {s:?}: expected one of body, speed, displacement, strain, damage, \
+                     stress"
+                ),
+            })
+    }
+}
 
 /// The direction the scene is seen from (orthographic projection).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
@@ -81,6 +233,22 @@ pub struct PngOptions {
     pub background: Background,
     /// Draw the scene extents as a thin grey box (the environment's boundaries). Default true.
     pub outline: bool,
+    /// What colours the particles. Default [`ColorBy::Body`].
+    #[serde(default)]
+    pub color_by: ColorBy,
+    /// The values at the two ends of the colour map (low, high), e.g. one range for every
+    /// frame of an animation. Default `None`: the frame's own range, [`ColorBy::range`].
+    /// Values outside are drawn in the end colours.
+    #[serde(default)]
+    pub color_range: Option<(f64, f64)>,
+    /// Draw the legend (colour bar, title with the unit, range) in a strip on the right when
+    /// colouring by a field. Default true.
+    #[serde(default = "yes")]
+    pub legend: bool,
+}
+
+fn yes() -> bool {
+    true
 }
 
 impl Default for PngOptions {
@@ -92,6 +260,9 @@ impl Default for PngOptions {
             point_radius_px: None,
             background: Background::White,
             outline: true,
+            color_by: ColorBy::Body,
+            color_range: None,
+            legend: true,
         }
     }
 }
@@ -117,7 +288,31 @@ impl PngOptions {
     /// The largest width or height accepted (a 16384² image is 768 MiB of RGB).
     pub const MAX_SIDE: u32 = 16384;
 
-    /// Checks sizes and radius.
+    /// A picture coloured by `color_by` (with its legend), the other options as they are.
+    ///
+    /// ```
+    /// use acme_io::{ColorBy, PngOptions, View};
+    /// let o = PngOptions::new(900, 600, View::Oblique).colored_by(ColorBy::Strain);
+    /// assert_eq!((o.color_by, o.legend), (ColorBy::Strain, true));
+    /// ```
+    #[must_use]
+    pub fn colored_by(self, color_by: ColorBy) -> Self {
+        Self { color_by, ..self }
+    }
+
+    /// Width of the legend strip in pixels: none unless a field colours the picture and the
+    /// legend is on.
+    #[cfg(feature = "png")]
+    fn legend_strip(&self) -> u32 {
+        if self.legend && self.color_by != ColorBy::Body {
+            // Bar, gap and nine characters of labels, and a margin.
+            (13 * GLYPH * legend_scale(self)).min(self.width / 3)
+        } else {
+            0
+        }
+    }
+
+    /// Checks sizes, radius and colour range.
     ///
     /// # Errors
     /// [`FrameError::BadOption`] naming the field.
@@ -141,7 +336,26 @@ impl PngOptions {
                 reason: format!("must be positive and finite, got {r}"),
             });
         }
+        if let Some((lo, hi)) = self.color_range
+            && !(lo.is_finite() && hi.is_finite() && lo < hi)
+        {
+            return Err(FrameError::BadOption {
+                field: "PngOptions::color_range",
+                reason: format!("must be finite with low < high, got ({lo}, {hi})"),
+            });
+        }
         Ok(())
+    }
+}
+
+/// The legend's text scale: 2 (16-pixel glyphs) in pictures at least 400 pixels on the short
+/// side, 1 below.
+#[cfg(feature = "png")]
+fn legend_scale(options: &PngOptions) -> u32 {
+    if options.width.min(options.height) >= 400 {
+        2
+    } else {
+        1
     }
 }
 
@@ -154,7 +368,8 @@ const MARGIN_FRACTION: Real = 0.05;
 /// Pixel (i, j) covers x in [i, i + 1) and y in [j, j + 1), y growing downwards; the centre of
 /// the projected scene extents is the image centre (width/2, height/2), and the scale (pixels per
 /// metre) is the largest that fits the projected extents into the image less a margin of 5 % of
-/// its shorter side on every edge.
+/// its shorter side on every edge. A picture with a legend leaves the legend's strip on the
+/// right out: "the image" is then the part to its left.
 ///
 /// Available with feature `png`.
 #[cfg(feature = "png")]
@@ -170,6 +385,8 @@ pub struct Camera {
     pub scale: Real,
     /// Image size in pixels.
     pub size: (u32, u32),
+    /// Width of the image part the scene is fitted into (the image less the legend's strip).
+    scene_width: u32,
     /// The projected centre of the extents (right, up).
     centre: (Real, Real),
     /// The depth range of the extents (far, near), for depth shading.
@@ -216,7 +433,8 @@ impl Camera {
             min = min.min(s);
             max = max.max(s);
         }
-        let (w, h) = (Real::from(options.width), Real::from(options.height));
+        let scene_width = options.width - options.legend_strip();
+        let (w, h) = (Real::from(scene_width), Real::from(options.height));
         let margin = MARGIN_FRACTION * w.min(h);
         let (span_x, span_y) = (max.x - min.x, max.y - min.y);
         let fit = |room: Real, span: Real| (span > 0.0).then(|| (room - 2.0 * margin) / span);
@@ -232,6 +450,7 @@ impl Camera {
             toward,
             scale,
             size: (options.width, options.height),
+            scene_width,
             centre: (0.5 * (min.x + max.x), 0.5 * (min.y + max.y)),
             depth_range: (min.z, max.z),
         })
@@ -241,7 +460,7 @@ impl Camera {
     /// larger is nearer) of a world point. The pixel holding it is (⌊x⌋, ⌊y⌋).
     #[must_use]
     pub fn project(&self, p: Vector) -> (Real, Real, Real) {
-        let (w, h) = (Real::from(self.size.0), Real::from(self.size.1));
+        let (w, h) = (Real::from(self.scene_width), Real::from(self.size.1));
         let x = 0.5 * w + (p.dot(self.right) - self.centre.0) * self.scale;
         let y = 0.5 * h - (p.dot(self.up) - self.centre.1) * self.scale;
         (x, y, p.dot(self.toward))
@@ -314,9 +533,15 @@ pub fn render_png(frame: &Frame, options: &PngOptions) -> Result<RgbImage, Frame
                 Some(r) => Real::from(r),
                 None if body.positions.is_empty() => 0.5,
                 None => {
-                    // Discs a little wider than the spacing in 3D, so surfaces look closed; a
-                    // little narrower in 2D, so the lattice (and its deformation) shows.
-                    let factor = if shaded { 0.55 } else { 0.42 };
+                    // Discs a little wider than the spacing in 3D, so surfaces look closed (wider
+                    // still when a field colours them flat, so no background shows between
+                    // diagonal neighbours); a little narrower in 2D, so the lattice (and its
+                    // deformation) shows.
+                    let factor = match (shaded, options.color_by) {
+                        (false, _) => 0.42,
+                        (true, ColorBy::Body) => 0.55,
+                        (true, _) => 0.75,
+                    };
                     (factor * spacing_estimate(&body.positions, frame.dim) * camera.scale).max(0.5)
                 }
             };
@@ -325,28 +550,44 @@ pub fn render_png(frame: &Frame, options: &PngOptions) -> Result<RgbImage, Frame
         .collect();
     // Nearest first: with the depth buffer the picture is the same as painting back to front,
     // but hidden pixels fail the depth test before they are shaded.
-    let mut particles: Vec<(usize, Real, Real, Real)> = Vec::with_capacity(frame.particle_count());
+    let mut particles: Vec<(usize, usize, Real, Real, Real)> =
+        Vec::with_capacity(frame.particle_count());
     for (b, body) in frame.bodies.iter().enumerate() {
-        for &p in &body.positions {
+        for (i, &p) in body.positions.iter().enumerate() {
             let (x, y, d) = camera.project(p);
-            particles.push((b, x, y, d));
+            particles.push((b, i, x, y, d));
         }
     }
     // Stable: equal depths (every 2D particle) keep scene order.
-    particles.sort_by(|a, b| b.3.total_cmp(&a.3));
+    particles.sort_by(|a, b| b.4.total_cmp(&a.4));
     // Nearest depth drawn so far per pixel.
     let mut depth = vec![Real::NEG_INFINITY; w as usize * h as usize];
     // Light from the upper left, in front, in screen coordinates (right, up, toward viewer).
     let light = Vector::new(-0.45, 0.55, 0.70).normalize();
-    let colors: Vec<[Real; 3]> = frame
+    // Per body and particle: the colour drawn.
+    let range = match options.color_range {
+        Some(r) => Some(r),
+        None => options.color_by.range(frame)?,
+    };
+    let colors: Vec<Vec<[u8; 3]>> = frame
         .bodies
         .iter()
-        .map(|b| b.color.map(Real::from))
+        .map(|b| match (options.color_by.values(b), range) {
+            (Some(values), Some((lo, hi))) => {
+                let map = options.color_by.color_map();
+                values
+                    .iter()
+                    .map(|&v| map.at((v - lo) / (hi - lo)))
+                    .collect()
+            }
+            _ => vec![b.color; b.positions.len()],
+        })
         .collect();
-    for &(b, cx, cy, cd) in &particles {
+    let by_field = options.color_by != ColorBy::Body;
+    for &(b, i, cx, cy, cd) in &particles {
         let (radius_px, radius_world) = radii[b];
-        let flat = frame.bodies[b].color;
-        let color = colors[b];
+        let flat = colors[b][i];
+        let color = flat.map(Real::from);
         draw_particle(
             &mut image,
             &mut depth,
@@ -354,7 +595,8 @@ pub fn render_png(frame: &Frame, options: &PngOptions) -> Result<RgbImage, Frame
             radius_px,
             |nz| if shaded { cd + nz * radius_world } else { cd },
             |dx, dy, nz, d| {
-                if !shaded {
+                // A field's colours are drawn as they are, so the legend reads them.
+                if !shaded || by_field {
                     return flat;
                 }
                 let lambert = (dx * light.x - dy * light.y + nz * light.z).max(0.0);
@@ -363,7 +605,75 @@ pub fn render_png(frame: &Frame, options: &PngOptions) -> Result<RgbImage, Frame
             },
         );
     }
+    if let (true, Some(range)) = (options.legend_strip() > 0, range) {
+        draw_legend(&mut image, options, range);
+    }
     Ok(image)
+}
+
+/// A tick label: three significant digits, in plain decimals from 0.01 to 9999 and in
+/// scientific notation outside (`1.20e-4`), 0 as `0`.
+#[cfg(feature = "png")]
+pub(crate) fn tick_label(x: f64) -> String {
+    if x == 0.0 {
+        return "0".into();
+    }
+    let a = x.abs();
+    if (0.01..10_000.0).contains(&a) {
+        let decimals = (2 - a.log10().floor() as i32).max(0) as usize;
+        format!("{x:.decimals$}")
+    } else {
+        format!("{x:.2e}")
+    }
+}
+
+/// The legend in the strip on the right: the title (quantity and unit) at the top, a vertical
+/// colour bar from the range's low end (bottom) to its high end (top) with five labelled ticks.
+#[cfg(feature = "png")]
+fn draw_legend(image: &mut RgbImage, options: &PngOptions, (lo, hi): (f64, f64)) {
+    let scale = legend_scale(options);
+    let g = i64::from(GLYPH * scale);
+    let (w, h) = (i64::from(options.width), i64::from(options.height));
+    let ink = match options.background {
+        Background::White => Rgb([30, 30, 30]),
+        Background::Dark => Rgb([230, 230, 230]),
+    };
+    let title = options.color_by.title();
+    let title_x = (w - i64::from(text_width(title, scale)) - g / 2).max(0);
+    draw_text(image, (title_x, g / 2), title, scale, ink);
+    let strip_x = w - i64::from(options.legend_strip());
+    let (bar_x, bar_w) = (strip_x + g / 2, g + g / 2);
+    let (top, bottom) = (3 * g, h - 2 * g);
+    if bottom <= top {
+        return;
+    }
+    let map = options.color_by.color_map();
+    for y in top..=bottom {
+        let t = (bottom - y) as f64 / (bottom - top) as f64;
+        let c = Rgb(map.at(t));
+        for x in bar_x..bar_x + bar_w {
+            if (0..w).contains(&x) {
+                image.put_pixel(x as u32, y as u32, c);
+            }
+        }
+    }
+    for k in 0..5 {
+        let t = f64::from(k) / 4.0;
+        let y = bottom - ((bottom - top) as f64 * t).round() as i64;
+        for x in bar_x + bar_w..bar_x + bar_w + g / 3 {
+            if (0..w).contains(&x) {
+                image.put_pixel(x as u32, y as u32, ink);
+            }
+        }
+        let label = tick_label(lo + t * (hi - lo));
+        draw_text(
+            image,
+            (bar_x + bar_w + g / 2, y - g / 2),
+            &label,
+            scale,
+            ink,
+        );
+    }
 }
 
 /// Fills the disc of `radius` around (cx, cy), always including the pixel that holds the centre,

@@ -62,7 +62,8 @@ impl Default for GifOptions {
 pub enum VtkCompression {
     /// Raw arrays (base64 of the binary values).
     None,
-    /// zlib (`vtkZLibDataCompressor`), level 6: the smallest files. The default.
+    /// zlib (`vtkZLibDataCompressor`), level 1: the smallest files at little cost. The
+    /// default.
     #[default]
     Zlib,
     /// LZ4 (`vtkLZ4DataCompressor`): faster to write and read, larger files.

@@ -3,9 +3,7 @@
 
 #[cfg(not(all(feature = "vtk", feature = "png")))]
 use acme_io::{FrameError, FrameWriter};
-use acme_io::{
-    FrameFormats, FrameOptions, FrameSchedule, Recorder, RecorderOptions, VtkCompression,
-};
+use acme_io::{FrameFormats, FrameOptions, FrameSchedule, Recorder, RecorderOptions};
 
 use crate::Scratch;
 
@@ -114,7 +112,7 @@ fn write_png_writes_what_render_png_draws() {
         vtk: false,
         png: None,
         gif: None,
-        vtk_compression: VtkCompression::default(),
+        ..FrameFormats::default()
     };
     let out = Scratch::new("features-recorder-png");
     let mut recorder = Recorder::create(out.path(), ro).unwrap();

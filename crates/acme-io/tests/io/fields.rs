@@ -297,3 +297,165 @@ fn vtu_frames_carry_the_fields_compressed_and_vtkio_reads_them_back() {
         "compressed {sizes:?}"
     );
 }
+
+/// The cost of fields and of VTU compression on the main job's frame: two spheres of 20
+/// cells per radius (72 274 particles), positions jittered by 10⁻⁴ of a cell so that no array
+/// is artificially regular (`cargo test --release -p acme-io --test io -- --ignored
+/// --nocapture fields_timing`; docs/frames.md has the figures).
+#[cfg(feature = "vtk")]
+#[test]
+#[ignore = "timing report, not a check"]
+fn fields_timing_of_a_two_spheres_frame() {
+    use std::time::Instant;
+
+    use acme_io::{FrameFormats, FrameOptions, FrameWriter, VtkCompression};
+    use acme_shape::{RasterOptions, Solid, Sphere};
+
+    let rubber = Material::builder("rubber")
+        .density(1100.0)
+        .young_modulus(10e6)
+        .build()
+        .unwrap();
+    let mut scene = Scene::new(Dim::Three);
+    let mut seed: u64 = 1;
+    for side in [-1.0, 1.0] {
+        let sphere = Sphere::new(Vector::new(side * 0.0506, 0.0, 0.0), 0.05).unwrap();
+        let mut body = Body::from_solid(
+            &Solid::from_shell(sphere),
+            &RasterOptions::with_cells(41),
+            &rubber,
+            &LatticeOptions::modern(),
+        )
+        .unwrap();
+        let l = body.cell_size;
+        for (x, v) in body
+            .particles
+            .position
+            .iter_mut()
+            .zip(&mut body.particles.velocity)
+        {
+            let mut jitter = || {
+                seed = seed.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1);
+                ((seed >> 11) as Real / (1u64 << 53) as Real - 0.5) * 1e-4 * l
+            };
+            *x += Vector::new(jitter(), jitter(), jitter());
+            *v = Vector::new(-0.5 * side, 0.0, 0.0) + Vector::new(jitter(), jitter(), 0.0) / l;
+        }
+        scene.insert(body).unwrap();
+    }
+    for (label, fields) in [
+        ("no fields", FrameFields::NONE),
+        ("default (velocity, strain, damage)", FrameFields::default()),
+        ("all", FrameFields::ALL),
+    ] {
+        let t = Instant::now();
+        let frame = Frame::from_scene(&scene, 0, 0, 0.0, fields);
+        let taken = t.elapsed();
+        let n = frame.particle_count();
+        println!("{n} particles, {label}: frame taken in {taken:?}");
+        let off = FrameFormats {
+            plain: false,
+            vtk: false,
+            ..FrameFormats::default()
+        };
+        let cases = [
+            ("plain", FrameFormats { plain: true, ..off }),
+            (
+                "vtu raw",
+                FrameFormats {
+                    vtk: true,
+                    vtk_compression: VtkCompression::None,
+                    ..off
+                },
+            ),
+            (
+                "vtu zlib",
+                FrameFormats {
+                    vtk: true,
+                    vtk_compression: VtkCompression::Zlib,
+                    ..off
+                },
+            ),
+            (
+                "vtu lz4",
+                FrameFormats {
+                    vtk: true,
+                    vtk_compression: VtkCompression::Lz4,
+                    ..off
+                },
+            ),
+        ];
+        for (what, formats) in cases {
+            let dir = crate::Scratch::new("fields-timing");
+            let options = FrameOptions {
+                formats,
+                ..FrameOptions::default()
+            };
+            let mut writer = FrameWriter::create(dir.path(), options).unwrap();
+            let t = Instant::now();
+            writer.write(&frame).unwrap();
+            let elapsed = t.elapsed();
+            let summary = writer.finish().unwrap();
+            let bytes = std::fs::metadata(&summary.files[0]).unwrap().len();
+            println!("  {what}: {elapsed:?}, {:.2} MB", bytes as f64 / 1e6);
+        }
+    }
+}
+
+/// Arrays whose size is a whole number of 32 KiB compression blocks (4096 particles: the
+/// offsets are exactly one block, the points three) have no partial last block: the header
+/// says so with a 0, as VTK's reader expects.
+#[cfg(feature = "vtk")]
+#[test]
+fn vtu_arrays_of_whole_compression_blocks_read_back() {
+    use acme_io::{FrameBody, FrameFormats, FrameOptions, FrameWriter, VtkCompression};
+
+    let positions: Vec<Vector> = (0..4096)
+        .map(|i| Vector::new(i as Real, 0.5, -1.0))
+        .collect();
+    let mut body = FrameBody::new("line", [1, 2, 3], positions.clone());
+    body.fields.damage = Some((0..4096).map(|i| i as Real / 4096.0).collect());
+    let frame = Frame {
+        index: 0,
+        step: 0,
+        time: 0.0,
+        dim: Dim::Three,
+        extents: (Vector::splat(-1.0), Vector::splat(5000.0)),
+        bodies: vec![body],
+    };
+    for compression in [
+        VtkCompression::Zlib,
+        VtkCompression::Lz4,
+        VtkCompression::None,
+    ] {
+        let dir = crate::Scratch::new(&format!("fields-blocks-{compression:?}"));
+        let formats = FrameFormats {
+            plain: false,
+            vtk: true,
+            vtk_compression: compression,
+            ..FrameFormats::default()
+        };
+        let mut writer = FrameWriter::create(
+            dir.path(),
+            FrameOptions {
+                formats,
+                ..FrameOptions::default()
+            },
+        )
+        .unwrap();
+        writer.write(&frame).unwrap();
+        let path = dir.path().join("frame_000000.vtu");
+        let (damage, _) = vtu_array(&path, "damage");
+        assert_eq!(&damage, frame.bodies[0].fields.damage.as_ref().unwrap());
+        let vtk = vtkio::Vtk::import(&path).unwrap();
+        let vtkio::model::DataSet::UnstructuredGrid { pieces, .. } = vtk.data else {
+            panic!("not an unstructured grid");
+        };
+        let piece = pieces[0].load_piece_data(None).unwrap();
+        let points: Vec<f64> = piece.points.cast_into().unwrap();
+        assert_eq!(points[3 * 4095], 4095.0);
+        let (connectivity, offsets) = piece.cells.cell_verts.into_xml();
+        assert_eq!((connectivity.len(), offsets.len()), (4096, 4096));
+        assert_eq!(offsets[4095], 4096);
+    }
+}

@@ -10,6 +10,8 @@ mod features;
 mod fields;
 #[cfg(all(feature = "vtk", feature = "png", feature = "progress"))]
 mod frames;
+#[cfg(feature = "png")]
+mod pictures;
 mod recorder;
 
 /// A fresh, empty directory for one test (removed by `Scratch`'s drop).
