@@ -2,7 +2,9 @@
 //!
 //! R = 5 cm, E = 10 MPa, ρ = 1100 kg/m³, relative speed 1 m/s (VALIDATION.md §1.2). Prints the
 //! contact duration, peak force, largest approach and coefficient of restitution beside
-//! Hertz's values, writes frames (plain text, VTK with a ParaView `.pvd` index) and a PNG.
+//! Hertz's values, writes frames (plain text, VTK with a ParaView `.pvd` index; velocity,
+//! strain and damage per particle), the mid-plane at peak compression coloured by stress
+//! (`collision.png`) and the contact force against time beside Hertz's (`force.png`).
 //! `--help` lists the options.
 //!
 //! The default, 20 cells per radius with the centre on a lattice site (41 cells across, 72 274
@@ -76,16 +78,50 @@ fn main() -> Result<(), Box<dyn Error>> {
         (true, Some(ProgressOptions::default()), Some(end));
     let mut recorder = Recorder::open((!args.no_frames).then_some(args.out.as_path()), options)?;
     let mut meter = ImpactMeter::new(&sim, handles[0], handles[1], gap)?;
+    // The contact force of every step, and the stress at Hertz's moment of peak compression.
+    let (mut times, mut forces, mut peak) = (Vec::new(), Vec::new(), None);
     let started = Instant::now();
     recorder.record(&sim)?;
     while sim.time() < end {
         let report = sim.step()?;
         meter.observe(&sim, &report)?;
         recorder.record(&sim)?;
+        times.push(report.time);
+        forces.push(report.contact_force);
+        let peak_time = meter
+            .contact_start()
+            .map(|t| t + 0.5 * hertz.contact_duration);
+        if peak.is_none() && peak_time.is_some_and(|t| sim.time() >= t) {
+            let stress = FrameFields {
+                stress: true,
+                ..FrameFields::NONE
+            };
+            peak = Some(Frame::from_simulation_with(&sim, 0, stress));
+        }
     }
     let wall = started.elapsed().as_secs_f64();
-    let view = PngOptions::new(900, 600, View::Oblique);
-    recorder.write_png(&Frame::from_simulation(&sim, 0), "collision.png", &view)?;
+    // Pictures: the mid-plane slice at peak compression coloured by stress, and the contact
+    // force beside Hertz's curve (which starts at the measured first touch).
+    let mut slice = peak.unwrap_or_else(|| Frame::from_simulation(&sim, 0));
+    let half_cell = sim
+        .scene()
+        .iter()
+        .map(|(_, b)| 0.5 * b.cell_size)
+        .fold(0.0, f64::max);
+    slice
+        .bodies
+        .iter_mut()
+        .for_each(|b| b.retain(|_, x| x.y.abs() < half_cell));
+    let view = PngOptions::new(900, 600, View::Xz).colored_by(ColorBy::Stress);
+    recorder.write_png(&slice, "collision.png", &view)?;
+    let start = meter.contact_start().unwrap_or(0.0);
+    let (hertz_t, hertz_f): (Vec<f64>, Vec<f64>) = hertz
+        .force_curve(400)
+        .into_iter()
+        .map(|(t, f)| (start + t, f))
+        .unzip();
+    let plot = Plot::contact_force(&times, &forces, Some(("Hertz", &hertz_t, &hertz_f)));
+    recorder.write_plot(&plot, "force.png", (900, 600))?;
     let written = recorder.finish()?;
 
     // Report: the measured impact beside Hertz.

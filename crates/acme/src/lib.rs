@@ -23,6 +23,8 @@
 //! - `vtk` (default): `io` with VTK frames and the ParaView `.pvd` index (vtkio).
 //! - `png` (default): `io` with the PNG renderer, PNG frames and the animated GIF (image).
 //! - `progress` (default): `io` with the progress bar (indicatif).
+//! - `plot` (default): `io` with plots against time (energy, contact force beside Hertz's
+//!   curve) as SVG, and PNG with `png` (plotters, SVG backend only).
 //! - `scene` (default): `io` with the `scene` module (acme-scene: ron, tobj, stl_io): scene
 //!   files (docs/scenes.md).
 //!
@@ -73,9 +75,11 @@ pub mod prelude {
 
     #[cfg(feature = "io")]
     pub use acme_io::{
-        Frame, FrameError, FrameFormats, FrameSchedule, PngOptions, ProgressOptions, Recorder,
-        RecorderOptions, View,
+        ColorBy, Frame, FrameError, FrameFields, FrameFormats, FrameSchedule, PngOptions,
+        ProgressOptions, Recorder, RecorderOptions, View,
     };
+    #[cfg(feature = "plot")]
+    pub use acme_io::{Plot, Series};
 
     #[cfg(feature = "scene")]
     pub use acme_scene::{Edit, Run, RunSummary, SceneError, SceneFile, Setup};
