@@ -155,13 +155,14 @@ pub use plain::{format_plain_frame, parse_plain_frame, read_plain_frame, write_p
 pub use plot::{Plot, Series};
 #[cfg(feature = "progress")]
 pub use progress::Progress;
-pub use recorder::{ProgressOptions, Recorder, RecorderOptions, RecorderSummary};
+pub use recorder::{ProgressOptions, Recorder, RecorderOptions, RecorderState, RecorderSummary};
 pub use render::{Background, ColorBy, PngOptions, View};
 #[cfg(feature = "png")]
 pub use render::{Camera, render_png};
 pub use schedule::{FrameClock, FrameInterval, FrameSchedule};
 pub use writer::{
-    FrameFormats, FrameOptions, FrameSummary, FrameWriter, GifOptions, VtkCompression,
+    FrameFormats, FrameOptions, FrameSummary, FrameWriter, FrameWriterState, GifOptions,
+    VtkCompression,
 };
 #[cfg(feature = "png")]
 pub use writer::{write_png, write_png_image};

@@ -142,6 +142,15 @@ impl std::fmt::Display for RecorderSummary {
     }
 }
 
+/// Where a [`Recorder`] stands ([`Recorder::state`]): what a run's checkpoint keeps of it.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct RecorderState {
+    clock: FrameClock,
+    writer: Option<crate::FrameWriterState>,
+    /// The pictures written, by name in the directory.
+    pictures: Vec<String>,
+}
+
 /// Records a run: writes a frame whenever the schedule says one is due and keeps the progress
 /// bar up to date. Call [`record`](Self::record) once before the first step (the frame at
 /// t = 0) and after every step, then [`finish`](Self::finish).
@@ -224,6 +233,55 @@ impl Recorder {
     pub fn without_frames(options: RecorderOptions) -> Result<Self, FrameError> {
         options.validate()?;
         Self::with_writer(None, &options)
+    }
+
+    /// Where this recorder stands: its frame clock, its writer's state and the pictures it
+    /// wrote. A checkpoint of a run keeps it, and [`resume`](Self::resume) goes on from it.
+    #[must_use]
+    pub fn state(&self) -> RecorderState {
+        RecorderState {
+            clock: self.clock.clone(),
+            writer: self.writer.as_ref().map(FrameWriter::state),
+            pictures: self
+                .pictures
+                .iter()
+                .filter_map(|p| p.file_name().map(|n| n.to_string_lossy().into_owned()))
+                .collect(),
+        }
+    }
+
+    /// A recorder for a run resumed from a checkpoint taken at `state`, its frames going on in
+    /// `dir` (`None`, or a state without a writer: no frames): the frames up to the checkpoint
+    /// stay, later ones are removed, and the next frame is the one the saved run would have
+    /// taken next (see [`FrameWriter::resume`]). `options` are the run's own (their
+    /// `overwrite` is not used).
+    ///
+    /// # Errors
+    /// As [`create`](Self::create) and [`FrameWriter::resume`].
+    pub fn resume(
+        dir: Option<&Path>,
+        options: RecorderOptions,
+        state: RecorderState,
+    ) -> Result<Self, FrameError> {
+        options.validate()?;
+        let writer = match (dir, &state.writer) {
+            (Some(dir), Some(ws)) => Some(FrameWriter::resume(
+                dir,
+                FrameOptions {
+                    formats: options.formats,
+                    overwrite: false,
+                    no_sync: options.no_sync,
+                },
+                ws,
+            )?),
+            _ => None,
+        };
+        let mut recorder = Self::with_writer(writer, &options)?;
+        recorder.clock = state.clock;
+        if let Some(dir) = recorder.dir().map(Path::to_path_buf) {
+            recorder.pictures = state.pictures.iter().map(|n| dir.join(n)).collect();
+        }
+        Ok(recorder)
     }
 
     /// [`create`](Self::create) in `dir`, or [`without_frames`](Self::without_frames) when

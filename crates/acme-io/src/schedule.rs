@@ -124,7 +124,8 @@ impl FrameSchedule {
 }
 
 /// Follows a [`FrameSchedule`] through a run: ask it after every step whether a frame is due.
-#[derive(Clone, Debug, PartialEq)]
+/// Serializable, so that a resumed run takes its frames where the saved one would have.
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct FrameClock {
     schedule: FrameSchedule,
     /// The first slot not yet served.

@@ -158,6 +158,28 @@ pub struct FrameWriter {
     gif: Option<GifStream>,
 }
 
+/// Where a [`FrameWriter`] stands, to open it again in a resumed run
+/// ([`FrameWriter::resume`]): the last index written and what was written, by file name.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct FrameWriterState {
+    last_index: Option<u64>,
+    frames_written: u64,
+    /// The frame files written, by name in the directory.
+    files: Vec<String>,
+    /// (time, file name) of every VTU written.
+    pvd_entries: Vec<(f64, String)>,
+}
+
+/// The index in a frame file's name (`frame_000012.txt` → 12).
+fn frame_index(name: &str) -> Option<u64> {
+    let rest = name.strip_prefix("frame_")?;
+    let (digits, ext) = rest.split_once('.')?;
+    if !matches!(ext, "txt" | "vtu" | "png") || digits.is_empty() {
+        return None;
+    }
+    digits.parse().ok()
+}
+
 /// Is `name` one of the files a frame writer produces (and so belongs to a run)?
 fn is_frame_file(name: &str) -> bool {
     if name == PVD_NAME || name == GIF_NAME {
@@ -190,7 +212,17 @@ impl FrameWriter {
     /// option is out of range; [`FrameError::FeatureDisabled`] for a format whose feature is
     /// off; [`FrameError::Io`] if the directory cannot be created, written, listed or cleaned.
     pub fn create(dir: impl AsRef<Path>, options: FrameOptions) -> Result<Self, FrameError> {
-        let dir = dir.as_ref().to_path_buf();
+        Self::create_checked(dir.as_ref(), options, false)
+    }
+
+    /// [`create`](Self::create); when `resuming`, the frames in `dir` are the run's own and
+    /// stay (the caller sorts them).
+    fn create_checked(
+        dir: &Path,
+        options: FrameOptions,
+        resuming: bool,
+    ) -> Result<Self, FrameError> {
+        let dir = dir.to_path_buf();
         let f = &options.formats;
         if !f.plain && !f.vtk && f.png.is_none() && f.gif.is_none() {
             return Err(FrameError::BadOption {
@@ -234,7 +266,14 @@ impl FrameWriter {
         fs::remove_file(&probe).map_err(|e| FrameError::io(&probe, e))?;
         let mut frames = Vec::new();
         let mut leftovers = Vec::new();
-        for entry in fs::read_dir(&dir).map_err(|e| FrameError::io(&dir, e))? {
+        let listing = if resuming {
+            Vec::new()
+        } else {
+            fs::read_dir(&dir)
+                .map_err(|e| FrameError::io(&dir, e))?
+                .collect::<Vec<_>>()
+        };
+        for entry in listing {
             let entry = entry.map_err(|e| FrameError::io(&dir, e))?;
             let name = entry.file_name().to_string_lossy().into_owned();
             if is_frame_file(&name) {
@@ -268,6 +307,105 @@ impl FrameWriter {
             #[cfg(feature = "png")]
             gif: None,
         })
+    }
+
+    /// Where this writer stands (see [`FrameWriter::resume`]).
+    #[must_use]
+    pub fn state(&self) -> FrameWriterState {
+        let name = |p: &PathBuf| {
+            p.file_name()
+                .map(|n| n.to_string_lossy().into_owned())
+                .unwrap_or_default()
+        };
+        FrameWriterState {
+            last_index: self.last_index,
+            frames_written: self.summary.frames_written,
+            files: self.summary.files.iter().map(name).collect(),
+            #[cfg(feature = "vtk")]
+            pvd_entries: self.pvd_entries.clone(),
+            #[cfg(not(feature = "vtk"))]
+            pvd_entries: Vec::new(),
+        }
+    }
+
+    /// Opens `dir` again for a run resumed from a checkpoint taken when this writer was at
+    /// `state`: the frames up to `state`'s last index stay, those after it (written by the
+    /// saved run after its checkpoint) and leftover temporary files are removed, the ParaView
+    /// index is rewritten for the frames kept, and the next frame written must come after
+    /// them. A GIF is drawn again from the kept plain frames, so the resumed run's GIF is the
+    /// one a straight run makes.
+    ///
+    /// # Errors
+    /// As [`FrameWriter::create`], and [`FrameError::BadOption`] (`FrameFormats::gif`) for a
+    /// GIF without plain frames to draw its first part from; [`FrameError::Parse`] or
+    /// [`FrameError::Io`] for a kept plain frame that cannot be read back.
+    pub fn resume(
+        dir: impl AsRef<Path>,
+        options: FrameOptions,
+        state: &FrameWriterState,
+    ) -> Result<Self, FrameError> {
+        let dir = dir.as_ref().to_path_buf();
+        // The checks and the directory of `create`, on a directory that holds frames.
+        let mut writer = Self::create_checked(&dir, options, true)?;
+        let kept = |name: &str| match (frame_index(name), state.last_index) {
+            (Some(i), Some(last)) => i <= last,
+            (Some(_), None) => false,
+            (None, _) => true,
+        };
+        for entry in fs::read_dir(&dir).map_err(|e| FrameError::io(&dir, e))? {
+            let entry = entry.map_err(|e| FrameError::io(&dir, e))?;
+            let name = entry.file_name().to_string_lossy().into_owned();
+            let stale = (frame_index(&name).is_some() && !kept(&name))
+                || is_our_tmp(&name)
+                || name == GIF_NAME;
+            if stale {
+                let path = dir.join(&name);
+                fs::remove_file(&path).map_err(|e| FrameError::io(&path, e))?;
+            }
+        }
+        writer.last_index = state.last_index;
+        writer.summary.frames_written = state.frames_written;
+        writer.summary.files = state.files.iter().map(|n| dir.join(n)).collect();
+        #[cfg(feature = "vtk")]
+        if writer.options.formats.vtk {
+            let sync = !writer.options.no_sync;
+            writer.pvd_entries = state.pvd_entries.clone();
+            if !writer.pvd_entries.is_empty() {
+                let pvd = dir.join(PVD_NAME);
+                atomic::write_atomic(&pvd, vtk::pvd_text(&writer.pvd_entries).as_bytes(), sync)?;
+                writer.summary.pvd = Some(pvd);
+            }
+        }
+        #[cfg(feature = "png")]
+        if let Some(gif) = writer.options.formats.gif {
+            if state.frames_written > 0 && !writer.options.formats.plain {
+                return Err(FrameError::BadOption {
+                    field: "FrameFormats::gif",
+                    reason: "a resumed GIF is drawn again from the plain frames, which are off"
+                        .into(),
+                });
+            }
+            let mut plain: Vec<(u64, PathBuf)> = state
+                .files
+                .iter()
+                .filter(|n| n.ends_with(".txt"))
+                .filter_map(|n| frame_index(n).map(|i| (i, dir.join(n))))
+                .collect();
+            plain.sort();
+            for (k, (_, path)) in plain.iter().enumerate() {
+                if (k as u64).is_multiple_of(gif.every_nth) {
+                    let frame = plain::read_plain_frame(path)?;
+                    let image = render_png(&frame, &gif.render)?;
+                    if writer.gif.is_none() {
+                        writer.gif = Some(GifStream::open(&dir.join(GIF_NAME), &gif)?);
+                    }
+                    if let Some(stream) = &mut writer.gif {
+                        stream.push(image)?;
+                    }
+                }
+            }
+        }
+        Ok(writer)
     }
 
     /// The output directory.

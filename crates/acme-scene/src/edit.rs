@@ -13,7 +13,7 @@ use crate::error::Cause;
 
 /// Bodies and obstacles by name. A name several bodies share (grains of one material) is
 /// fine until something refers to it.
-#[derive(Clone, Debug, Default, PartialEq)]
+#[derive(Clone, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Names {
     bodies: Vec<(String, BodyHandle)>,
     obstacles: Vec<(String, usize)>,
@@ -102,7 +102,7 @@ fn list<'a>(names: impl Iterator<Item = &'a str>) -> String {
 }
 
 /// One change to a simulation between steps.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
 pub enum Edit {
     /// Inserts a body, built for the simulation's mode (it takes part from the next step).
     AddBody(Box<Body>),
@@ -258,7 +258,7 @@ fn translate(sim: &mut Simulation, h: BodyHandle, by: Vector) {
 }
 
 /// An edit with the simulated time it is due at (s) and its place in the scene file.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
 pub struct ScheduledEdit {
     /// When: applied before the first step that starts at or after it.
     pub time: Real,

@@ -53,6 +53,9 @@ pub enum Cause {
     /// A mesh file could not be read.
     #[error("{0}")]
     MeshFile(String),
+    /// A run could not be saved (acme-sim's checkpoint).
+    #[error(transparent)]
+    Checkpoint(#[from] acme_sim::CheckpointError),
 }
 
 /// An error of a scene file: reading, parsing, building or running it.
@@ -111,6 +114,13 @@ pub enum SceneError {
         step: u64,
         /// What the API said.
         source: Box<Cause>,
+    },
+    /// A run's checkpoint ([`Run::restore`](crate::Run::restore)) is not one, is of another
+    /// format, or holds a simulation checkpoint that is refused.
+    #[error("run checkpoint: {reason}")]
+    Checkpoint {
+        /// What is wrong with it.
+        reason: String,
     },
     /// An edit could not be applied when its time came (its body is gone, its name is
     /// ambiguous, ...).

@@ -20,7 +20,7 @@ use crate::edit::{EditError, Names, ScheduledEdit};
 use crate::error::{Cause, SceneError};
 
 /// A report the summary gives, its bodies resolved.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub enum Report {
     /// The impact of bodies `a` and `b` beside Hertz ([`ImpactMeter`]).
     Impact {
@@ -102,6 +102,8 @@ pub struct Run {
     names: Names,
     end: Real,
     recorder: Recorder,
+    /// The recorder's options (a resumed run's recorder is opened again with them).
+    options: RecorderOptions,
     pictures: Vec<(String, PngOptions)>,
     reports: Vec<Report>,
     /// One meter per impact report, by its index in `reports`.
@@ -140,6 +142,7 @@ impl Run {
         let mut options = options;
         options.overwrite = overwrite;
         let recorder = Recorder::open(dir, options);
+        options.overwrite = false;
         let mut run = Self {
             sim: simulation,
             names,
@@ -156,6 +159,7 @@ impl Run {
                     });
                 }
             },
+            options,
             pictures,
             reports,
             meters: Vec::new(),
@@ -240,6 +244,127 @@ impl Run {
             .record(&self.sim)
             .map_err(|e| self.fail("frames", e))?;
         Ok(report)
+    }
+
+    /// The run's whole state as bytes, to go on later with [`Run::restore`]: the simulation's
+    /// checkpoint ([`Simulation::save`], bit-exact), the edits still to come, the names, the
+    /// reports with their meters and tally, and where the frames stand (so a resumed run
+    /// writes the frames the saved one would have written next, with the same numbers).
+    ///
+    /// # Errors
+    /// [`SceneError::Run`] (`checkpoint`) when the simulation cannot be saved (a closure
+    /// path, which scene files never make).
+    pub fn save(&self) -> Result<Vec<u8>, SceneError> {
+        let sim = self.sim.save().map_err(|e| self.fail("checkpoint", e))?;
+        let saved = SavedRun {
+            format: RUN_FORMAT,
+            sim,
+            names: self.names.clone(),
+            end: self.end,
+            options: self.options.clone(),
+            recorder: self.recorder.state(),
+            pictures: self.pictures.clone(),
+            reports: self.reports.clone(),
+            meters: self.meters.clone(),
+            tally: self.tally,
+            edits: self.edits.iter().cloned().collect(),
+            events: self.events.clone(),
+            file: self.file.clone(),
+            description: self.description.clone(),
+            particles: self.particles,
+        };
+        postcard::to_stdvec(&saved).map_err(|e| {
+            self.fail(
+                "checkpoint",
+                acme_sim::CheckpointError::Unsavable {
+                    reason: e.to_string(),
+                },
+            )
+        })
+    }
+
+    /// A run from the bytes of [`Run::save`], its frames going on in `out_dir` (where the
+    /// saved run wrote them; `None` for none): stepped to its end it gives what the saved run
+    /// would have given, frames and reports alike. Frames the saved run wrote after it was
+    /// saved are replaced.
+    ///
+    /// ```
+    /// use acme_scene::{Run, SceneFile};
+    ///
+    /// let text = r#"Scene(
+    ///     materials: [(name: "rubber", density: 1100, young_modulus: 1e7)],
+    ///     bodies: [
+    ///         (name: "a", material: "rubber", shape: Circle(centre: (-0.011, 0), radius: 0.01),
+    ///          resolution: Cells(6), velocity: (1, 0, 0)),
+    ///         (name: "b", material: "rubber", shape: Circle(centre: (0.011, 0), radius: 0.01),
+    ///          resolution: Cells(6)),
+    ///     ],
+    ///     end: 3e-4,
+    ///     report: [Energy],
+    /// )"#;
+    /// let scene = SceneFile::from_str(text, "doc.ron")?;
+    /// let mut straight = Run::new(scene.build()?, None, false)?;
+    /// let mut first = Run::new(scene.build()?, None, false)?;
+    /// for _ in 0..20 {
+    ///     straight.step()?;
+    ///     first.step()?;
+    /// }
+    /// let mut resumed = Run::restore(&first.save()?, None)?;
+    /// while !straight.is_done() {
+    ///     straight.step()?;
+    ///     resumed.step()?;
+    /// }
+    /// assert!(resumed.is_done());
+    /// assert_eq!(resumed.finish()?.to_string(), straight.finish()?.to_string());
+    /// # Ok::<(), acme_scene::SceneError>(())
+    /// ```
+    ///
+    /// # Errors
+    /// [`SceneError::Checkpoint`] for bytes that are not a run's checkpoint, of another
+    /// format, or whose simulation checkpoint is refused (truncated, corrupted, inconsistent);
+    /// [`SceneError::Run`] (`frames`) when the frames cannot be opened again.
+    pub fn restore(bytes: &[u8], out_dir: Option<&Path>) -> Result<Self, SceneError> {
+        let bad = |reason: String| SceneError::Checkpoint { reason };
+        let saved: SavedRun =
+            postcard::from_bytes(bytes).map_err(|e| bad(format!("does not decode: {e}")))?;
+        if saved.format != RUN_FORMAT {
+            return Err(bad(format!(
+                "run checkpoint format {}, this build reads {RUN_FORMAT}",
+                saved.format
+            )));
+        }
+        let sim = Simulation::restore(&saved.sim).map_err(|e| bad(e.to_string()))?;
+        let recorder = Recorder::resume(out_dir, saved.options.clone(), saved.recorder);
+        let recorder = recorder.map_err(|e| SceneError::Run {
+            file: saved.file.clone(),
+            path: "frames".into(),
+            time: sim.time(),
+            step: sim.steps(),
+            source: Box::new(e.into()),
+        })?;
+        Ok(Self {
+            sim,
+            names: saved.names,
+            end: saved.end,
+            recorder,
+            options: saved.options,
+            pictures: saved.pictures,
+            reports: saved.reports,
+            meters: saved.meters,
+            tally: saved.tally,
+            edits: saved.edits.into(),
+            events: saved.events,
+            file: saved.file,
+            description: saved.description,
+            particles: saved.particles,
+        })
+    }
+
+    /// Sets the end time (s): a resumed run may go further, or stop sooner, than it was going
+    /// to. Not checked here: a time already passed ends the run at the next [`is_done`]
+    /// (Self::is_done).
+    pub fn set_end_time(&mut self, end: Real) {
+        self.end = end;
     }
 
     /// True once the simulated time has reached the end time.
@@ -367,6 +492,29 @@ impl Run {
 }
 
 /// Options for a recorder that writes nothing (a scene without frames).
+/// The format of [`Run::save`]'s bytes (the simulation's checkpoint inside has its own).
+const RUN_FORMAT: u32 = 1;
+
+/// A run's state: [`Run`]'s fields, the simulation as its checkpoint.
+#[derive(serde::Serialize, serde::Deserialize)]
+struct SavedRun {
+    format: u32,
+    sim: Vec<u8>,
+    names: Names,
+    end: Real,
+    options: RecorderOptions,
+    recorder: acme_io::RecorderState,
+    pictures: Vec<(String, PngOptions)>,
+    reports: Vec<Report>,
+    meters: Vec<(usize, ImpactMeter)>,
+    tally: Tally,
+    edits: Vec<ScheduledEdit>,
+    events: Vec<Event>,
+    file: String,
+    description: Option<String>,
+    particles: usize,
+}
+
 fn placeholder_options(end: Real) -> RecorderOptions {
     let mut o = RecorderOptions::new(acme_io::FrameSchedule::every_steps(1));
     o.end_time = Some(end);

@@ -9,6 +9,7 @@
 mod documents;
 mod edits;
 mod errors;
+mod resume;
 mod shapes;
 
 /// A scene document with these materials and bodies and `rest` (more fields), ending at
