@@ -261,7 +261,7 @@ impl Run {
             sim,
             names: self.names.clone(),
             end: self.end,
-            options: self.options.clone(),
+            options: self.options,
             recorder: self.recorder.state(),
             pictures: self.pictures.clone(),
             reports: self.reports.clone(),
@@ -334,7 +334,7 @@ impl Run {
             )));
         }
         let sim = Simulation::restore(&saved.sim).map_err(|e| bad(e.to_string()))?;
-        let recorder = Recorder::resume(out_dir, saved.options.clone(), saved.recorder);
+        let recorder = Recorder::resume(out_dir, saved.options, saved.recorder);
         let recorder = recorder.map_err(|e| SceneError::Run {
             file: saved.file.clone(),
             path: "frames".into(),
