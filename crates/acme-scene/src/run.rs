@@ -575,10 +575,10 @@ impl fmt::Display for RunSummary {
                 }
                 ReportOutcome::Events(t) => write!(
                     f,
-                    "  {} springs broke (first at {:.3} ms), {} splits, {} dent events ({} \
-                     spring dents)",
+                    "  {} springs broke{}, {} splits, {} dent events ({} spring dents)",
                     t.broken,
-                    1e3 * t.first_break.unwrap_or(Real::NAN),
+                    t.first_break
+                        .map_or_else(String::new, |t0| format!(" (first at {:.3} ms)", 1e3 * t0)),
                     t.splits,
                     t.dent_events,
                     t.dented_springs
