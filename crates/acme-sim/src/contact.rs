@@ -51,9 +51,9 @@
 //! This module holds the contact laws; the stages that find contacts and apply them are in
 //! `pipeline/contact.rs` and `pipeline/obstacles.rs`.
 
-use serde::{Deserialize, Serialize};
 use acme_shape::{Real, Vector};
 use glam::DMat3;
+use serde::{Deserialize, Serialize};
 
 use crate::dissipation::{ContactDamping, WaltonBraun, dashpot_ratio};
 

@@ -21,9 +21,9 @@
 //! bit for bit what the 3D kernels would give (a test compares them on a one-cell-thick slab),
 //! without the third component's work.
 
-use serde::{Deserialize, Serialize};
 use acme_core::Body;
 use acme_shape::{Dim, Real, Vector};
+use serde::{Deserialize, Serialize};
 
 #[cfg(feature = "parallel")]
 use rayon::prelude::*;

@@ -11,9 +11,9 @@
 //! elastic energy of the contact layer. `k_t = k_n·2(1 − ν)/(2 − ν)` (Mindlin's ratio, ν = ¼ as the lattice's) with
 //! k_n the patch's normal penalty stiffness. The normal force is the patch's elastic one.
 
-use serde::{Deserialize, Serialize};
 use acme_core::Friction;
 use acme_shape::{Real, Vector};
+use serde::{Deserialize, Serialize};
 
 /// Mindlin's tangential-to-normal stiffness ratio `2(1 − ν)/(2 − ν)` at ν = ¼.
 pub(crate) const TANGENTIAL_RATIO: Real = 6.0 / 7.0;

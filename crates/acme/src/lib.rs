@@ -67,16 +67,16 @@ pub mod prelude {
         pieces_table,
     };
     pub use acme_sim::{
-        ContactDamping, ContactModel, Energy, EnergySource, Event, FrictionPair, HoldId,
-        Integrator, InternalDamping, Partner, PrescribedMotion, Reaction, SimConfig, SimError,
-        Simulation, StepReport, TimestepRule, WorkAccount,
+        CheckpointError, ContactDamping, ContactModel, Energy, EnergySource, Event, Footprint,
+        FrictionPair, HoldId, Integrator, InternalDamping, Partner, PrescribedMotion, Reaction,
+        SimConfig, SimError, Simulation, StepReport, TimestepRule, WorkAccount,
     };
     pub use glam::{DMat3, DQuat, DVec2, DVec3};
 
     #[cfg(feature = "io")]
     pub use acme_io::{
         ColorBy, Frame, FrameError, FrameFields, FrameFormats, FrameSchedule, PngOptions,
-        ProgressOptions, Recorder, RecorderOptions, View,
+        ProgressOptions, Recorder, RecorderOptions, View, read_checkpoint, write_checkpoint,
     };
     #[cfg(feature = "plot")]
     pub use acme_io::{Plot, Series};
