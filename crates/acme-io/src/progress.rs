@@ -27,6 +27,8 @@ pub struct Progress {
     end_time: Real,
     /// (step, wall clock) of the first update, for steps per second.
     first: Option<(u64, Instant)>,
+    /// Simulated time at the first update, for the estimate of the time left.
+    first_time: Real,
     last_refresh: Option<Instant>,
     frames: u64,
     step: u64,
@@ -90,6 +92,7 @@ impl Progress {
             bar,
             end_time,
             first: None,
+            first_time: 0.0,
             last_refresh: None,
             frames: 0,
             step: 0,
@@ -105,6 +108,7 @@ impl Progress {
         let now = Instant::now();
         if self.first.is_none() {
             self.first = Some((step, now));
+            self.first_time = time;
         }
         if self
             .last_refresh
@@ -134,6 +138,16 @@ impl Progress {
         })
     }
 
+    /// Wall-clock seconds left at the simulated-time rate since the first update (`None`
+    /// before the run has advanced): what the bar shows as the ETA.
+    #[must_use]
+    pub fn eta_seconds(&self) -> Option<Real> {
+        let (_, t0) = self.first?;
+        let wall = t0.elapsed().as_secs_f64();
+        let done = self.time - self.first_time;
+        (done > 0.0 && wall > 0.0).then(|| ((self.end_time - self.time) * wall / done).max(0.0))
+    }
+
     /// True when the bar draws nothing (not a terminal, `CI`, or quiet).
     #[must_use]
     pub fn is_hidden(&self) -> bool {
@@ -143,8 +157,11 @@ impl Progress {
     /// The text shown beside the bar.
     #[must_use]
     pub fn message(&self) -> String {
+        let eta = self
+            .eta_seconds()
+            .map_or_else(|| "ETA -".to_string(), |s| format!("ETA {s:.0} s"));
         format!(
-            "t {:.4e} / {:.4e} s · step {} · {:.0} steps/s · {} frames",
+            "t {:.4e} / {:.4e} s · step {} · {:.0} steps/s · {eta} · {} frames",
             self.time,
             self.end_time,
             self.step,

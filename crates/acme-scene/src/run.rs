@@ -361,8 +361,8 @@ impl Run {
     }
 
     /// Sets the end time (s): a resumed run may go further, or stop sooner, than it was going
-    /// to. Not checked here: a time already passed ends the run at the next [`is_done`]
-    /// (Self::is_done).
+    /// to. Not checked here: a time already passed ends the run at the next
+    /// [`is_done`](Self::is_done).
     pub fn set_end_time(&mut self, end: Real) {
         self.end = end;
     }

@@ -16,7 +16,10 @@ struct Outcome {
     hertz: HertzReference,
 }
 
-fn collide(restitution: f64) -> Result<Outcome, Box<dyn std::error::Error>> {
+/// Two spheres half a cell apart, closing at `SPEED`: the simulation, the handles, the gap.
+fn pair(
+    restitution: f64,
+) -> Result<(Simulation, Vec<BodyHandle>, f64), Box<dyn std::error::Error>> {
     let rubber = Material::builder("rubber")
         .density(1100.0)
         .young_modulus(10e6)
@@ -35,6 +38,11 @@ fn collide(restitution: f64) -> Result<Outcome, Box<dyn std::error::Error>> {
         // Built for the simulation's mode: the surface the modern contact needs is embedded.
         handles.push(sim.add_body(&body)?);
     }
+    Ok((sim, handles, gap))
+}
+
+fn collide(restitution: f64) -> Result<Outcome, Box<dyn std::error::Error>> {
+    let (mut sim, handles, gap) = pair(restitution)?;
     let momentum =
         |sim: &Simulation| -> Vector { sim.scene().iter().map(|(_, b)| b.momentum()).sum() };
     let p0 = momentum(&sim);
@@ -179,6 +187,40 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 (tc / o.hertz.contact_duration - 1.0).abs() <= 0.05,
                 format!("t_c = {tc} s against Hertz {}", o.hertz.contact_duration),
             );
+        }
+    }
+    {
+        // A checkpoint mid-impact, restored: both runs end bit for bit alike (docs/checkpoints.md);
+        // the footprint counts what the scene holds.
+        let (mut straight, _, _) = pair(1.0)?;
+        straight.run_until(2e-3)?;
+        let mut resumed = Simulation::restore(&straight.save()?)?;
+        straight.run_until(4e-3)?;
+        resumed.run_until(4e-3)?;
+        let positions = |s: &Simulation| {
+            s.scene()
+                .iter()
+                .flat_map(|(_, b)| b.particles.position.clone())
+                .collect::<Vec<_>>()
+        };
+        check(
+            positions(&straight) == positions(&resumed) && straight.steps() == resumed.steps(),
+            "a restored checkpoint ran differently".into(),
+        );
+        let f: Footprint = straight.footprint();
+        println!(
+            "used-by: checkpoint resumed bit for bit at step {}; {} particles, {:.1} MiB",
+            resumed.steps(),
+            f.particles,
+            f.total_bytes() as f64 / 1048576.0
+        );
+        check(
+            f.particles == positions(&straight).len(),
+            "the footprint counts the particles".into(),
+        );
+        match Simulation::restore(b"not a checkpoint") {
+            Err(CheckpointError::NotACheckpoint { .. }) => check(true, String::new()),
+            other => check(false, format!("garbage restored: {:?}", other.is_ok())),
         }
     }
     // Options a command line or a scene file names: parsed from their names, bad names typed.

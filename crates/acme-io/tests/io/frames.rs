@@ -1077,6 +1077,11 @@ fn progress_reports_time_rate_and_frames_and_refuses_a_bad_end_time() {
         "{msg}"
     );
     assert!(progress.steps_per_second() > 0.0);
+    // Half the simulated time done: the time left is about the time taken so far.
+    let eta = progress
+        .eta_seconds()
+        .expect("an estimate once the run advanced");
+    assert!(eta >= 0.0 && msg.contains("ETA"), "{msg}");
     progress.finish();
 
     for bad in [0.0, -1.0, Real::NAN, Real::INFINITY] {
