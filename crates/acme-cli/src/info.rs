@@ -8,9 +8,9 @@ use acme::sim::TimestepRule;
 
 use crate::CliResult;
 
-/// Cost of one particle-step on the 2-core reference machine (s): the upper ends of the ranges
-/// docs/performance.md measured for many-body scenes, 0.07–0.10 µs in 2D and 0.21–0.27 µs in
-/// 3D. A rough guide: contacts and fracture cost more, a larger machine less.
+/// Cost of one particle-step on the 2-core reference machine (s), used when a step cannot be
+/// timed on a copy: the upper ends of the ranges docs/performance.md measured for many-body
+/// scenes, 0.07–0.10 µs in 2D and 0.21–0.27 µs in 3D.
 const COST_2D: f64 = 0.10e-6;
 const COST_3D: f64 = 0.27e-6;
 
@@ -88,20 +88,32 @@ pub(crate) fn info(args: &InfoArgs) -> CliResult {
     let end = setup.end_time;
     if dt.is_finite() && dt > 0.0 {
         let steps = (end / dt).ceil();
-        let cost = if dim == Dim::Two { COST_2D } else { COST_3D };
-        let seconds = steps * f.particles as f64 * cost;
         println!(
             "end {end:e} s: at least {steps:.0} steps (contacts stiffen and shorten the step)"
         );
+        // The cost of a step measured on this machine, on a copy of the scene (a checkpoint
+        // restored), a few steps after the first (which builds the state): nothing of the
+        // scene itself is run.
+        let per_step = time_steps(sim, 4);
+        let (cost, how) = match per_step {
+            Some(t) => (t, "measured here on a copy, 4 steps".to_string()),
+            None => {
+                let c = if dim == Dim::Two { COST_2D } else { COST_3D };
+                (
+                    c * f.particles as f64,
+                    format!("{:.2} µs per particle-step, docs/performance.md", c * 1e6),
+                )
+            }
+        };
+        let seconds = steps * cost;
         let shown = if seconds < 0.1 {
             "under 0.1 s".to_string()
         } else {
             format!("about {seconds:.1} s")
         };
         println!(
-            "estimated run time: {shown} on 2 cores ({:.2} µs per particle-step, \
-             docs/performance.md)",
-            cost * 1e6
+            "estimated run time: {shown} ({:.3} ms a step before contact, {how})",
+            cost * 1e3
         );
     } else {
         println!("end {end:e} s: nothing bounds the step (no springs and no contact yet)");
@@ -119,6 +131,22 @@ pub(crate) fn info(args: &InfoArgs) -> CliResult {
         None => println!("frames: none"),
     }
     Ok(())
+}
+
+/// Seconds per step of a copy of `sim` (restored from its checkpoint): the median of `n`
+/// steps after a first that builds the step's state; `None` when the copy cannot be made or
+/// stepped (the estimate then falls back to the documented cost).
+fn time_steps(sim: &acme::sim::Simulation, n: usize) -> Option<f64> {
+    let mut copy = acme::sim::Simulation::restore(&sim.save().ok()?).ok()?;
+    copy.step().ok()?;
+    let mut times = Vec::with_capacity(n);
+    for _ in 0..n {
+        let t = std::time::Instant::now();
+        copy.step().ok()?;
+        times.push(t.elapsed().as_secs_f64());
+    }
+    times.sort_by(f64::total_cmp);
+    times.get(n / 2).copied()
 }
 
 fn rule_name(rule: &TimestepRule) -> &'static str {
