@@ -37,9 +37,9 @@ use acme::io::{Camera, FrameBody, FrameOptions, FrameWriter, render_png, write_p
 use acme::prelude::*;
 use clap::Parser;
 
-const RADIUS: Real = 0.05;
-const YOUNG: Real = 1e6;
-const DENSITY: Real = 1100.0;
+#[path = "setup/two_circles.rs"]
+mod setup;
+use setup::{DENSITY, RADIUS, TwoCircles, YOUNG, two_circles};
 
 /// Two discs collide head-on, with the thesis's 4-stencil and with acme's 4 + 4; prints the
 /// deformation by distance from the contact point.
@@ -64,30 +64,6 @@ struct Args {
 struct Run {
     name: &'static str,
     stencil: Stencil,
-}
-
-/// A disc of the run's stencil (modern mode embeds its surface at half a cell: a curve's
-/// patches carry their length, the contact gives them the plate's thickness l).
-fn disc(
-    name: &str,
-    color: [u8; 3],
-    centre: DVec2,
-    v: Real,
-    cells: usize,
-    run: &Run,
-) -> Result<BodyBuilder, Box<dyn Error>> {
-    let material = Material::builder(name)
-        .color(color)
-        .density(DENSITY)
-        .young_modulus(YOUNG)
-        .restitution(1.0)
-        .build()?;
-    Ok(
-        Body::builder(&Solid::from_shell(Circle::new(centre, RADIUS)?), &material)
-            .cells(cells)
-            .stencil(run.stencil)
-            .velocity(Vector::new(v, 0.0, 0.0)),
-    )
 }
 
 /// Distance bins, in units of R, from the contact point.
@@ -241,33 +217,20 @@ struct Outcome {
 }
 
 fn run(args: &Args, run: &Run) -> Result<Outcome, Box<dyn Error>> {
-    let v = args.speed;
-    let l = 2.0 * RADIUS / args.cells as Real;
-    let gap = 0.5 * l;
-    let ca = DVec2::new(-(RADIUS + 0.5 * gap), 0.0);
-    let cb = DVec2::new(RADIUS + 0.5 * gap, 0.0);
-    let extent = Vector::new(3.0 * RADIUS, 1.5 * RADIUS, 0.0);
-    let mut sim = Simulation::new(
-        Scene::with_extents(Dim::Two, (-extent, extent))?,
-        SimConfig::modern(),
-    )?;
-    let ha = sim.add_body(&disc("left", [220, 60, 50], ca, 0.5 * v, args.cells, run)?)?;
-    let hb = sim.add_body(&disc(
-        "right",
-        [50, 110, 220],
-        cb,
-        -0.5 * v,
-        args.cells,
-        run,
-    )?)?;
+    // Set-up: two discs half a cell apart (examples/setup/two_circles.rs, the same scenes as
+    // examples/scenes/two_circles.ron and two_circles_4stencil.ron).
+    let TwoCircles {
+        mut sim,
+        handles: [ha, hb],
+        gap,
+        end,
+        after_contact,
+        ..
+    } = two_circles(args.cells, args.speed, run.stencil)?;
     let particles = sim.scene().iter().map(|(_, b)| b.particle_count()).sum();
     let springs = sim.scene().iter().map(|(_, b)| b.spring_count()).sum();
 
     let dir = args.out.join(run.name);
-    // Hertz-like estimate of the contact time, only to size the run: 2D discs ring for about
-    // a few transits of the sound speed across a diameter.
-    let c0 = (YOUNG / DENSITY).sqrt();
-    let end = 12.0 * RADIUS / c0 + gap / v;
     // 41 evenly spaced frames, plain text and VTK; an earlier run's frames are replaced.
     let mut options = RecorderOptions::new(FrameSchedule::evenly(end, 41));
     options.overwrite = true;
@@ -315,7 +278,7 @@ fn run(args: &Args, run: &Run) -> Result<Outcome, Box<dyn Error>> {
         }
         recorder.record(&sim)?;
         // Well after separation there is nothing more to see.
-        if t_off.is_some_and(|t| rep.time > t + 0.2 * end) {
+        if t_off.is_some_and(|t| rep.time > t + after_contact) {
             break;
         }
     }

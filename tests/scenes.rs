@@ -15,6 +15,8 @@ mod dent_setup;
 mod egg_shell_setup;
 #[path = "../examples/setup/shatter.rs"]
 mod shatter_setup;
+#[path = "../examples/setup/two_circles.rs"]
+mod two_circles_setup;
 #[path = "../examples/setup/two_spheres.rs"]
 mod two_spheres_setup;
 
@@ -85,6 +87,30 @@ fn two_spheres_ron_is_the_example_at_its_defaults() {
         }
     );
     assert_same(s.simulation, ex.sim, 2);
+}
+
+#[test]
+fn two_circles_rons_are_the_examples_two_runs_at_its_defaults() {
+    let mut springs = Vec::new();
+    for (name, stencil) in [
+        ("two_circles", Stencil::FaceDiagonal),
+        ("two_circles_4stencil", Stencil::Axis),
+    ] {
+        let s = setup(name);
+        let ex = two_circles_setup::two_circles(61, 1.0, stencil).unwrap();
+        assert_eq!(s.end_time.to_bits(), ex.end.to_bits(), "{name}");
+        frames_evenly(&s, 41);
+        springs.push(
+            s.simulation
+                .scene()
+                .iter()
+                .map(|(_, b)| b.spring_count())
+                .sum::<usize>(),
+        );
+        assert_same(s.simulation, ex.sim, 3);
+    }
+    // The 4-stencil has the axis springs only: about half the 4 + 4's.
+    assert!(springs[1] < springs[0] * 6 / 10, "{springs:?}");
 }
 
 #[test]
