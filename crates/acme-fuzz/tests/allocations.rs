@@ -3,6 +3,7 @@
 //! contact scene after warm-up; events and frames aside, the count must be zero. (Here rather
 //! than in acme-sim because acme-sim forbids unsafe code, which an allocator needs.)
 
+use acme_collide::Obstacle;
 use acme_core::{Body, Material, Scene};
 use acme_fuzz::alloc::{Counting, allocations};
 use acme_shape::{Dim, Solid, Sphere, Vector};
@@ -73,4 +74,54 @@ fn a_damped_contact_step_allocates_only_to_grow_its_loading_curve() {
     // 70 loading steps at most so far: the curve doubled at most 7 times in all, so no
     // more than 3 times in these 50.
     assert!(total <= 3, "{total} allocations in 50 steps: {per_step:?}");
+}
+
+/// A sphere pressed onto a floor (the obstacle stage's patches, entry faces and pair damping):
+/// once the contact is under way a step allocates nothing, but for the rare step where the
+/// growing contact outgrows a map (its memory doubles, so that happens a few times a contact).
+#[test]
+fn a_steady_obstacle_contact_step_allocates_nothing() {
+    let rubber = Material::builder("rubber")
+        .density(1100.0)
+        .young_modulus(10e6)
+        .build()
+        .unwrap();
+    let mut sim = Simulation::new(Scene::new(Dim::Three), SimConfig::modern()).unwrap();
+    let ball = Solid::from_shell(Sphere::new(Vector::new(0.0, 0.0, 0.0102), 0.01).unwrap());
+    sim.add_body(
+        &Body::builder(&ball, &rubber)
+            .cells(9)
+            .velocity(Vector::new(0.0, 0.0, -1.0)),
+    )
+    .unwrap();
+    sim.add_obstacle(Obstacle::HalfSpace {
+        point: Vector::ZERO,
+        normal: Vector::Z,
+    })
+    .unwrap();
+    let _turn = SERIAL
+        .lock()
+        .unwrap_or_else(std::sync::PoisonError::into_inner);
+    while sim.step().unwrap().obstacle_force <= 0.0 {}
+    for _ in 0..20 {
+        sim.step().unwrap();
+    }
+    sim.drain_events();
+    let per_step: Vec<usize> = (0..50)
+        .map(|_| {
+            let before = allocations();
+            let r = sim.step().unwrap();
+            assert!(
+                r.obstacle_force > 0.0,
+                "the ball must still touch the floor"
+            );
+            allocations() - before
+        })
+        .collect();
+    println!("allocations per steady floor step: {per_step:?}");
+    let growing = per_step.iter().filter(|&&n| n > 0).count();
+    assert!(
+        growing <= 2,
+        "{growing} of 50 steps allocated: {per_step:?}"
+    );
 }

@@ -562,6 +562,7 @@ impl Simulation {
             (&sliders_then, &mut c.sliders),
             &mut c.obstacle_entries,
             &mut c.ledger,
+            &mut self.pipeline.obstacle_scratch,
             &self.config,
             dt,
             &mut touching,

@@ -61,11 +61,18 @@ pub(crate) fn tolerance(config: &SimConfig, bodies: &BodySet) -> Result<Real, Si
     match config.contact {
         ContactModel::Bumper { tolerance: Some(t) } => Ok(t),
         _ => {
-            let sizes: Vec<Real> = bodies.iter().map(|(_, b)| b.cell_size).collect();
-            if sizes.is_empty() {
-                return Ok(1.0);
+            // The thesis's rule, the largest cell size (1 without bodies), found without a
+            // list of the sizes (a step allocates nothing); a bad size is named with its index
+            // by `classic_tolerance`.
+            let sizes = || bodies.iter().map(|(_, b)| b.cell_size);
+            if sizes().all(|l| l.is_finite() && l > 0.0) {
+                Ok(sizes()
+                    .fold(None, |m: Option<Real>, l| Some(m.map_or(l, |m| m.max(l))))
+                    .unwrap_or(1.0))
+            } else {
+                let all: Vec<Real> = sizes().collect();
+                Ok(classic_tolerance(&all)?)
             }
-            Ok(classic_tolerance(&sizes)?)
         }
     }
 }

@@ -31,6 +31,8 @@ pub(crate) struct Pipeline {
     pub(crate) hold: timestep::StepHold,
     /// The contacts of the pass being made (the lists' memory, reused).
     pub(crate) touching: crate::state::Touching,
+    /// The obstacle stage's buffers.
+    pub(crate) obstacle_scratch: obstacles::ObstacleScratch,
     /// An empty slider map with the memory of an earlier pass's, for the next pass to fill.
     pub(crate) spare_sliders:
         std::collections::HashMap<crate::state::SliderKey, crate::friction::Slider>,
@@ -57,6 +59,7 @@ impl Pipeline {
             hold: timestep::StepHold::default(),
             touching: Default::default(),
             spare_sliders: Default::default(),
+            obstacle_scratch: Default::default(),
         })
     }
 }

@@ -35,40 +35,58 @@ pub(crate) fn obstacle_contacts(
     sliders: (&HashMap<SliderKey, Slider>, &mut HashMap<SliderKey, Slider>),
     entries: &mut ObstacleEntries,
     ledger: &mut ContactLedger,
+    scratch: &mut ObstacleScratch,
     config: &SimConfig,
     dt: Real,
     touching: &mut Touching,
 ) -> Result<(), SimError> {
-    let (sliders_then, sliders_now) = sliders;
-    let ObstacleEntries {
-        patches: entries_then,
-        particles: deep_then,
-    } = std::mem::take(entries);
-    let (entries_now, deep_now) = (&mut entries.patches, &mut entries.particles);
-    let mut deep: Vec<(usize, Vector)> = Vec::new();
     ledger
         .obstacle_loads
         .resize(obstacles.len(), Reaction::default());
     if obstacles.is_empty() {
+        entries.patches.clear();
+        entries.particles.clear();
         return Ok(());
     }
+    let (sliders_then, sliders_now) = sliders;
+    // Last pass's entry faces are read while this pass's go into the spare maps, swapped back
+    // at the end (their memory kept from pass to pass).
+    let ObstacleScratch {
+        spare_entries,
+        deep,
+        live,
+        offsets_now,
+        pushes,
+    } = scratch;
+    std::mem::swap(entries, spare_entries);
+    let ObstacleEntries {
+        patches: entries_then,
+        particles: deep_then,
+    } = &*spare_entries;
+    entries.patches.clear();
+    entries.particles.clear();
+    let (entries_now, deep_now) = (&mut entries.patches, &mut entries.particles);
+    deep.clear();
     let d_t = tolerance(config, bodies)?;
     let damping = config.damping;
     let beta = match config.contact {
         ContactModel::Surface { beta } => Some(beta),
         ContactModel::Bumper { .. } => None,
     };
-    let mut live: HashSet<ObstacleKey> = HashSet::new();
+    live.clear();
     let offsets_on = config.mode == Mode::Modern;
-    let mut offsets_now: HashMap<ObstacleKey, (Real, Real)> = HashMap::new();
+    offsets_now.clear();
     for (h, body) in bodies.iter() {
         let surface = beta.is_some() && !body.surface.is_empty();
         let st = states.get_mut(h).expect("state of a live body");
         let e = body.material.restitution();
         if surface && (st.patches.len() != body.surface.len() || st.patch_pos.is_empty()) {
-            st.patches = body.surface.current_patches(&body.particles);
-            st.patch_pos = st.patches.iter().map(|p| p.centroid).collect();
-            st.patch_ids = (0..st.patches.len() as u32).collect();
+            body.surface
+                .current_patches_into(&body.particles, &mut st.patches);
+            st.patch_pos.clear();
+            st.patch_pos.extend(st.patches.iter().map(|p| p.centroid));
+            st.patch_ids.clear();
+            st.patch_ids.extend(0..st.patches.len() as u32);
         }
         // The broadphase: the box of what can touch (the patches, or the particles with their
         // bumpers' reach), and the obstacles it is certainly beyond are skipped.
@@ -95,7 +113,7 @@ pub(crate) fn obstacle_contacts(
             let mut load = Reaction::default();
             if surface {
                 let kappa = beta.unwrap_or(1.0) * body.material.young_modulus() / body.cell_size;
-                let mut pushes: Vec<(usize, Vector, Real)> = Vec::new();
+                pushes.clear();
                 let mut f_el = 0.0;
                 let mut normal_sum = Vector::ZERO;
                 for (pi, patch) in st.patches.iter().enumerate() {
@@ -221,7 +239,7 @@ pub(crate) fn obstacle_contacts(
                 // Elastic on the patches, the damping on the centre of mass (contact.rs,
                 // `centre_damping`).
                 let mut total = Vector::ZERO;
-                for (pi, f, k) in pushes {
+                for &mut (pi, f, k) in pushes.iter_mut() {
                     total += f;
                     body.surface.spread(pi, f, &mut st.force);
                     for (c, w) in body.surface.corners[pi]
@@ -297,6 +315,21 @@ pub(crate) fn obstacle_contacts(
     }
     // A particle that left the obstacle starts its next contact afresh.
     bumpers.history.retain(|k, _| live.contains(k));
-    bumpers.offsets = offsets_now;
+    std::mem::swap(&mut bumpers.offsets, offsets_now);
     Ok(())
+}
+
+/// Buffers of [`obstacle_contacts`], reused from pass to pass.
+#[derive(Default)]
+pub(crate) struct ObstacleScratch {
+    /// The entry faces of the last pass while this pass's are written.
+    spare_entries: ObstacleEntries,
+    /// The particles of one body deeper than half a cell inside one obstacle, and their push.
+    deep: Vec<(usize, Vector)>,
+    /// The particle bumpers in contact this pass.
+    live: HashSet<ObstacleKey>,
+    /// The bumper offsets of this pass, swapped with the state's at the end.
+    offsets_now: HashMap<ObstacleKey, (Real, Real)>,
+    /// The patch pushes of one body against one obstacle.
+    pushes: Vec<(usize, Vector, Real)>,
 }
