@@ -99,7 +99,17 @@ fn two_circles_rons_are_the_examples_two_runs_at_its_defaults() {
         let s = setup(name);
         let ex = two_circles_setup::two_circles(61, 1.0, stencil).unwrap();
         assert_eq!(s.end_time.to_bits(), ex.end.to_bits(), "{name}");
+        assert_eq!(
+            s.stop_after_contact.map(f64::to_bits),
+            Some(ex.after_contact.to_bits()),
+            "{name}"
+        );
         frames_evenly(&s, 41);
+        // Half a cell apart.
+        for h in ex.handles {
+            let body = s.simulation.scene().get(h).unwrap();
+            assert!((ex.gap - 0.5 * body.cell_size).abs() < 1e-15, "{name}");
+        }
         springs.push(
             s.simulation
                 .scene()
@@ -181,12 +191,49 @@ fn example_run(sim: &mut Simulation, end: f64) -> Tally {
     tally
 }
 
+/// Steps `sim` as the two_circles example does: until `end`, or more than `after_contact`
+/// after the contact between the discs ends.
+fn two_circles_run(sim: &mut Simulation, end: f64, after_contact: f64) {
+    let (mut touched, mut ended) = (false, None);
+    while sim.time() < end {
+        let rep = sim.step().unwrap();
+        if rep.contact_force > 0.0 {
+            (touched, ended) = (true, None);
+        } else if touched && ended.is_none() {
+            ended = Some(rep.time);
+        }
+        if ended.is_some_and(|t| rep.time > t + after_contact) {
+            break;
+        }
+    }
+}
+
 /// Release-sized: each scene file run to its end prints the example's figures (the impact
 /// table, the energy account, the events, the pieces). About 10 minutes in release:
 /// `cargo test --release -p acme --test acme scenes:: -- --ignored`.
 #[test]
-#[ignore = "release-sized: runs four example scenes to their end"]
+#[ignore = "release-sized: runs six example scenes to their end"]
 fn scene_files_print_the_examples_figures() {
+    // two_circles, both runs: stopped at the same step after the contact, the energy account.
+    for (name, stencil) in [
+        ("two_circles", Stencil::FaceDiagonal),
+        ("two_circles_4stencil", Stencil::Axis),
+    ] {
+        let summary = run_to_end(setup(name));
+        let mut ex = two_circles_setup::two_circles(61, 1.0, stencil).unwrap();
+        two_circles_run(&mut ex.sim, ex.end, ex.after_contact);
+        assert!(
+            ex.sim.time() < ex.end,
+            "{name}: the run stops after the contact"
+        );
+        assert_eq!(summary.steps, ex.sim.steps(), "{name}");
+        assert_eq!(
+            summary.reports,
+            [ReportOutcome::Energy(ex.sim.work())],
+            "{name}"
+        );
+    }
+
     // two_spheres: the impact beside Hertz and the energy account.
     let summary = run_to_end(setup("two_spheres"));
     let mut ex = two_spheres_setup::two_spheres(20, true, Mode::Modern, 1.0, None).unwrap();

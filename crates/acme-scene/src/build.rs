@@ -30,6 +30,9 @@ pub struct Setup {
     pub names: Names,
     /// The simulated time the run ends at (s).
     pub end_time: Real,
+    /// The run stops this long (s) after the contact between bodies ends, if that is sooner
+    /// than `end_time`; `None`: it goes to `end_time`.
+    pub stop_after_contact: Option<Real>,
     /// The frames and pictures to write; `None` for none.
     pub frames: Option<FrameSetup>,
     /// What the summary reports, in order.
@@ -484,6 +487,16 @@ impl SceneFile {
                 format!("the end time must be positive and finite (s), got {end}"),
             ));
         }
+        if let Some(delay) = self.stop_after_contact
+            && !(delay.is_finite() && delay >= 0.0)
+        {
+            return Err(ctx.invalid(
+                &root.field("stop_after_contact"),
+                format!(
+                    "the time after the contact must be finite and not negative (s), got {delay}"
+                ),
+            ));
+        }
         let frames = self
             .frames
             .as_ref()
@@ -500,6 +513,7 @@ impl SceneFile {
             simulation: sim,
             names,
             end_time: end,
+            stop_after_contact: self.stop_after_contact,
             frames,
             reports,
             edits,

@@ -46,6 +46,12 @@ pub struct SceneFile {
     pub holds: Vec<HoldEntry>,
     /// The simulated time the run ends at (s): it steps while the time is below it.
     pub end: Real,
+    /// Stops the run this long (s) after the contact between bodies ends, if that comes before
+    /// `end`: at the first step more than this after the last step with a contact force
+    /// (a contact that starts again waits for its own end). Default none: the run goes to
+    /// `end`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub stop_after_contact: Option<Real>,
     /// The frames to write. Default none.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub frames: Option<FramesEntry>,

@@ -101,6 +101,8 @@ pub struct Run {
     sim: Simulation,
     names: Names,
     end: Real,
+    /// When the contact between bodies ended, and how long after it the run stops.
+    watch: ContactWatch,
     recorder: Recorder,
     /// The recorder's options (a resumed run's recorder is opened again with them).
     options: RecorderOptions,
@@ -129,6 +131,7 @@ impl Run {
             simulation,
             names,
             end_time,
+            stop_after_contact,
             frames,
             reports,
             edits,
@@ -147,6 +150,7 @@ impl Run {
             sim: simulation,
             names,
             end: end_time,
+            watch: ContactWatch::new(stop_after_contact),
             recorder: match recorder {
                 Ok(r) => r,
                 Err(e) => {
@@ -231,6 +235,7 @@ impl Run {
     pub fn step(&mut self) -> Result<StepReport, SceneError> {
         self.apply_due_edits()?;
         let report = self.sim.step().map_err(|e| self.fail("step", e))?;
+        self.watch.observe(&report);
         for k in 0..self.meters.len() {
             let (i, meter) = &mut self.meters[k];
             let i = *i;
@@ -261,6 +266,7 @@ impl Run {
             sim,
             names: self.names.clone(),
             end: self.end,
+            watch: self.watch,
             options: self.options,
             recorder: self.recorder.state(),
             pictures: self.pictures.clone(),
@@ -346,6 +352,7 @@ impl Run {
             sim,
             names: saved.names,
             end: saved.end,
+            watch: saved.watch,
             recorder,
             options: saved.options,
             pictures: saved.pictures,
@@ -367,10 +374,11 @@ impl Run {
         self.end = end;
     }
 
-    /// True once the simulated time has reached the end time.
+    /// True once the simulated time has reached the end time, or the scene's
+    /// `stop_after_contact` has passed since the contact between bodies ended.
     #[must_use]
     pub fn is_done(&self) -> bool {
-        self.sim.time() >= self.end
+        self.sim.time() >= self.end || self.watch.stopped
     }
 
     /// The simulation (to draw progress, write a checkpoint, look at the bodies).
@@ -493,7 +501,45 @@ impl Run {
 
 /// Options for a recorder that writes nothing (a scene without frames).
 /// The format of [`Run::save`]'s bytes (the simulation's checkpoint inside has its own).
-const RUN_FORMAT: u32 = 1;
+/// Format 2 added the contact watch (`stop_after_contact`).
+const RUN_FORMAT: u32 = 2;
+
+/// Watches the contact force between bodies for `stop_after_contact`: the run stops at the
+/// first step more than `delay` after the last step with a contact force.
+#[derive(Clone, Copy, Debug, serde::Serialize, serde::Deserialize)]
+struct ContactWatch {
+    /// `stop_after_contact` (s); `None`: the watch never stops the run.
+    delay: Option<Real>,
+    /// A contact force has been seen.
+    touched: bool,
+    /// The time of the first step without a contact force since the last one with it.
+    ended: Option<Real>,
+    /// The delay has passed since the contact ended.
+    stopped: bool,
+}
+
+impl ContactWatch {
+    fn new(delay: Option<Real>) -> Self {
+        Self {
+            delay,
+            touched: false,
+            ended: None,
+            stopped: false,
+        }
+    }
+
+    fn observe(&mut self, report: &StepReport) {
+        if report.contact_force > 0.0 {
+            self.touched = true;
+            self.ended = None;
+        } else if self.touched && self.ended.is_none() {
+            self.ended = Some(report.time);
+        }
+        if let (Some(delay), Some(ended)) = (self.delay, self.ended) {
+            self.stopped |= report.time > ended + delay;
+        }
+    }
+}
 
 /// A run's state: [`Run`]'s fields, the simulation as its checkpoint.
 #[derive(serde::Serialize, serde::Deserialize)]
@@ -502,6 +548,7 @@ struct SavedRun {
     sim: Vec<u8>,
     names: Names,
     end: Real,
+    watch: ContactWatch,
     options: RecorderOptions,
     recorder: acme_io::RecorderState,
     pictures: Vec<(String, PngOptions)>,

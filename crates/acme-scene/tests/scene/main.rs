@@ -5,12 +5,14 @@
 //! - `shapes`: every shape kind a scene file can give builds the body the API builds.
 //! - `edits`: edits between steps keep the simulation consistent.
 //! - `documents`: documents round-trip through RON; holds, moving obstacles, frames.
+//! - `stop`: `stop_after_contact` ends the run a fixed time after the contact ends.
 
 mod documents;
 mod edits;
 mod errors;
 mod resume;
 mod shapes;
+mod stop;
 
 /// A scene document with these materials and bodies and `rest` (more fields), ending at
 /// `end`.
