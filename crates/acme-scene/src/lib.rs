@@ -12,7 +12,8 @@
 //!   column, the field path (`bodies[1].shape.radius`) and what was expected — the acme API's
 //!   own errors too, for entries it refuses.
 //! - [`SceneFile::build`] → [`Setup`]: the [`Simulation`](acme_sim::Simulation) with its
-//!   bodies inserted by name, obstacles and holds; the end time; the frame options; the
+//!   bodies inserted by name, obstacles and holds; the end time (and `stop_after_contact`,
+//!   to stop a fixed time after the contact ends); the frame options; the
 //!   reports; the edits.
 //! - [`Run`]: steps a setup one step at a time (a caller can draw progress or save between
 //!   steps), applying the edits when their time comes, recording frames and gathering the
