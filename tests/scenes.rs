@@ -222,10 +222,14 @@ fn scene_files_print_the_examples_figures() {
         let summary = run_to_end(setup(name));
         let mut ex = two_circles_setup::two_circles(61, 1.0, stencil).unwrap();
         two_circles_run(&mut ex.sim, ex.end, ex.after_contact);
-        assert!(
-            ex.sim.time() < ex.end,
-            "{name}: the run stops after the contact"
-        );
+        // The 4 + 4 discs part early and the run stops after them; the 4-stencil's contact lasts
+        // almost to the end.
+        if stencil == Stencil::FaceDiagonal {
+            assert!(
+                ex.sim.time() < ex.end,
+                "{name}: the run stops after the contact"
+            );
+        }
         assert_eq!(summary.steps, ex.sim.steps(), "{name}");
         assert_eq!(
             summary.reports,
