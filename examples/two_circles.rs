@@ -225,7 +225,6 @@ fn run(args: &Args, run: &Run) -> Result<Outcome, Box<dyn Error>> {
         gap,
         end,
         after_contact,
-        ..
     } = two_circles(args.cells, args.speed, run.stencil)?;
     let particles = sim.scene().iter().map(|(_, b)| b.particle_count()).sum();
     let springs = sim.scene().iter().map(|(_, b)| b.spring_count()).sum();
