@@ -5,6 +5,12 @@ use std::error::Error;
 
 use acme::prelude::*;
 
+// Each set-up stands alone for its example; tests/scenes.rs includes both that load this.
+#[allow(clippy::duplicate_mod)]
+#[path = "plate_and_ball.rs"]
+mod plate_and_ball;
+use plate_and_ball::plate_and_ball;
+
 /// The plate on the ground and the ball above it, ready to run.
 pub struct Dent {
     /// The simulation at t = 0.
@@ -34,24 +40,16 @@ pub fn dent(cells: usize, speed: f64) -> Result<Dent, Box<dyn Error>> {
         .density(7800.0)
         .young_modulus(2e9)
         .build()?;
-    let (lo, hi) = (
-        Vector::new(-0.06, -0.06, -0.01),
-        Vector::new(0.06, 0.06, 0.06),
-    );
-    let mut sim = Simulation::new(
-        Scene::with_extents(Dim::Three, (lo, hi))?,
-        SimConfig::modern(),
-    )?;
-    let slab = PolyMesh::cuboid(
-        Vector::new(0.0, 0.0, 0.5 * thick),
-        Vector::new(0.5 * side, 0.5 * side, 0.5 * thick),
-    )?;
-    let hp = sim.add_body(&Body::builder(&Solid::from_shell(slab), &plate).cells(cells))?;
-    let ball = Sphere::new(Vector::new(0.0, 0.0, thick + r + 0.5 * l), r)?;
-    let hb = sim.add_body(
-        &Body::builder(&Solid::from_shell(ball), &steel)
-            .cells(((2.0 * r / l).round() as usize).max(3))
-            .velocity(Vector::new(0.0, 0.0, -speed)),
+    let (mut sim, hp, hb) = plate_and_ball(
+        &plate,
+        &steel,
+        (side, thick, r),
+        cells,
+        speed,
+        (
+            Vector::new(-0.06, -0.06, -0.01),
+            Vector::new(0.06, 0.06, 0.06),
+        ),
     )?;
     sim.add_obstacle(Obstacle::HalfSpace {
         point: Vector::ZERO,

@@ -5,6 +5,12 @@ use std::error::Error;
 
 use acme::prelude::*;
 
+// Each set-up stands alone for its example; tests/scenes.rs includes both that load this.
+#[allow(clippy::duplicate_mod)]
+#[path = "plate_and_ball.rs"]
+mod plate_and_ball;
+use plate_and_ball::plate_and_ball;
+
 /// The plate on its two bars and the ball above it, ready to run.
 pub struct Shatter {
     /// The simulation at t = 0.
@@ -37,24 +43,16 @@ pub fn shatter(cells: usize, speed: f64, gc: f64) -> Result<Shatter, Box<dyn Err
         .density(7800.0)
         .young_modulus(5e9)
         .build()?;
-    let (lo, hi) = (
-        Vector::new(-0.07, -0.07, -0.03),
-        Vector::new(0.07, 0.07, 0.05),
-    );
-    let mut sim = Simulation::new(
-        Scene::with_extents(Dim::Three, (lo, hi))?,
-        SimConfig::modern(),
-    )?;
-    let slab = PolyMesh::cuboid(
-        Vector::new(0.0, 0.0, 0.5 * thick),
-        Vector::new(0.5 * side, 0.5 * side, 0.5 * thick),
-    )?;
-    let hp = sim.add_body(&Body::builder(&Solid::from_shell(slab), &glass).cells(cells))?;
-    let ball = Sphere::new(Vector::new(0.0, 0.0, thick + r + 0.5 * l), r)?;
-    let hb = sim.add_body(
-        &Body::builder(&Solid::from_shell(ball), &steel)
-            .cells(((2.0 * r / l).round() as usize).max(3))
-            .velocity(Vector::new(0.0, 0.0, -speed)),
+    let (mut sim, hp, hb) = plate_and_ball(
+        &glass,
+        &steel,
+        (side, thick, r),
+        cells,
+        speed,
+        (
+            Vector::new(-0.07, -0.07, -0.03),
+            Vector::new(0.07, 0.07, 0.05),
+        ),
     )?;
     for x in [-0.04, 0.04] {
         sim.add_obstacle(Obstacle::aabb(

@@ -277,12 +277,7 @@ fn surface_contacts(
     for h in handles.iter() {
         let body = bodies.get(*h).expect("a live body");
         let st = states.get_mut(*h).expect("state of a live body");
-        body.surface
-            .current_patches_into(&body.particles, &mut st.patches);
-        st.patch_pos.clear();
-        st.patch_pos.extend(st.patches.iter().map(|p| p.centroid));
-        st.patch_ids.clear();
-        st.patch_ids.extend(0..st.patches.len() as u32);
+        refresh_patches(body, st);
         search = search.max(body.cell_size);
     }
     {
@@ -492,6 +487,17 @@ fn surface_contacts(
     // Offsets of patches that left contact are forgotten (the old map is next pass's buffer).
     std::mem::swap(patch_offsets, offsets_now);
     Ok(())
+}
+
+/// The body's current patches, their centroids (for the broadphase) and their ids, into the
+/// state's buffers (their memory reused).
+pub(super) fn refresh_patches(body: &Body, st: &mut BodyState) {
+    body.surface
+        .current_patches_into(&body.particles, &mut st.patches);
+    st.patch_pos.clear();
+    st.patch_pos.extend(st.patches.iter().map(|p| p.centroid));
+    st.patch_ids.clear();
+    st.patch_ids.extend(0..st.patches.len() as u32);
 }
 
 /// Which body of a pair a push acts on.

@@ -7,7 +7,9 @@ use acme_collide::{PointCloud, obstacle_contacts as find_obstacle_contacts};
 use acme_core::{BodyHandle, BodySet, Friction, Mode};
 use acme_shape::{Real, Vector};
 
-use super::contact::{Touching, bumper_stiffness, contact_area, patch_motion, tolerance};
+use super::contact::{
+    Touching, bumper_stiffness, contact_area, patch_motion, refresh_patches, tolerance,
+};
 use crate::SimError;
 use crate::config::{ContactModel, SimConfig};
 use crate::contact::{
@@ -81,12 +83,7 @@ pub(crate) fn obstacle_contacts(
         let st = states.get_mut(h).expect("state of a live body");
         let e = body.material.restitution();
         if surface && (st.patches.len() != body.surface.len() || st.patch_pos.is_empty()) {
-            body.surface
-                .current_patches_into(&body.particles, &mut st.patches);
-            st.patch_pos.clear();
-            st.patch_pos.extend(st.patches.iter().map(|p| p.centroid));
-            st.patch_ids.clear();
-            st.patch_ids.extend(0..st.patches.len() as u32);
+            refresh_patches(body, st);
         }
         // The broadphase: the box of what can touch (the patches, or the particles with their
         // bumpers' reach), and the obstacles it is certainly beyond are skipped.
