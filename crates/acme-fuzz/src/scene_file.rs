@@ -219,6 +219,41 @@ pub fn scene_file(src: &mut Source) -> Outcome {
     built.map(|_| ()).map_err(|e| variant(&e))
 }
 
+/// The `simulation` target (issue 14): a short run of a scene made as for [`scene_file`]. A
+/// scene that builds is run for up to 12 steps through [`acme_scene::Run`] (edits applied,
+/// reports gathered, no files), saved as a run checkpoint, restored and stepped once more.
+/// Every step either goes or gives a typed error; the outcome is the first error, if any.
+pub fn simulation(src: &mut Source) -> Outcome {
+    let text = mutated(src);
+    let file = SceneFile::from_str(&text, "fuzz.ron")
+        .map_err(|e| variant(&e))?
+        .with_base_dir("/nonexistent/acme-fuzz");
+    if text.contains("MeshFile") {
+        return Ok(());
+    }
+    let bodies = file.bodies.len()
+        + file
+            .edits
+            .iter()
+            .filter(|e| matches!(e.action, acme_scene::EditAction::AddBody { .. }))
+            .count();
+    let setup = request_stages(4 * bodies.max(1), || file.build()).map_err(|e| variant(&e))?;
+    let steps = 1 + src.index(12);
+    let mut run = acme_scene::Run::new(setup, None, false).map_err(|e| variant(&e))?;
+    for _ in 0..steps {
+        if run.is_done() {
+            break;
+        }
+        run.step().map_err(|e| variant(&e))?;
+    }
+    let saved = run.save().map_err(|e| variant(&e))?;
+    let mut resumed = acme_scene::Run::restore(&saved, None).map_err(|e| variant(&e))?;
+    if !resumed.is_done() {
+        resumed.step().map_err(|e| variant(&e))?;
+    }
+    resumed.finish().map(|_| ()).map_err(|e| variant(&e))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

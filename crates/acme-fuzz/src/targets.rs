@@ -26,7 +26,7 @@ pub type Outcome = Result<(), String>;
 pub type Target = fn(&mut Source) -> Outcome;
 
 /// Every target, by name.
-pub const TARGETS: [(&str, Target); 11] = [
+pub const TARGETS: [(&str, Target); 12] = [
     ("circle", circle),
     ("sphere", sphere),
     ("polygon", polygon),
@@ -38,6 +38,7 @@ pub const TARGETS: [(&str, Target); 11] = [
     ("body_grid", body_grid),
     ("body_builder", body_builder),
     ("scene_file", crate::scene_file::scene_file),
+    ("simulation", crate::scene_file::simulation),
 ];
 
 /// The target called `name`.

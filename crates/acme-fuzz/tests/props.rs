@@ -47,6 +47,7 @@ targets! {
     body_grid: 300,
     body_builder: 200,
     scene_file: 100,
+    simulation: 100,
 }
 
 /// Every target is tested above.
@@ -64,6 +65,7 @@ fn every_target_is_covered() {
         "body_grid",
         "body_builder",
         "scene_file",
+        "simulation",
     ];
     for (name, _) in TARGETS {
         assert!(covered.contains(&name), "{name} has no property test");
