@@ -201,12 +201,21 @@ pub fn scene_file(src: &mut Source) -> Outcome {
     } else {
         mutated(src)
     };
-    let file = SceneFile::from_str(&text, "fuzz.ron")
+    build(&text, true).map(|_| ())
+}
+
+/// Parses `text` (and writes it back as RON when `round_trip`) and builds it under the budget:
+/// `None` for a document naming a mesh file, which is parsed but not built (building reads the
+/// file system, which the harness does not model).
+fn build(text: &str, round_trip: bool) -> Result<Option<acme_scene::Setup>, String> {
+    let file = SceneFile::from_str(text, "fuzz.ron")
         .map_err(|e| variant(&e))?
         .with_base_dir("/nonexistent/acme-fuzz");
-    let _ = file.to_ron();
+    if round_trip {
+        let _ = file.to_ron();
+    }
     if text.contains("MeshFile") {
-        return Ok(());
+        return Ok(None);
     }
     // Each body is built in four budgeted steps (see `body_builder`).
     let bodies = file.bodies.len()
@@ -216,7 +225,7 @@ pub fn scene_file(src: &mut Source) -> Outcome {
             .filter(|e| matches!(e.action, acme_scene::EditAction::AddBody { .. }))
             .count();
     let built = request_stages(4 * bodies.max(1), || file.build());
-    built.map(|_| ()).map_err(|e| variant(&e))
+    built.map(Some).map_err(|e| variant(&e))
 }
 
 /// The `simulation` target (issue 14): a short run of a scene made as for [`scene_file`]. A
@@ -225,19 +234,9 @@ pub fn scene_file(src: &mut Source) -> Outcome {
 /// Every step either goes or gives a typed error; the outcome is the first error, if any.
 pub fn simulation(src: &mut Source) -> Outcome {
     let text = mutated(src);
-    let file = SceneFile::from_str(&text, "fuzz.ron")
-        .map_err(|e| variant(&e))?
-        .with_base_dir("/nonexistent/acme-fuzz");
-    if text.contains("MeshFile") {
+    let Some(setup) = build(&text, false)? else {
         return Ok(());
-    }
-    let bodies = file.bodies.len()
-        + file
-            .edits
-            .iter()
-            .filter(|e| matches!(e.action, acme_scene::EditAction::AddBody { .. }))
-            .count();
-    let setup = request_stages(4 * bodies.max(1), || file.build()).map_err(|e| variant(&e))?;
+    };
     let steps = 1 + src.index(12);
     let mut run = acme_scene::Run::new(setup, None, false).map_err(|e| variant(&e))?;
     for _ in 0..steps {
