@@ -85,11 +85,14 @@ pub(crate) fn info(args: &InfoArgs) -> CliResult {
         "stable step: 2/ω_max = {bound:.4e} s; the {} rule steps about {dt:.4e} s before contact",
         rule_name(&sim.config().timestep)
     );
-    let end = setup.end_time;
+    // The scene's `end`, or sooner when `stop_after_contact` stops the run after the contact.
+    let estimate = setup.estimate_end();
+    println!("{estimate}");
+    let end = estimate.time;
     if dt.is_finite() && dt > 0.0 {
         let steps = (end / dt).ceil();
         println!(
-            "end {end:e} s: at least {steps:.0} steps (contacts stiffen and shorten the step)"
+            "to {end:.4e} s: at least {steps:.0} steps (contacts stiffen and shorten the step)"
         );
         // The cost of a step measured on this machine, on a copy of the scene (a checkpoint
         // restored), a few steps after the first (which builds the state): nothing of the
@@ -116,7 +119,7 @@ pub(crate) fn info(args: &InfoArgs) -> CliResult {
             cost * 1e3
         );
     } else {
-        println!("end {end:e} s: nothing bounds the step (no springs and no contact yet)");
+        println!("to {end:.4e} s: nothing bounds the step (no springs and no contact yet)");
     }
     match &setup.frames {
         Some(frames) => println!(

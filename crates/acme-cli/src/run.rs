@@ -132,10 +132,12 @@ fn drive(
 ) -> CliResult {
     let started = Instant::now();
     let first_step = run.simulation().steps();
-    let mut progress = Progress::new(run.end_time(), ProgressOptions { quiet })?;
+    let mut progress = Progress::new(run.expected_end(), ProgressOptions { quiet })?;
     while !run.is_done() {
         let report = run.step()?;
         series.push(Row::of(run.simulation(), &report))?;
+        // With `stop_after_contact`, the end comes sooner once the contact has ended.
+        progress.set_end_time(run.expected_end());
         progress.update(report.step, report.time);
         if let Some(c) = &mut checkpoints {
             c.maybe_write(&run, &mut series)?;

@@ -47,6 +47,40 @@ fn info_says_what_the_scene_holds_without_running_it() {
         "{out}"
     );
     assert!(out.contains("estimated run time"), "{out}");
+    // No `stop_after_contact`: the scene's end, and the contact it expects.
+    assert!(out.contains("end 1.5e-3 s (the scene's `end`)"), "{out}");
+    assert!(out.contains("first contact expected at"), "{out}");
+}
+
+#[test]
+fn info_estimates_the_end_of_a_run_that_stops_after_the_contact() {
+    let scene = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../examples/scenes/two_circles.ron"
+    );
+    let o = acme(&["info", scene]);
+    let (out, err) = text(&o);
+    assert!(o.status.success(), "{err}");
+    // The discs meet after the gap closes (0.82 ms) and part after the 2D contact spring's
+    // 10.4 ms; the run stops `stop_after_contact` (4.14 ms) later, before `end` (20.7 ms).
+    let line = out
+        .lines()
+        .find(|l| l.starts_with("expected end "))
+        .unwrap_or_else(|| panic!("{out}"));
+    let t: f64 = line["expected end ".len()..]
+        .split(' ')
+        .next()
+        .unwrap()
+        .parse()
+        .unwrap();
+    assert!((t - 15.40e-3).abs() < 0.01e-3, "{line}");
+    assert!(
+        line.contains("before the scene's `end` 2.0719420873279944e-2 s"),
+        "{line}"
+    );
+    assert!(out.contains("2D contact spring"), "{out}");
+    // The steps are counted to the expected end.
+    assert!(out.contains(&format!("to {t:.4e} s: at least")), "{out}");
 }
 
 #[test]

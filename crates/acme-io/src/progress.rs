@@ -120,6 +120,21 @@ impl Progress {
         self.redraw();
     }
 
+    /// Moves the end the bar runs to (s): a run that learns it will stop sooner (the contact
+    /// it waits for has ended) shows its real end and ETA from then on. A value that is not
+    /// positive and finite is ignored.
+    pub fn set_end_time(&mut self, end_time: Real) {
+        if end_time.is_finite() && end_time > 0.0 {
+            self.end_time = end_time;
+        }
+    }
+
+    /// The end the bar runs to (s).
+    #[must_use]
+    pub fn end_time(&self) -> Real {
+        self.end_time
+    }
+
     /// Reports how many frames have been written so far.
     pub fn set_frames_written(&mut self, frames: u64) {
         self.frames = frames;

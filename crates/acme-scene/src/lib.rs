@@ -66,6 +66,7 @@ mod build;
 mod document;
 mod edit;
 mod error;
+mod estimate;
 mod mesh_file;
 mod parse;
 mod path;
@@ -81,5 +82,6 @@ pub use document::{
 };
 pub use edit::{Edit, EditError, Names, ScheduledEdit};
 pub use error::{Cause, Location, SceneError};
+pub use estimate::{ContactEstimate, ContactModel, EndBasis, EndEstimate};
 pub use run::{Report, ReportOutcome, Run, RunSummary};
 pub use shape::{PatchEntry, ProfileEntry, ShapeEntry, Vec2, Vec3};

@@ -381,6 +381,18 @@ impl Run {
         self.sim.time() >= self.end || self.watch.stopped
     }
 
+    /// The time the run is now known to end at (s): the end time, or, once the contact
+    /// between bodies has ended under the scene's `stop_after_contact`, that long after the
+    /// contact's end if that is sooner (a contact that starts again puts it back to the end
+    /// time until it ends). A progress bar's ETA uses it.
+    #[must_use]
+    pub fn expected_end(&self) -> Real {
+        match (self.watch.delay, self.watch.ended) {
+            (Some(delay), Some(ended)) => (ended + delay).min(self.end),
+            _ => self.end,
+        }
+    }
+
     /// The simulation (to draw progress, write a checkpoint, look at the bodies).
     #[must_use]
     pub fn simulation(&self) -> &Simulation {

@@ -1064,6 +1064,31 @@ fn two_spheres_and_two_circles_render_for_a_person() {
 // ---------------------------------------------------------------- progress
 
 #[test]
+fn progress_eta_follows_a_moved_end_time() {
+    let mut progress = Progress::hidden(2.0e-3).unwrap();
+    progress.update(0, 0.0);
+    std::thread::sleep(std::time::Duration::from_millis(20));
+    progress.update(500, 1.0e-3);
+    let to_end = progress.eta_seconds().unwrap();
+    // The run learns it stops at 1.5 ms: half the simulated time left, so half the ETA.
+    progress.set_end_time(1.5e-3);
+    assert_eq!(progress.end_time(), 1.5e-3);
+    let sooner = progress.eta_seconds().unwrap();
+    assert!(
+        (sooner / to_end - 0.5).abs() < 0.02,
+        "{sooner} s against {to_end} s"
+    );
+    assert!(progress.message().contains("/ 1.5000e-3 s"));
+    // At the end: nothing left. A bad end is ignored.
+    progress.set_end_time(1.0e-3);
+    assert_eq!(progress.eta_seconds(), Some(0.0));
+    for bad in [0.0, -1.0, Real::NAN, Real::INFINITY] {
+        progress.set_end_time(bad);
+        assert_eq!(progress.end_time(), 1.0e-3);
+    }
+}
+
+#[test]
 fn progress_reports_time_rate_and_frames_and_refuses_a_bad_end_time() {
     let mut progress = Progress::hidden(2.0e-3).unwrap();
     assert!(progress.is_hidden());

@@ -6,10 +6,13 @@
 //! - `edits`: edits between steps keep the simulation consistent.
 //! - `documents`: documents round-trip through RON; holds, moving obstacles, frames.
 //! - `stop`: `stop_after_contact` ends the run a fixed time after the contact ends.
+//! - `estimate`: the end a run is expected to reach, from the built scene
+//!   (`Setup::estimate_end`), against the runs.
 
 mod documents;
 mod edits;
 mod errors;
+mod estimate;
 mod resume;
 mod shapes;
 mod stop;

@@ -40,6 +40,10 @@ fn the_run_stops_at_the_first_step_past_the_delay_after_the_contact_ends() -> Re
         }
         let past = ended.is_some_and(|t| b.time > t + DELAY);
         assert_eq!(stopping.is_done(), past, "t = {}", b.time);
+        // The end the run now knows (a progress bar's ETA): `end` until the contact ends.
+        let known = ended.map_or(5e-3, |t| t + DELAY);
+        assert_eq!(stopping.expected_end().to_bits(), known.to_bits());
+        assert_eq!(straight.expected_end(), 5e-3);
     }
     let ended = ended.expect("the discs touched and parted");
     let time = stopping.simulation().time();
