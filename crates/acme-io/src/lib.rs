@@ -14,7 +14,7 @@
 //! | `vtk` | VTK frames (`.vtu`, compressed: [`VtkCompression`]) and the ParaView `frames.pvd` index ([`FrameFormats::vtk`]) | base64, flate2, lz4_flex |
 //! | `png` | [`render_png`] (particles by body or by a field, [`ColorBy`], with a legend), [`Camera`], [`write_png`], [`write_png_image`], [`Recorder::write_png`], PNG frames and the GIF ([`FrameFormats::png`], [`FrameFormats::gif`]); re-exports `image` | image, font8x8 |
 //! | `progress` | [`Progress`], the bar a [`Recorder`] draws for [`RecorderOptions::progress`] | indicatif |
-//! | `plot` | [`Plot`], [`Series`], [`Recorder::write_plot`]: quantities against time as SVG (and PNG with `png`) | plotters (its SVG backend only) |
+//! | `plot` | [`Plot`], [`Series`], [`Recorder::write_plot`]: quantities against time as SVG (and PNG with `png`); [`ScatterPlot`], [`Points`]: points on linear or logarithmic axes, as SVG | plotters (its SVG backend only) |
 //!
 //! Items that need a feature say so in their docs ("Available with feature ..."). The option
 //! types (formats, [`PngOptions`], [`GifOptions`], [`ProgressOptions`]) exist whatever the
@@ -152,7 +152,7 @@ pub use fields::{FrameFields, ParticleFields, Stress, von_mises};
 pub use frame::{Frame, FrameBody};
 pub use plain::{format_plain_frame, parse_plain_frame, read_plain_frame, write_plain_frame};
 #[cfg(feature = "plot")]
-pub use plot::{Plot, Series};
+pub use plot::{Plot, Points, ScatterPlot, Series};
 #[cfg(feature = "progress")]
 pub use progress::Progress;
 pub use recorder::{ProgressOptions, Recorder, RecorderOptions, RecorderState, RecorderSummary};

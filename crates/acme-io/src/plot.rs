@@ -11,6 +11,7 @@
 use std::path::Path;
 
 use plotters::coord::Shift;
+use plotters::coord::ranged1d::{Ranged, ValueFormatter};
 use plotters::prelude::*;
 
 use crate::{FrameError, atomic};
@@ -229,15 +230,7 @@ impl<'a> Plot<'a> {
 
     fn check(&self, width: u32, height: u32) -> Result<(), FrameError> {
         self.validate()?;
-        for (field, v) in [("Plot width", width), ("Plot height", height)] {
-            if !(64..=16384).contains(&v) {
-                return Err(FrameError::BadOption {
-                    field,
-                    reason: format!("{v} pixels is outside 64 to 16384"),
-                });
-            }
-        }
-        Ok(())
+        check_size(width, height)
     }
 
     /// Draws the plot on `root`, its text and margins sized by `layout`.
@@ -312,6 +305,299 @@ impl<'a> Plot<'a> {
             .draw()?;
         root.present()
     }
+}
+
+/// One set of points of a [`ScatterPlot`]: `(x, y)` pairs, drawn as markers and, when
+/// `joined`, as a line through them in order.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Points {
+    /// The name in the plot's key.
+    pub label: String,
+    /// The points, in the axes' units.
+    pub points: Vec<(f64, f64)>,
+    /// A line through the points in order, beside the markers.
+    pub joined: bool,
+}
+
+impl Points {
+    /// Markers at `points`, labelled `label`.
+    #[must_use]
+    pub fn new(label: impl Into<String>, points: Vec<(f64, f64)>) -> Self {
+        Self {
+            label: label.into(),
+            points,
+            joined: false,
+        }
+    }
+
+    /// The same points, joined by a line in their order.
+    #[must_use]
+    pub fn joined(self) -> Self {
+        Self {
+            joined: true,
+            ..self
+        }
+    }
+}
+
+/// A plot of points on two axes, each linear or logarithmic: error against run time, say.
+///
+/// ```
+/// use acme_io::{Points, ScatterPlot};
+/// let plot = ScatterPlot::new("error against run time", "CPU time (s)", "|error| (%)")
+///     .log_x()
+///     .log_y()
+///     .with(Points::new("rubber", vec![(0.4, 9.6), (6.0, 3.7), (80.0, 1.3)]).joined());
+/// let svg = plot.to_svg(640, 400)?;
+/// assert!(svg.contains("CPU time (s)") && svg.contains("rubber"));
+/// # Ok::<(), acme_io::FrameError>(())
+/// ```
+#[derive(Clone, Debug, PartialEq)]
+pub struct ScatterPlot {
+    /// The caption above the plot.
+    pub title: String,
+    /// The x axis's label, with its unit.
+    pub x_label: String,
+    /// The y axis's label, with its unit.
+    pub y_label: String,
+    /// A logarithmic x axis (every x must then be positive).
+    pub log_x: bool,
+    /// A logarithmic y axis (every y must then be positive).
+    pub log_y: bool,
+    /// The point sets, drawn in order in the palette's colours.
+    pub sets: Vec<Points>,
+}
+
+impl ScatterPlot {
+    /// An empty plot with linear axes.
+    #[must_use]
+    pub fn new(
+        title: impl Into<String>,
+        x_label: impl Into<String>,
+        y_label: impl Into<String>,
+    ) -> Self {
+        Self {
+            title: title.into(),
+            x_label: x_label.into(),
+            y_label: y_label.into(),
+            log_x: false,
+            log_y: false,
+            sets: Vec::new(),
+        }
+    }
+
+    /// The plot with a logarithmic x axis.
+    #[must_use]
+    pub fn log_x(self) -> Self {
+        Self {
+            log_x: true,
+            ..self
+        }
+    }
+
+    /// The plot with a logarithmic y axis.
+    #[must_use]
+    pub fn log_y(self) -> Self {
+        Self {
+            log_y: true,
+            ..self
+        }
+    }
+
+    /// The plot with one more point set.
+    #[must_use]
+    pub fn with(mut self, set: Points) -> Self {
+        self.sets.push(set);
+        self
+    }
+
+    /// Checks the data: at least one point, all finite, positive on a logarithmic axis.
+    ///
+    /// # Errors
+    /// [`FrameError::BadPlotData`] naming the set and the point.
+    pub fn validate(&self) -> Result<(), FrameError> {
+        if self.sets.iter().all(|s| s.points.is_empty()) {
+            return Err(FrameError::BadPlotData {
+                series: String::new(),
+                reason: "the plot has no points".into(),
+            });
+        }
+        for s in &self.sets {
+            for (i, &(x, y)) in s.points.iter().enumerate() {
+                let bad = !(x.is_finite() && y.is_finite())
+                    || (self.log_x && x <= 0.0)
+                    || (self.log_y && y <= 0.0);
+                if bad {
+                    return Err(FrameError::BadPlotData {
+                        series: s.label.clone(),
+                        reason: format!(
+                            "point {i} ({x}, {y}) is not finite, or not positive on a \
+                             logarithmic axis"
+                        ),
+                    });
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// The plot as an SVG document of `width` × `height` pixels.
+    ///
+    /// # Errors
+    /// As [`validate`](Self::validate); [`FrameError::BadOption`] for a size outside 64 to
+    /// 16384; [`FrameError::Plot`] if plotters fails.
+    pub fn to_svg(&self, width: u32, height: u32) -> Result<String, FrameError> {
+        self.validate()?;
+        check_size(width, height)?;
+        let mut svg = String::new();
+        {
+            let root = SVGBackend::with_string(&mut svg, (width, height)).into_drawing_area();
+            self.draw(&root, &Layout::SVG).map_err(plot_error)?;
+        }
+        Ok(svg)
+    }
+
+    /// Writes the plot at `path` as SVG, atomically.
+    ///
+    /// # Errors
+    /// As [`to_svg`](Self::to_svg); [`FrameError::BadOption`] (`path`) for a path not ending
+    /// in `.svg`; [`FrameError::Io`] naming the file.
+    pub fn write_svg(
+        &self,
+        path: impl AsRef<Path>,
+        width: u32,
+        height: u32,
+    ) -> Result<(), FrameError> {
+        let path = path.as_ref();
+        if path.extension().and_then(|e| e.to_str()) != Some("svg") {
+            return Err(FrameError::BadOption {
+                field: "ScatterPlot::write_svg path",
+                reason: format!("{} does not end in .svg", path.display()),
+            });
+        }
+        let svg = self.to_svg(width, height)?;
+        atomic::write_atomic(path, svg.as_bytes(), true)
+    }
+
+    /// The range of the axis through `values`, padded (a factor on a logarithmic axis).
+    fn range(values: impl Iterator<Item = f64>, log: bool) -> (f64, f64) {
+        let (lo, hi) = values.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+            (a.min(v), b.max(v))
+        });
+        if log {
+            let (lo, hi) = if hi > lo {
+                (lo, hi)
+            } else {
+                (lo / 2.0, lo * 2.0)
+            };
+            (lo / 1.3, hi * 1.3)
+        } else {
+            let pad = if hi > lo { 0.05 * (hi - lo) } else { 1.0 };
+            (lo - pad, hi + pad)
+        }
+    }
+
+    fn draw<DB: DrawingBackend>(
+        &self,
+        root: &DrawingArea<DB, Shift>,
+        layout: &Layout,
+    ) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+        let all = || self.sets.iter().flat_map(|s| s.points.iter().copied());
+        let (x0, x1) = Self::range(all().map(|p| p.0), self.log_x);
+        let (y0, y1) = Self::range(all().map(|p| p.1), self.log_y);
+        root.fill(&WHITE)?;
+        let Layout {
+            label_px,
+            advance,
+            height,
+        } = *layout;
+        let font = |k: f64| ("sans-serif", k * label_px).into_font();
+        let mut builder = ChartBuilder::on(root);
+        builder
+            .caption(&self.title, font(1.5))
+            .margin(height as u32)
+            .margin_right((4.0 * advance) as u32)
+            .x_label_area_size((3.2 * height) as u32)
+            .y_label_area_size((7.0 * advance + 2.5 * height) as u32);
+        // The four combinations of axes are four chart types.
+        match (self.log_x, self.log_y) {
+            (false, false) => self.draw_on(builder.build_cartesian_2d(x0..x1, y0..y1)?, layout),
+            (true, false) => self.draw_on(
+                builder.build_cartesian_2d((x0..x1).log_scale(), y0..y1)?,
+                layout,
+            ),
+            (false, true) => self.draw_on(
+                builder.build_cartesian_2d(x0..x1, (y0..y1).log_scale())?,
+                layout,
+            ),
+            (true, true) => self.draw_on(
+                builder.build_cartesian_2d((x0..x1).log_scale(), (y0..y1).log_scale())?,
+                layout,
+            ),
+        }?;
+        root.present()
+    }
+
+    fn draw_on<'b, DB, X, Y>(
+        &self,
+        mut chart: ChartContext<'b, DB, Cartesian2d<X, Y>>,
+        layout: &Layout,
+    ) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>>
+    where
+        DB: DrawingBackend + 'b,
+        X: Ranged<ValueType = f64> + ValueFormatter<f64>,
+        Y: Ranged<ValueType = f64> + ValueFormatter<f64>,
+    {
+        let Layout {
+            label_px, height, ..
+        } = *layout;
+        let font = |k: f64| ("sans-serif", k * label_px).into_font();
+        chart
+            .configure_mesh()
+            .x_desc(&self.x_label)
+            .y_desc(&self.y_label)
+            .label_style(font(1.0))
+            .axis_desc_style(font(1.0))
+            .light_line_style(RGBColor(235, 235, 235))
+            .bold_line_style(RGBColor(215, 215, 215))
+            .draw()?;
+        let width = ((height / 8.0).round() as u32).max(1);
+        for (i, set) in self.sets.iter().enumerate() {
+            let color = PALETTE[i % PALETTE.len()];
+            let style = color.stroke_width(width + 1);
+            if set.joined {
+                chart.draw_series(LineSeries::new(set.points.iter().copied(), style))?;
+            }
+            let r = 3 * width as i32;
+            chart
+                .draw_series(
+                    set.points
+                        .iter()
+                        .map(|&p| Circle::new(p, r, color.filled())),
+                )?
+                .label(set.label.as_str())
+                .legend(move |(x, y)| Circle::new((x + 10, y), r, color.filled()));
+        }
+        chart
+            .configure_series_labels()
+            .label_font(font(1.0))
+            .background_style(WHITE.mix(0.9))
+            .border_style(RGBColor(150, 150, 150))
+            .position(SeriesLabelPosition::UpperRight)
+            .draw()
+    }
+}
+
+fn check_size(width: u32, height: u32) -> Result<(), FrameError> {
+    for (field, v) in [("Plot width", width), ("Plot height", height)] {
+        if !(64..=16384).contains(&v) {
+            return Err(FrameError::BadOption {
+                field,
+                reason: format!("{v} pixels is outside 64 to 16384"),
+            });
+        }
+    }
+    Ok(())
 }
 
 /// Text sizes of a backend (pixels): plotters' font size, and the advance and height of a

@@ -119,7 +119,7 @@ fn colouring_by_a_field_the_frame_lacks_or_a_bad_range_is_refused_by_name() {
 
 #[cfg(feature = "plot")]
 mod plots {
-    use acme_io::{FrameError, Plot, Series};
+    use acme_io::{FrameError, Plot, Points, ScatterPlot, Series};
     use acme_sim::analysis::{ElasticSphere, HertzReference};
 
     fn hertz_pair() -> (Vec<f64>, Vec<f64>) {
@@ -192,6 +192,55 @@ mod plots {
         assert!(matches!(
             plot.validate(),
             Err(FrameError::BadPlotData { .. })
+        ));
+    }
+
+    #[test]
+    fn a_log_log_scatter_plot_draws_every_point_and_refuses_non_positive_ones() {
+        let pts = vec![(0.05, 22.0), (0.4, 9.6), (6.0, 3.7), (85.0, 1.3)];
+        let plot = ScatterPlot::new("error against run time", "CPU time (s)", "|error| (%)")
+            .log_x()
+            .log_y()
+            .with(Points::new("rubber", pts.clone()).joined())
+            .with(Points::new("steel", vec![(1.0, 40.0)]));
+        let svg = plot.to_svg(800, 500).unwrap();
+        for text in [
+            "error against run time",
+            "CPU time (s)",
+            "|error| (%)",
+            "rubber",
+            "steel",
+        ] {
+            assert!(svg.contains(text), "{text}");
+        }
+        // A marker per point (and one in the key per set), the first set joined by a line.
+        assert_eq!(svg.matches("<circle").count(), pts.len() + 1 + 2, "{svg}");
+        assert!(svg.contains("<polyline"));
+        // Decades label the log axes: 0.1 … 10 s on x, 10 % on y (1.3 … 40 %).
+        for decade in ["0.1", "1.0", "10.0"] {
+            assert!(svg.contains(&format!("\n{decade}\n")), "decade label {decade}");
+        }
+
+        let zero = ScatterPlot::new("t", "x", "y")
+            .log_y()
+            .with(Points::new("bad", vec![(1.0, 0.0)]));
+        match zero.to_svg(400, 300) {
+            Err(FrameError::BadPlotData { series, reason }) => {
+                assert_eq!(series, "bad");
+                assert!(reason.contains("logarithmic"), "{reason}");
+            }
+            other => panic!("{other:?}"),
+        }
+        // On linear axes zero and negative values are fine.
+        let linear = ScatterPlot::new("t", "x", "y").with(Points::new("ok", vec![(-1.0, 0.0)]));
+        assert!(linear.to_svg(400, 300).is_ok());
+        assert!(matches!(
+            ScatterPlot::new("t", "x", "y").validate(),
+            Err(FrameError::BadPlotData { .. })
+        ));
+        assert!(matches!(
+            linear.write_svg(std::env::temp_dir().join("scatter.png"), 400, 300),
+            Err(FrameError::BadOption { .. })
         ));
     }
 
