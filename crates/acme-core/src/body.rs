@@ -177,6 +177,9 @@ impl Body {
             .map(|&s| site_position(lattice_origin, l, s))
             .collect();
         let spring_table = SpringTable::build(count, &springs.ends)?;
+        let built_springs = (0..count as u32)
+            .map(|i| spring_table.of(i).len() as u32)
+            .collect();
         Ok(Body {
             name: material.name().to_owned(),
             material: material.clone(),
@@ -190,6 +193,7 @@ impl Body {
                 mass: vec![material.particle_mass(count, l); count],
                 class,
                 site: sites,
+                built_springs,
             },
             springs,
             spring_table,

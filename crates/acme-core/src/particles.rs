@@ -30,6 +30,10 @@ pub struct Particles {
     /// Lattice coordinates: the grid cell the particle came from. The reference position is
     /// `Body::lattice_origin + site · l`.
     pub site: Vec<[i32; 3]>,
+    /// How many springs the particle had when its body was built: the count the damage of
+    /// frames is measured against (1 − intact/built). Fracture removes springs, never changes
+    /// this; a piece of a split body keeps its particles' counts.
+    pub built_springs: Vec<u32>,
 }
 
 impl Particles {

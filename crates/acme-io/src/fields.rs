@@ -9,16 +9,16 @@
 //! - **strain** (1): of the particle's intact springs, the engineering strain
 //!   `(|x_q − x_p| − L₀)/L₀` of largest magnitude, with its sign (tension positive); `L₀` is the
 //!   as-built length `l·|s_q − s_p|`, the length the breaking strain is measured against.
-//! - **damage** (1): the fraction of the springs the particle had when built that are broken.
+//! - **damage** (1): the fraction of the springs the particle had when built that are broken,
+//!   `1 − intact/built`, `built` the count the body carries per particle
+//!   ([`Particles::built_springs`](acme_core::Particles::built_springs), kept through splits).
 //! - **stress** (Pa): the virial stress of the particle's springs,
 //!   `σ = (1/V) Σ ½ f ⊗ r` over its intact springs, `r = x_q − x_p`, `f = k (|r| − L) r/|r|`
 //!   the spring's force on the particle (L the rest length), `V = l³` (a 2D lattice is a plate
 //!   one cell thick); tension positive, symmetric, stored in Voigt order.
 
-use std::collections::{HashMap, HashSet};
-
-use acme_core::{Body, Scene};
-use acme_shape::{Dim, Real, Vector};
+use acme_core::Body;
+use acme_shape::{Real, Vector};
 use serde::{Deserialize, Serialize};
 
 /// A symmetric stress tensor in Voigt order: `[σxx, σyy, σzz, σyz, σxz, σxy]` (Pa).
@@ -122,9 +122,8 @@ impl ParticleFields {
         }
     }
 
-    /// The fields of `body` that `fields` selects. `built_springs` gives, per particle, the
-    /// number of springs it had when built (needed for damage only; see [`built_springs`]).
-    pub(crate) fn of_body(body: &Body, fields: FrameFields, built_springs: Option<&[u32]>) -> Self {
+    /// The fields of `body` that `fields` selects.
+    pub(crate) fn of_body(body: &Body, fields: FrameFields) -> Self {
         let p = &body.particles;
         let velocity = fields.velocity.then(|| p.velocity.clone());
         let displacement = fields.displacement.then(|| {
@@ -133,10 +132,7 @@ impl ParticleFields {
                 .collect()
         });
         let strain = fields.strain.then(|| spring_strains(body));
-        let damage = match (fields.damage, built_springs) {
-            (true, Some(built)) => Some(damage(body, built)),
-            _ => None,
-        };
+        let damage = fields.damage.then(|| damage(body));
         let stress = fields.stress.then(|| virial_stress(body));
         Self {
             velocity,
@@ -253,8 +249,11 @@ fn virial_stress(body: &Body) -> Vec<Stress> {
         .collect()
 }
 
-/// Per particle, 1 − intact/built springs (0 for a particle built without springs).
-fn damage(body: &Body, built: &[u32]) -> Vec<Real> {
+/// Per particle, 1 − intact/built springs, the built count the body carries
+/// ([`Particles::built_springs`](acme_core::Particles::built_springs); 0 for a particle built
+/// without springs, or whose count is missing from a body edited by hand).
+fn damage(body: &Body) -> Vec<Real> {
+    let built = &body.particles.built_springs;
     (0..body.particle_count())
         .map(|i| {
             let n = built.get(i).copied().unwrap_or(0);
@@ -262,90 +261,10 @@ fn damage(body: &Body, built: &[u32]) -> Vec<Real> {
             if n == 0 {
                 0.0
             } else {
-                // A hand-edited body may have more springs than its stencil: never below 0.
+                // (built − intact)/built: 1 − intact/built with one rounding. A hand-edited
+                // body may have more springs than it was built with: never below 0.
                 Real::from(n.saturating_sub(intact)) / Real::from(n)
             }
         })
         .collect()
-}
-
-/// The lattice a body was cut on, and the body it was cut as: the pieces of a split body share
-/// it (a piece keeps the parent's lattice origin, cell size, stencil and sites, and is named
-/// `parent/k`), so together they hold every site the parent was built with.
-#[derive(Clone, Debug, PartialEq, Eq, Hash)]
-struct LatticeKey {
-    dim: usize,
-    cell_size: u64,
-    origin: [u64; 3],
-    stencil: acme_core::Stencil,
-    /// The name without the `/k` suffixes that splitting adds.
-    root: String,
-}
-
-impl LatticeKey {
-    fn of(body: &Body) -> Self {
-        let mut root = body.name.as_str();
-        while let Some((head, tail)) = root.rsplit_once('/') {
-            if tail.is_empty() || !tail.bytes().all(|b| b.is_ascii_digit()) {
-                break;
-            }
-            root = head;
-        }
-        Self {
-            dim: body.dim.count(),
-            cell_size: body.cell_size.to_bits(),
-            origin: body.lattice_origin.to_array().map(Real::to_bits),
-            stencil: body.options.stencil,
-            root: root.to_string(),
-        }
-    }
-}
-
-/// Per body of `scene` (in scene order), the number of springs each particle had when its body
-/// was built: the stencil neighbours whose site is occupied in the body or in another piece
-/// cut from the same body (springs join every stencil neighbour that exists when a body is
-/// built, and fracture removes springs, never particles).
-pub(crate) fn built_springs(scene: &Scene) -> Vec<Vec<u32>> {
-    let bodies: Vec<&Body> = scene.iter().map(|(_, b)| b).collect();
-    let mut families: HashMap<LatticeKey, Vec<usize>> = HashMap::new();
-    for (i, b) in bodies.iter().enumerate() {
-        families.entry(LatticeKey::of(b)).or_default().push(i);
-    }
-    let mut out = vec![Vec::new(); bodies.len()];
-    for members in families.values() {
-        let sites: HashSet<[i32; 3]> = members
-            .iter()
-            .flat_map(|&i| bodies[i].particles.site.iter().copied())
-            .collect();
-        for &i in members {
-            let body = bodies[i];
-            let offsets = body
-                .options
-                .stencil
-                .offsets(body.dim)
-                .unwrap_or_else(|_| fallback_offsets(body.dim));
-            out[i] = body
-                .particles
-                .site
-                .iter()
-                .map(|s| {
-                    offsets
-                        .iter()
-                        .filter(|o| sites.contains(&[s[0] + o[0], s[1] + o[1], s[2] + o[2]]))
-                        .count() as u32
-                })
-                .collect();
-        }
-    }
-    out
-}
-
-/// The axis neighbours: a stencil that does not exist in the body's dimension cannot have
-/// built it, so this is never used for a body the simulation accepted.
-fn fallback_offsets(dim: Dim) -> Vec<[i32; 3]> {
-    let mut v = vec![[1, 0, 0], [-1, 0, 0], [0, 1, 0], [0, -1, 0]];
-    if dim == Dim::Three {
-        v.extend([[0, 0, 1], [0, 0, -1]]);
-    }
-    v
 }

@@ -6,7 +6,6 @@ use serde::{Deserialize, Serialize};
 use acme_core::{ParticleClass, Scene};
 use acme_sim::Simulation;
 
-use crate::fields::built_springs;
 use crate::{FrameError, FrameFields, ParticleFields};
 
 /// One saved frame: the scene at the end of a step.
@@ -154,11 +153,9 @@ impl Frame {
     /// the fields `fields` selects: what [`from_simulation`](Self::from_simulation) takes, for a
     /// scene outside a simulation.
     ///
-    /// Damage counts, for each particle, the springs it was built with from its lattice sites:
-    /// every stencil neighbour whose site is occupied in its body or in another piece split
-    /// from the same body (same lattice and name up to the `/k` suffixes). Bodies that are
-    /// edited by hand so that they break these rules (sites moved, springs added) get the
-    /// damage of that count, never below 0.
+    /// Damage is 1 − intact/built per particle, `built` the springs the particle had when its
+    /// body was built ([`Particles::built_springs`](acme_core::Particles::built_springs),
+    /// which a split body's pieces keep); never below 0 for a body edited by hand.
     #[must_use]
     pub fn from_scene(
         scene: &Scene,
@@ -167,11 +164,9 @@ impl Frame {
         time: Real,
         fields: FrameFields,
     ) -> Self {
-        let built = fields.damage.then(|| built_springs(scene));
         let bodies: Vec<FrameBody> = scene
             .iter()
-            .enumerate()
-            .map(|(i, (_, b))| {
+            .map(|(_, b)| {
                 let mut fb = FrameBody::new(
                     b.name.clone(),
                     b.material.color(),
@@ -184,8 +179,7 @@ impl Frame {
                         .map(|c| *c == ParticleClass::Peripheral)
                         .collect(),
                 );
-                let built = built.as_ref().map(|all| all[i].as_slice());
-                fb.fields = ParticleFields::of_body(b, fields, built);
+                fb.fields = ParticleFields::of_body(b, fields);
                 fb
             })
             .collect();

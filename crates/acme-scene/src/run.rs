@@ -331,14 +331,16 @@ impl Run {
     /// [`SceneError::Run`] (`frames`) when the frames cannot be opened again.
     pub fn restore(bytes: &[u8], out_dir: Option<&Path>) -> Result<Self, SceneError> {
         let bad = |reason: String| SceneError::Checkpoint { reason };
-        let saved: SavedRun =
-            postcard::from_bytes(bytes).map_err(|e| bad(format!("does not decode: {e}")))?;
-        if saved.format != RUN_FORMAT {
+        // The format first: another format's state need not decode as this one's.
+        let (format, _) = postcard::take_from_bytes::<u32>(bytes)
+            .map_err(|e| bad(format!("does not decode: {e}")))?;
+        if format != RUN_FORMAT {
             return Err(bad(format!(
-                "run checkpoint format {}, this build reads {RUN_FORMAT}",
-                saved.format
+                "run checkpoint format {format}, this build reads {RUN_FORMAT}"
             )));
         }
+        let saved: SavedRun =
+            postcard::from_bytes(bytes).map_err(|e| bad(format!("does not decode: {e}")))?;
         let sim = Simulation::restore(&saved.sim).map_err(|e| bad(e.to_string()))?;
         let recorder = Recorder::resume(out_dir, saved.options, saved.recorder);
         let recorder = recorder.map_err(|e| SceneError::Run {
@@ -513,8 +515,9 @@ impl Run {
 
 /// Options for a recorder that writes nothing (a scene without frames).
 /// The format of [`Run::save`]'s bytes (the simulation's checkpoint inside has its own).
-/// Format 2 added the contact watch (`stop_after_contact`).
-const RUN_FORMAT: u32 = 2;
+/// Format 2 added the contact watch (`stop_after_contact`); format 3 the bodies' built springs
+/// (in the bodies that edits add: the simulation's checkpoint, format 2, has its own).
+const RUN_FORMAT: u32 = 3;
 
 /// Watches the contact force between bodies for `stop_after_contact`: the run stops at the
 /// first step more than `delay` after the last step with a contact force.

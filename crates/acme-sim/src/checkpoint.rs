@@ -43,8 +43,10 @@ use crate::pipeline::watchdog::Watchdog;
 use crate::state::{BodyStates, ContactState};
 use crate::{SimError, Simulation};
 
-/// The checkpoint format version this build writes and reads.
-pub const CHECKPOINT_VERSION: u32 = 1;
+/// The checkpoint format version this build writes and reads. Version 2: each body's
+/// particles carry the springs they were built with (`Particles::built_springs`); a version 1
+/// checkpoint is refused with [`CheckpointError::Version`].
+pub const CHECKPOINT_VERSION: u32 = 2;
 
 /// The first bytes of every checkpoint.
 const MAGIC: &[u8; 8] = b"ACMECKPT";

@@ -124,6 +124,7 @@ fn check_particles(body: &Body, bad: &Bad<'_>) -> Result<(), SimError> {
         ("particles.mass", p.mass.len()),
         ("particles.class", p.class.len()),
         ("particles.site", p.site.len()),
+        ("particles.built_springs", p.built_springs.len()),
     ] {
         if len != n {
             return bad(

@@ -3,6 +3,8 @@
 //! rigidly (zero strain and stress, its velocity), a body with springs removed and a body split
 //! into pieces (damage k/n).
 
+use std::collections::HashMap;
+
 use acme_core::statics::block_grid;
 use acme_core::{Body, LatticeOptions, Material, Scene, Stencil};
 use acme_io::{Frame, FrameFields, von_mises};
@@ -199,6 +201,95 @@ fn the_pieces_of_a_split_body_count_the_springs_across_the_crack_as_broken() {
     }
     // Both crack faces: 3 × 3 particles on each side.
     assert_eq!(damaged, 18);
+}
+
+/// Every particle's damage in `sim`'s frame is `(built − intact)/built` exactly, `built` the
+/// count its site had when the one body was built (`built_at`); returns the broken springs.
+fn damage_is_exact(sim: &acme_sim::Simulation, built_at: &HashMap<[i32; 3], u32>) -> usize {
+    let frame = Frame::from_simulation_with(sim, 0, FrameFields::default());
+    let mut broken = 0;
+    for ((_, body), fb) in sim.scene().iter().zip(&frame.bodies) {
+        let damage = fb.fields.damage.as_ref().unwrap();
+        for (i, d) in damage.iter().enumerate() {
+            let built = built_at[&body.particles.site[i]];
+            let intact = body.spring_table.of(i as u32).len() as u32;
+            assert_eq!(body.particles.built_springs[i], built, "{} {i}", body.name);
+            let want = Real::from(built - intact) / Real::from(built);
+            assert_eq!(*d, want, "{} particle {i}", body.name);
+            // 1 − intact/built rounded once: the f64 expression `1.0 - intact / built` rounds
+            // twice and may be an ulp off (1 − 4/6 is 0.33333333333333337).
+            assert!((*d - (1.0 - Real::from(intact) / Real::from(built))).abs() <= Real::EPSILON);
+            broken += (built - intact) as usize;
+        }
+    }
+    broken / 2
+}
+
+#[test]
+fn built_springs_are_kept_through_fracture_splits_and_checkpoints() {
+    use acme_core::FractureThreshold;
+    use acme_sim::{SimConfig, Simulation};
+    // A brittle bar spun fast: it tears apart at its middle and splits into pieces.
+    let m = Material::builder("bar")
+        .density(1000.0)
+        .young_modulus(YOUNG)
+        .fracture(FractureThreshold::Strain(0.01))
+        .build()
+        .unwrap();
+    let solid = acme_shape::Solid::from_shell(
+        acme_shape::PolyMesh::cuboid(Vector::ZERO, Vector::new(0.05, 0.015, 0.015)).unwrap(),
+    );
+    let mut bar = Body::builder(&solid, &m)
+        .cells(10)
+        .build(acme_core::Mode::Modern)
+        .unwrap();
+    bar.set_velocity(Vector::ZERO, Vector::new(0.0, 0.0, 600.0))
+        .unwrap();
+    let built_at: HashMap<[i32; 3], u32> = (0..bar.particle_count())
+        .map(|i| {
+            (
+                bar.particles.site[i],
+                bar.spring_table.of(i as u32).len() as u32,
+            )
+        })
+        .collect();
+    let mut scene = Scene::new(Dim::Three);
+    scene.insert(bar).unwrap();
+    let mut sim = Simulation::new(scene, SimConfig::modern()).unwrap();
+    let mut broke_at = None;
+    while sim.scene().len() < 2 && sim.steps() < 4000 {
+        sim.step().unwrap();
+        let broken = damage_is_exact(&sim, &built_at);
+        if broken > 0 && broke_at.is_none() {
+            broke_at = Some((sim.steps(), broken));
+        }
+    }
+    let (first, broken) = broke_at.expect("springs broke");
+    assert!(
+        sim.scene().len() >= 2,
+        "the bar split, {broken} springs broken at step {first}"
+    );
+    // The pieces keep their particles' counts: the springs across the crack are broken on both
+    // faces. Renamed (the name no longer says whose piece it is), they keep them too.
+    for (k, h) in sim
+        .scene()
+        .iter()
+        .map(|(h, _)| h)
+        .collect::<Vec<_>>()
+        .into_iter()
+        .enumerate()
+    {
+        sim.scene_mut().get_mut(h).unwrap().name = format!("renamed {k}");
+    }
+    let broken = damage_is_exact(&sim, &built_at);
+    assert!(broken > 0);
+    // A checkpoint keeps them, and so does the run after it.
+    let mut restored = Simulation::restore(&sim.save().unwrap()).unwrap();
+    assert_eq!(damage_is_exact(&restored, &built_at), broken);
+    for _ in 0..20 {
+        restored.step().unwrap();
+        damage_is_exact(&restored, &built_at);
+    }
 }
 
 /// A point-data array of a VTU file read back by vtkio, and its component count.

@@ -148,6 +148,17 @@ fn a_body_added_by_a_scene_edit_collides_and_a_late_edit_of_a_gone_body_is_an_er
     assert_eq!(run.pending_edits(), 0);
     assert!(touched, "the added disc never met c");
     assert_eq!(run.simulation().scene().len(), 4);
+    // The scene's bodies and the added one carry the springs they were built with (no spring
+    // broke: the counts are the springs they have), through a saved and restored run too.
+    let restored = Run::restore(&run.save().unwrap(), None).unwrap();
+    for r in [&run, &restored] {
+        for (_, b) in r.simulation().scene().iter() {
+            let have: Vec<u32> = (0..b.particle_count() as u32)
+                .map(|i| b.spring_table.of(i).len() as u32)
+                .collect();
+            assert_eq!(b.particles.built_springs, have, "{}", b.name);
+        }
+    }
 
     // An edit whose body is gone by then stops the run with a typed error naming it.
     let rest = "    edits: [(time: 0, action: Delete(body: \"c\")), (time: 1e-5, action: MoveBy(body: \"c\", by: (0, 1, 0)))],";

@@ -162,6 +162,7 @@ pub fn split_body(body: &Body, components: &Components) -> Result<Vec<Piece>, Si
             mass: ids.iter().map(|&p| src.mass[p as usize]).collect(),
             class: ids.iter().map(|&p| src.class[p as usize]).collect(),
             site: ids.iter().map(|&p| src.site[p as usize]).collect(),
+            built_springs: ids.iter().map(|&p| src.built_springs[p as usize]).collect(),
         };
         let material = MaterialBuilder::from(body.material.clone())
             .color(piece_color(body.material.color(), c))

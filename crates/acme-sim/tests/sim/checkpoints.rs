@@ -179,11 +179,17 @@ fn a_damaged_checkpoint_is_a_typed_error() {
     let mid = flipped.len() / 2;
     flipped[mid] ^= 0x10;
     assert!(matches!(err(&flipped), CheckpointError::Corrupted { .. }));
-    let mut other_version = bytes.clone();
-    other_version[8..12].copy_from_slice(&(CHECKPOINT_VERSION + 1).to_le_bytes());
-    match err(&other_version) {
-        CheckpointError::Version { found, .. } => assert!(found.contains('2'), "{found}"),
-        other => panic!("{other}"),
+    // A later format, and format 1 (before the bodies carried their built springs).
+    for version in [CHECKPOINT_VERSION + 1, 1] {
+        let mut other_version = bytes.clone();
+        other_version[8..12].copy_from_slice(&version.to_le_bytes());
+        match err(&other_version) {
+            CheckpointError::Version { found, supported } => {
+                assert_eq!(found, format!("checkpoint format {version}"));
+                assert_eq!(supported, format!("checkpoint format {CHECKPOINT_VERSION}"));
+            }
+            other => panic!("{other}"),
+        }
     }
     // A closure path cannot be saved; the error says what to use instead.
     sim.add_moving_obstacle(
