@@ -2,6 +2,8 @@
 //! (crates/acme/Cargo.toml, `cargo test -p acme --test acme`): what only shows when the
 //! workspace's crates work together.
 //!
+//! - `accuracy`: the library's error laws are the committed accuracy sweep's, and a
+//!   resolution chosen from them for a case outside the sweep meets its target.
 //! - `two_spheres`: a whole impact through the facade's paths (shape → body → scene →
 //!   simulation → analysis), checked for momentum conservation and against Hertz.
 //! - `glam_parry`: the workspace's glam is the one parry3d re-exports.
@@ -11,6 +13,7 @@
 //!
 //! Each crate's own integration tests stay with it (`crates/*/tests`).
 
+mod accuracy;
 mod glam_parry;
 #[cfg(feature = "scene")]
 mod scenes;

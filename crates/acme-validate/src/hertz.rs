@@ -141,6 +141,10 @@ pub struct ImpactSetup {
     pub offset: Vector,
     /// How the particle state is stored. Default f64.
     pub precision: StatePrecision,
+    /// The gap between the exact surfaces at the start (m). Default (`None`) half a cell; a
+    /// stiff material whose approach δ_max is a small fraction of a cell may start closer, so
+    /// the run is not mostly free flight.
+    pub gap: Option<Real>,
 }
 
 impl ImpactSetup {
@@ -158,6 +162,7 @@ impl ImpactSetup {
             config: SimConfig::for_mode(mode),
             offset: Vector::ZERO,
             precision: StatePrecision::F64,
+            gap: None,
         }
     }
 
@@ -194,6 +199,9 @@ impl ImpactSetup {
                 field: "restitution",
                 reason: format!("must be in (0, 1], got {}", self.restitution),
             });
+        }
+        if let Some(gap) = self.gap {
+            positive("gap", gap)?;
         }
         if !self.offset.is_finite() {
             return Err(ValidateError::InvalidParameter {
@@ -273,7 +281,7 @@ pub fn run_impact(setup: &ImpactSetup) -> Fallible<ImpactResult> {
     let r = setup.material.radius;
     let cells = setup.align.cells_across(setup.cells_per_radius);
     let l = 2.0 * r / cells as Real;
-    let gap = 0.5 * l;
+    let gap = setup.gap.unwrap_or(0.5 * l);
     let half = Vector::new(r + 0.5 * gap, 0.0, 0.0);
     let mut a = sphere_body(setup, setup.offset - half, "left")?;
     let mut b = sphere_body(setup, setup.offset + half, "right")?;

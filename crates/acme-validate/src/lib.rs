@@ -24,6 +24,7 @@
 
 use acme_core::Mode;
 
+pub mod accuracy;
 pub mod damping;
 pub mod dynamics;
 mod error;

@@ -1,6 +1,8 @@
 //! Measuring a run: Hertz's reference for an impact, a meter that measures one, and summaries
 //! of a fracturing run.
 //!
+//! - [`accuracy`]: the grid from an accuracy target, from the error laws the accuracy sweep
+//!   measured ([`ErrorModel::resolution_for`](accuracy::ErrorModel::resolution_for)).
 //! - [`hertz`]: Hertz's contact time, peak force, largest approach and contact radius for two
 //!   elastic spheres or a sphere on a rigid half-space, and the force–time curve F(t).
 //! - [`impact`]: [`ImpactMeter`] measures the same quantities, and the coefficient of
@@ -23,6 +25,7 @@ use acme_core::BodyHandle;
 use acme_shape::Real;
 use thiserror::Error;
 
+pub mod accuracy;
 pub mod hertz;
 pub mod impact;
 pub mod pieces;
