@@ -6,8 +6,14 @@
 //! particle-step, the largest overlap with the walls at rest and the step the stiffest contact
 //! imposes.
 //!
-//! Defaults: 2D, 120 grains 8 cells across, μ = 0.3, the wall travels 5 % of the settled pile's
-//! height at 0.05 m/s; out/granular. `--help` lists the options.
+//! The grains count as settled once their mean particle speed is below 2 mm/s after they have
+//! had time to fall (or at 1.5 s); the lid is then placed 0.2 R above the highest particle and
+//! moves down for `--squeeze-for`. examples/scenes/granular.ron is this run at its defaults as a
+//! scene file (a `Settled` edit, a lid placed `Above` the bodies, `end_after`).
+//!
+//! Defaults: 2D, 120 grains 8 cells across, μ = 0.3, the wall moves down for 0.11 s at
+//! 0.05 m/s (5.5 mm, 6 % of the settled pile's height); out/granular. `--help` lists the
+//! options.
 
 use std::{error::Error, fmt::Write as _, path::PathBuf, time::Instant};
 
@@ -30,9 +36,10 @@ struct Args {
     /// The friction coefficient, static and kinetic, between grains and with the walls.
     #[arg(long, default_value_t = 0.3)]
     mu: f64,
-    /// How far the lid travels, as a fraction of the settled pile's height.
-    #[arg(long, default_value_t = 0.05)]
-    squeeze: f64,
+    /// How long the lid moves down once placed (s): at the defaults 0.11 s at 0.05 m/s is
+    /// 5.5 mm, 6 % of the settled pile's 9 cm (the first 1 mm closes the lid's gap).
+    #[arg(long, default_value_t = 0.11)]
+    squeeze_for: f64,
     /// The lid's speed (m/s).
     #[arg(long, default_value_t = 0.05)]
     speed: f64,
@@ -44,117 +51,29 @@ struct Args {
     no_frames: bool,
 }
 
-/// A regular hexagon of circumradius `r` about `c`, turned by `turn`.
-fn hexagon(c: DVec2, r: f64, turn: f64) -> Result<Polygon, ShapeError> {
-    Polygon::new(
-        (0..6)
-            .map(|k| {
-                let a = turn + k as f64 * std::f64::consts::PI / 3.0;
-                c + r * DVec2::new(a.cos(), a.sin())
-            })
-            .collect(),
-    )
-}
+#[path = "setup/granular.rs"]
+mod setup;
+use setup::{Granular, SETTLE_AT_LATEST, SETTLED_SPEED, granular, mean_speed, top as sim_top};
 
 fn main() -> Result<(), Box<dyn Error>> {
     let args = Args::parse();
     if args.count == 0 {
         return Err("--count must be at least 1".into());
     }
-    let (dim, three) = if args.dim == 3 {
-        (Dim::Three, true)
-    } else {
-        (Dim::Two, false)
-    };
-    let g = 9.81;
-    // One rubber, coloured by shape in the frames (same name, so the same friction).
-    let rubber = |color: [u8; 3]| {
-        Material::builder("grain")
-            .density(1100.0)
-            .young_modulus(2e6)
-            .restitution(0.5)
-            .friction(args.mu, args.mu)
-            .color(color)
-            .build()
-    };
-    let (round, hexagonal) = (rubber([70, 130, 180])?, rubber([210, 120, 40])?);
-    let config = SimConfig {
-        gravity: Vector::new(0.0, -g, 0.0),
-        ..SimConfig::modern()
-    };
-    let mut sim = Simulation::new(Scene::new(dim), config)?;
-
-    // Grains on a loose grid above the floor: two sizes (r and 0.7 r), discs and hexagons.
-    let r = 0.005;
-    let pitch = 2.3 * r;
-    let across = if three {
-        (args.count as f64).cbrt().ceil().max(2.0) as usize
-    } else {
-        ((args.count as f64).sqrt() * 0.8).ceil().max(2.0) as usize
-    };
-    let half = across as f64 * pitch / 2.0 + 0.2 * r;
-    let mut particles = 0;
-    let mut k = 0;
-    'rows: for row in 0.. {
-        for i in 0..across {
-            for j in 0..if three { across } else { 1 } {
-                if k == args.count {
-                    break 'rows;
-                }
-                let small = (k * 7) % 3 == 0;
-                let size = if small { 0.7 * r } else { r };
-                let jitter = 0.1 * r * (((k * 37) % 11) as f64 / 10.0 - 0.5);
-                let x = -half + 0.2 * r + (i as f64 + 0.5) * pitch + jitter;
-                let y = r + 0.002 + row as f64 * pitch;
-                let z = if three {
-                    -half + 0.2 * r + (j as f64 + 0.5) * pitch
-                } else {
-                    0.0
-                };
-                let (solid, material) = if three {
-                    (
-                        Solid::from_shell(Sphere::new(Vector::new(x, y, z), size)?),
-                        &round,
-                    )
-                } else if k % 2 == 0 {
-                    (
-                        Solid::from_shell(Circle::new(DVec2::new(x, y), size)?),
-                        &round,
-                    )
-                } else {
-                    (
-                        Solid::from_shell(hexagon(DVec2::new(x, y), size, 0.3 * k as f64)?),
-                        &hexagonal,
-                    )
-                };
-                let cells = if small {
-                    (args.cells as f64 * 0.7).round().max(3.0) as usize
-                } else {
-                    args.cells
-                };
-                let h = sim.add_body(&Body::builder(&solid, material).cells(cells))?;
-                particles += sim.scene().get(h).map_or(0, |b| b.particle_count());
-                k += 1;
-            }
-        }
+    if !(args.squeeze_for.is_finite() && args.squeeze_for > 0.0) {
+        return Err("--squeeze-for must be a positive time (s)".into());
     }
-    let floor = sim.add_obstacle(Obstacle::HalfSpace {
-        point: Vector::ZERO,
-        normal: Vector::Y,
-    })?;
-    let mut sides = vec![(Vector::X, -half), (-Vector::X, half)];
-    if three {
-        sides.extend([(Vector::Z, -half), (-Vector::Z, half)]);
-    }
-    for (normal, at) in sides {
-        let point = if normal.x != 0.0 {
-            Vector::new(at, 0.0, 0.0)
-        } else {
-            Vector::new(0.0, 0.0, at)
-        };
-        sim.add_obstacle(Obstacle::HalfSpace { point, normal })?;
-    }
-    let weight: f64 = sim.scene().iter().map(|(_, b)| b.total_mass()).sum::<f64>() * g;
+    let three = args.dim == 3;
+    let Granular {
+        mut sim,
+        floor,
+        grains: k,
+        particles,
+        half,
+        weight,
+        settle_after,
+        lid_gap,
+    } = granular(three, args.count, args.cells, args.mu)?;
 
     // Settle: until the grains are slow (or 1.5 s).
     let mut options = RecorderOptions::new(FrameSchedule::every_time(5e-3));
@@ -162,18 +81,17 @@ fn main() -> Result<(), Box<dyn Error>> {
     let mut recorder = Recorder::open((!args.no_frames).then_some(args.out.as_path()), options)?;
     let started = Instant::now();
     recorder.record(&sim)?;
-    let fall = (2.0 * sim_top(&sim) / g).sqrt();
     // The floor's load averaged over the last 10 ms (a resting contact's force alternates
     // from step to step under the pair damping; its mean is what holds the pile).
     let mut window: Vec<(f64, f64)> = Vec::new();
-    while sim.time() < 1.5 {
+    while sim.time() < SETTLE_AT_LATEST {
         let r = sim.step()?;
         recorder.record(&sim)?;
         window.push((r.dt, -sim.obstacle_loads()[floor].force.y));
         if window.len() > 4096 {
             window.drain(..2048);
         }
-        if sim.time() > fall + 0.1 && mean_speed(&sim) < 2e-3 {
+        if sim.time() > settle_after && mean_speed(&sim) < SETTLED_SPEED {
             break;
         }
     }
@@ -194,22 +112,22 @@ fn main() -> Result<(), Box<dyn Error>> {
     let overlap = wall_overlap(&sim)?;
     let (settle_steps, settle_wall) = (sim.steps(), started.elapsed().as_secs_f64());
 
-    // Squeeze: the lid starts just above the pile and moves down.
+    // Squeeze: the lid starts just above the pile and moves down for `--squeeze-for`.
     let lid = sim.add_moving_obstacle(
         Obstacle::HalfSpace {
-            point: Vector::new(0.0, height + 0.2 * r, 0.0),
+            point: Vector::new(0.0, height + lid_gap, 0.0),
             normal: -Vector::Y,
         },
         PrescribedMotion::Velocity(Vector::new(0.0, -args.speed, 0.0)),
     )?;
-    let travel_end = args.squeeze * height + 0.2 * r;
+    let squeeze_end = settled_at + args.squeeze_for;
     let mut csv = String::from("time_s,travel_m,lid_force_n,floor_force_n,kinetic_j,residual_j\n");
     let mut curve = Vec::new();
     let mut next = 0;
     let (mut peak_dt, mut low_dt) = (0.0_f64, f64::INFINITY);
     // Loads averaged over each sample's 20 steps.
     let (mut lid_impulse, mut floor_impulse, mut span) = (0.0, 0.0, 0.0);
-    loop {
+    let travel = loop {
         let report = sim.step()?;
         recorder.record(&sim)?;
         peak_dt = peak_dt.max(report.dt);
@@ -217,8 +135,8 @@ fn main() -> Result<(), Box<dyn Error>> {
         lid_impulse += report.dt * sim.obstacle_loads()[lid].force.y;
         floor_impulse -= report.dt * sim.obstacle_loads()[floor].force.y;
         span += report.dt;
-        let (travel, _) = sim.obstacle_travel(lid).ok_or("no lid")?;
-        let travel = -travel.y;
+        let (moved, _) = sim.obstacle_travel(lid).ok_or("no lid")?;
+        let travel = -moved.y;
         if sim.steps() >= next {
             let lid_force = lid_impulse / span;
             let floor_force = floor_impulse / span;
@@ -237,10 +155,10 @@ fn main() -> Result<(), Box<dyn Error>> {
             curve.push((travel, lid_force));
             next = sim.steps() + 20;
         }
-        if travel >= travel_end {
-            break;
+        if sim.time() >= squeeze_end {
+            break travel;
         }
-    }
+    };
     let wall = started.elapsed().as_secs_f64();
     let steps = sim.steps();
 
@@ -264,8 +182,12 @@ fn main() -> Result<(), Box<dyn Error>> {
         overlap
     );
     println!(
-        "  squeezed {:.2} mm at {} m/s: lid force {:.4} N at the end ({:.2} × the weight)",
-        1e3 * travel_end,
+        "  squeezed {:.2} mm ({:.2} % of the pile's height, the first {:.2} mm the lid's gap) in {} s \
+         at {} m/s: lid force {:.4} N at the end ({:.2} × the weight)",
+        1e3 * travel,
+        100.0 * travel / height,
+        1e3 * lid_gap,
+        args.squeeze_for,
         args.speed,
         curve.last().map_or(0.0, |c| c.1),
         curve.last().map_or(0.0, |c| c.1) / weight
@@ -307,24 +229,6 @@ fn main() -> Result<(), Box<dyn Error>> {
         println!("  {written}");
     }
     Ok(())
-}
-
-/// The highest particle (m).
-fn sim_top(sim: &Simulation) -> f64 {
-    sim.scene()
-        .iter()
-        .flat_map(|(_, b)| b.particles.position.iter().map(|p| p.y))
-        .fold(0.0, f64::max)
-}
-
-/// Mean particle speed (m/s).
-fn mean_speed(sim: &Simulation) -> f64 {
-    let (mut sum, mut n) = (0.0, 0usize);
-    for (_, b) in sim.scene().iter() {
-        sum += b.particles.velocity.iter().map(|v| v.length()).sum::<f64>();
-        n += b.particle_count();
-    }
-    sum / n.max(1) as f64
 }
 
 /// The deepest surface patch behind any wall, in cells.

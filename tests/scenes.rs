@@ -7,12 +7,14 @@
 use std::path::PathBuf;
 
 use acme::prelude::*;
-use acme::scene::{Report, ReportOutcome};
+use acme::scene::{Due, Edit, EndAfter, Place, Report, ReportOutcome, Trigger};
 
 #[path = "../examples/setup/dent.rs"]
 mod dent_setup;
 #[path = "../examples/setup/egg_shell.rs"]
 mod egg_shell_setup;
+#[path = "../examples/setup/granular.rs"]
+mod granular_setup;
 #[path = "../examples/setup/shatter.rs"]
 mod shatter_setup;
 #[path = "../examples/setup/two_circles.rs"]
@@ -172,6 +174,201 @@ fn shatter_ron_is_the_example_at_its_defaults() {
     assert_same(s.simulation, ex.sim, 5);
 }
 
+/// The lid of examples/scenes/granular.ron: squeezing for this long (s) after it is placed.
+const SQUEEZE_FOR: f64 = 0.11;
+/// Its speed (m/s).
+const LID_SPEED: f64 = 0.05;
+
+#[test]
+fn granular_ron_is_the_example_at_its_defaults() {
+    use granular_setup::{SETTLE_AT_LATEST, SETTLED_SPEED};
+    let s = setup("granular");
+    let ex = granular_setup::granular(false, 120, 8, 0.3).unwrap();
+    assert_eq!(ex.grains, 120);
+    assert_eq!(s.simulation.scene().len(), 120);
+    // The settle rule, bit for bit: the example's `after` is computed from the grid's top.
+    assert_eq!(s.edits.len(), 1);
+    let Due::When(Trigger::Settled {
+        speed,
+        after,
+        latest,
+    }) = s.edits[0].due
+    else {
+        panic!("a triggered edit: {:?}", s.edits[0].due)
+    };
+    assert_eq!(
+        (speed.to_bits(), after.to_bits(), latest.map(f64::to_bits)),
+        (
+            SETTLED_SPEED.to_bits(),
+            ex.settle_after.to_bits(),
+            Some(SETTLE_AT_LATEST.to_bits())
+        ),
+        "after: {:?}",
+        ex.settle_after
+    );
+    // The lid: a half-space facing down, placed 0.2 R above the pile, moving down.
+    let Edit::AddObstacle {
+        name,
+        obstacle,
+        motion,
+        place,
+        ..
+    } = &s.edits[0].edit
+    else {
+        panic!("the lid is added")
+    };
+    assert_eq!(name.as_deref(), Some("lid"));
+    assert_eq!(
+        format!("{obstacle:?}"),
+        format!(
+            "{:?}",
+            Obstacle::HalfSpace {
+                point: Vector::ZERO,
+                normal: -Vector::Y
+            }
+        )
+    );
+    assert_eq!(
+        format!("{motion:?}"),
+        format!(
+            "{:?}",
+            PrescribedMotion::Velocity(Vector::new(0.0, -LID_SPEED, 0.0))
+        )
+    );
+    assert_eq!(
+        *place,
+        Some(Place {
+            above: true,
+            axis: 1,
+            gap: ex.lid_gap
+        })
+    );
+    assert_eq!(
+        s.end_after,
+        Some(EndAfter {
+            edit: "squeeze".into(),
+            time: SQUEEZE_FOR
+        })
+    );
+    let f = s.frames.as_ref().expect("frames");
+    assert_eq!(f.options.schedule, FrameSchedule::every_time(5e-3));
+    assert_same(s.simulation, ex.sim, 3);
+}
+
+/// Steps the example's set-up as examples/granular.rs does: settle until the time is past
+/// `after` with the mean speed below `speed`, or until `latest`; the lid then at the top plus
+/// its gap, moving down for `squeeze_for`. Returns the step the lid came at.
+fn granular_run(
+    ex: &mut granular_setup::Granular,
+    speed: f64,
+    after: f64,
+    latest: f64,
+    squeeze_for: f64,
+) -> u64 {
+    let sim = &mut ex.sim;
+    while sim.time() < latest {
+        sim.step().unwrap();
+        if sim.time() > after && granular_setup::mean_speed(sim) < speed {
+            break;
+        }
+    }
+    let (settled_at, lid_step) = (sim.time(), sim.steps());
+    let height = granular_setup::top(sim);
+    sim.add_moving_obstacle(
+        Obstacle::HalfSpace {
+            point: Vector::new(0.0, height + ex.lid_gap, 0.0),
+            normal: -Vector::Y,
+        },
+        PrescribedMotion::Velocity(Vector::new(0.0, -LID_SPEED, 0.0)),
+    )
+    .unwrap();
+    loop {
+        sim.step().unwrap();
+        if sim.time() >= settled_at + squeeze_for {
+            break;
+        }
+    }
+    lid_step
+}
+
+/// examples/scenes/granular.ron with its settle rule and squeeze time changed (a full run is
+/// release-sized).
+fn granular_file(when: &str, squeeze_for: f64) -> Setup {
+    let text = std::fs::read_to_string(scene_path("granular")).unwrap();
+    let from = text.find("when: Settled(").unwrap();
+    let to = from + text[from..].find("),\n").unwrap() + 1;
+    let text = format!("{}when: {when}{}", &text[..from], &text[to..]).replace(
+        "end_after: (edit: \"squeeze\", time: 0.11)",
+        &format!("end_after: (edit: \"squeeze\", time: {squeeze_for:e})"),
+    );
+    SceneFile::from_str(&text, "granular.ron")
+        .and_then(|f| f.build())
+        .unwrap_or_else(|e| panic!("{e}"))
+}
+
+#[test]
+fn granular_ron_triggers_places_and_ends_as_the_example_does_and_so_does_a_resumed_run() {
+    // Settled at once past 0.2 ms (the falling grains are still slower than 1 m/s), and never
+    // settled (1 nm/s) but squeezed at 0.3 ms at the latest: both ways to the lid, then 0.2 ms
+    // squeezed.
+    for (when, speed, after, latest) in [
+        (
+            "Settled(speed: 1.0, after: 2e-4, latest: 1.5)",
+            1.0,
+            2e-4,
+            1.5,
+        ),
+        (
+            "Settled(speed: 1e-9, after: 0, latest: 3e-4)",
+            1e-9,
+            0.0,
+            3e-4,
+        ),
+    ] {
+        let squeeze_for = 2e-4;
+        let mut ex = granular_setup::granular(false, 120, 8, 0.3).unwrap();
+        let lid_step = granular_run(&mut ex, speed, after, latest, squeeze_for);
+        assert!(lid_step > 10, "{when}: the lid came at step {lid_step}");
+        let mut run = Run::new(granular_file(when, squeeze_for), None, false).unwrap();
+        // Saved before the trigger, restored, run to the end: the same steps as the straight
+        // run and the example.
+        let mut resumed = None;
+        let mut lid_at = None;
+        while !run.is_done() {
+            if run.simulation().steps() == lid_step / 2 {
+                resumed = Some(Run::restore(&run.save().unwrap(), None).unwrap());
+            }
+            run.step().unwrap();
+            if let Some(r) = resumed.as_mut() {
+                r.step().unwrap();
+                assert_eq!(r.pending_edits(), run.pending_edits());
+            }
+            if lid_at.is_none() && run.pending_edits() == 0 {
+                lid_at = Some(run.simulation().steps() - 1);
+            }
+        }
+        let resumed = resumed.expect("saved before the trigger");
+        assert!(resumed.is_done(), "{when}");
+        assert_eq!(lid_at, Some(lid_step), "{when}");
+        assert_eq!(run.simulation().steps(), ex.sim.steps(), "{when}");
+        assert_eq!(
+            format!("{:?}", run.simulation().obstacles()),
+            format!("{:?}", ex.sim.obstacles()),
+            "{when}"
+        );
+        assert_eq!(state_bits(run.simulation()), state_bits(&ex.sim), "{when}");
+        assert_eq!(
+            state_bits(resumed.simulation()),
+            state_bits(&ex.sim),
+            "{when}"
+        );
+        assert_eq!(
+            run.finish().unwrap().reports,
+            [ReportOutcome::Energy(ex.sim.work())]
+        );
+    }
+}
+
 /// Runs `setup` to its end without frames; returns the summary.
 fn run_to_end(setup: Setup) -> RunSummary {
     let mut run = Run::new(setup, None, false).unwrap();
@@ -281,4 +478,20 @@ fn scene_files_print_the_examples_figures() {
             }
         }
     }
+}
+
+/// Release-sized: examples/scenes/granular.ron run to its end (about 88 000 steps, 4 minutes on
+/// the 2-core machine) settles, places the lid and stops at the steps the example's loop does,
+/// with the same energy account:
+/// `cargo test --release -p acme --test acme scenes::granular_ron_runs -- --ignored`.
+#[test]
+#[ignore = "release-sized: the granular scene settles for 65 000 steps"]
+fn granular_ron_runs_as_the_example_does() {
+    use granular_setup::{SETTLE_AT_LATEST, SETTLED_SPEED};
+    let summary = run_to_end(setup("granular"));
+    let mut ex = granular_setup::granular(false, 120, 8, 0.3).unwrap();
+    let after = ex.settle_after;
+    granular_run(&mut ex, SETTLED_SPEED, after, SETTLE_AT_LATEST, SQUEEZE_FOR);
+    assert_eq!(summary.steps, ex.sim.steps());
+    assert_eq!(summary.reports, [ReportOutcome::Energy(ex.sim.work())]);
 }

@@ -10,10 +10,10 @@ use acme_sim::{ContactModel, FrictionPair, PrescribedMotion, SimConfig, Simulati
 use crate::SceneFile;
 use crate::document::{
     BodyEntry, ConfigEntry, ContactEntry, EditAction, FillEntry, FramesEntry, FrictionEntry,
-    ImageEntry, MotionEntry, ObstacleEntry, ObstacleShapeEntry, ParticlesEntry, ReportEntry,
-    ResolutionEntry, TimestepEntry,
+    ImageEntry, MotionEntry, ObstacleEntry, ObstacleShapeEntry, ParticlesEntry, PlaceEntry,
+    ReportEntry, ResolutionEntry, TimestepEntry, TriggerEntry,
 };
-use crate::edit::{Edit, Names, ScheduledEdit};
+use crate::edit::{Due, Edit, Names, Place, ScheduledEdit, Trigger};
 use crate::error::{Cause, SceneError};
 use crate::parse::Origin;
 use crate::path::FieldPath;
@@ -37,12 +37,24 @@ pub struct Setup {
     pub frames: Option<FrameSetup>,
     /// What the summary reports, in order.
     pub reports: Vec<Report>,
-    /// The edits, in order of time.
+    /// The edits: those due at a time in order of time, then those a condition triggers in
+    /// file order.
     pub edits: Vec<ScheduledEdit>,
+    /// The run ends this long after the named edit is applied (if sooner than `end_time`).
+    pub end_after: Option<EndAfter>,
     /// The scene's one-line description.
     pub description: Option<String>,
     /// The scene file's name (errors of the run name it).
     pub file: String,
+}
+
+/// The end of a run measured from an edit: `time` (s) after the edit named `edit` is applied.
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct EndAfter {
+    /// The edit's name.
+    pub edit: String,
+    /// How long after it the run ends (s).
+    pub time: Real,
 }
 
 /// The frames a run writes.
@@ -204,7 +216,18 @@ impl BodyEntry {
         materials: &Materials,
         dim: Dim,
     ) -> Result<BodyBuilder, SceneError> {
-        let material = materials.get(ctx, &path.field("material"), &self.material)?;
+        let named = materials.get(ctx, &path.field("material"), &self.material)?;
+        let recoloured;
+        let material = match self.color {
+            None => named,
+            Some(c) => {
+                recoloured = acme_core::MaterialBuilder::from(named.clone())
+                    .color(c)
+                    .build()
+                    .map_err(|e| ctx.refused(&path.field("color"), e))?;
+                &recoloured
+            }
+        };
         let offset = self.offset.map(v3);
         let shells = match (&self.shape, self.shells.is_empty()) {
             (Some(shape), true) => vec![(path.field("shape"), shape)],
@@ -284,6 +307,31 @@ impl BodyEntry {
 
 /// The obstacle, its motion and its friction.
 type ObstacleParts = (Option<String>, Obstacle, PrescribedMotion, Option<Friction>);
+
+/// The placement of an obstacle entry, checked (the gap finite; a half-space facing the
+/// bodies is checked when it is placed).
+fn place(
+    entry: Option<&PlaceEntry>,
+    ctx: &Ctx<'_>,
+    path: &FieldPath,
+) -> Result<Option<Place>, SceneError> {
+    let Some(p) = entry else { return Ok(None) };
+    let (above, axis, gap) = match *p {
+        PlaceEntry::Above { axis, gap } => (true, axis, gap),
+        PlaceEntry::Below { axis, gap } => (false, axis, gap),
+    };
+    if !gap.is_finite() {
+        return Err(ctx.invalid(
+            &path.field("gap"),
+            format!("the gap must be finite (m), got {gap}"),
+        ));
+    }
+    Ok(Some(Place {
+        above,
+        axis: axis.index(),
+        gap,
+    }))
+}
 
 impl ObstacleEntry {
     fn parts(&self, ctx: &Ctx<'_>, path: &FieldPath) -> Result<ObstacleParts, SceneError> {
@@ -445,7 +493,12 @@ impl SceneFile {
         }
         for (i, o) in self.obstacles.iter().enumerate() {
             let path = root.field("obstacles").index(i);
-            let parts = o.parts(&ctx, &path)?;
+            let mut parts = o.parts(&ctx, &path)?;
+            if let Some(p) = place(o.place.as_ref(), &ctx, &path.field("place"))? {
+                parts.1 = p
+                    .apply(&parts.1, &sim)
+                    .map_err(|reason| ctx.invalid(&path.field("place"), reason))?;
+            }
             let name = parts.0.clone();
             let index = add_obstacle(&mut sim, parts).map_err(|e| ctx.refused(&path, e))?;
             if let Some(name) = name {
@@ -509,6 +562,46 @@ impl SceneFile {
             .map(|(i, r)| report(r, &names, &ctx, &root.field("report").index(i)))
             .collect::<Result<_, _>>()?;
         let edits = self.edits(&ctx, &materials, dim, mode, &names)?;
+        let end_after = match &self.end_after {
+            None => None,
+            Some(a) => {
+                let path = root.field("end_after");
+                if !edits
+                    .iter()
+                    .any(|e| e.name.as_deref() == Some(a.edit.as_str()))
+                {
+                    let known: Vec<String> = edits
+                        .iter()
+                        .filter_map(|e| e.name.as_ref().map(|n| format!("`{n}`")))
+                        .collect();
+                    return Err(ctx.invalid(
+                        &path.field("edit"),
+                        format!(
+                            "no edit is named `{}`: expected one of the edits' names ({})",
+                            a.edit,
+                            if known.is_empty() {
+                                "none has a `name`".to_owned()
+                            } else {
+                                known.join(", ")
+                            }
+                        ),
+                    ));
+                }
+                if !(a.time.is_finite() && a.time >= 0.0) {
+                    return Err(ctx.invalid(
+                        &path.field("time"),
+                        format!(
+                            "the time after the edit must be finite and not negative (s), got {}",
+                            a.time
+                        ),
+                    ));
+                }
+                Some(EndAfter {
+                    edit: a.edit.clone(),
+                    time: a.time,
+                })
+            }
+        };
         Ok(Setup {
             simulation: sim,
             names,
@@ -517,6 +610,7 @@ impl SceneFile {
             frames,
             reports,
             edits,
+            end_after,
             description: self.description.clone(),
             file: self.origin.name.clone(),
         })
@@ -540,23 +634,46 @@ impl SceneFile {
         mode: Mode,
         names: &Names,
     ) -> Result<Vec<ScheduledEdit>, SceneError> {
+        // Timed edits in order of time (stable), then the triggered ones in file order.
         let mut order: Vec<usize> = (0..self.edits.len()).collect();
-        order.sort_by(|&a, &b| self.edits[a].time.total_cmp(&self.edits[b].time));
+        order.sort_by(|&a, &b| {
+            let key = |i: usize| self.edits[i].time.unwrap_or(Real::INFINITY);
+            key(a).total_cmp(&key(b))
+        });
         // The names known when each edit comes: the scene's and those added before it.
         let mut known = names.clone();
         let mut out = Vec::with_capacity(order.len());
         for i in order {
             let e = &self.edits[i];
             let path = FieldPath::root().field("edits").index(i);
-            if !(e.time.is_finite() && e.time >= 0.0) {
+            if let Some(n) = &e.name
+                && self.edits[..i].iter().any(|o| o.name.as_ref() == Some(n))
+            {
                 return Err(ctx.invalid(
-                    &path.field("time"),
-                    format!(
-                        "an edit's time must be finite and not negative (s), got {}",
-                        e.time
-                    ),
+                    &path.field("name"),
+                    format!("a second edit named `{n}`: names must differ"),
                 ));
             }
+            let due = match (e.time, &e.when) {
+                (Some(t), None) => {
+                    if !(t.is_finite() && t >= 0.0) {
+                        return Err(ctx.invalid(
+                            &path.field("time"),
+                            format!("an edit's time must be finite and not negative (s), got {t}"),
+                        ));
+                    }
+                    Due::At(t)
+                }
+                (None, Some(w)) => Due::When(trigger(w, ctx, &path.field("when"))?),
+                (Some(_), Some(_)) => {
+                    return Err(ctx.invalid(&path.field("when"), "give `time` or `when`, not both"));
+                }
+                (None, None) => {
+                    return Err(
+                        ctx.invalid(&path, "an edit needs `time` (s) or `when` (a condition)")
+                    );
+                }
+            };
             let action = path.field("action");
             let check_body = |name: &str| {
                 known
@@ -601,14 +718,15 @@ impl SceneFile {
                     check_body(body)?;
                     Edit::Delete { body: body.clone() }
                 }
-                EditAction::AddObstacle { obstacle } => {
-                    let (name, obstacle, motion, friction) =
-                        obstacle.parts(ctx, &action.field("obstacle"))?;
+                EditAction::AddObstacle { obstacle: entry } => {
+                    let p = action.field("obstacle");
+                    let (name, obstacle, motion, friction) = entry.parts(ctx, &p)?;
                     Edit::AddObstacle {
                         name,
                         obstacle: Box::new(obstacle),
                         motion,
                         friction,
+                        place: place(entry.place.as_ref(), ctx, &p.field("place"))?,
                     }
                 }
                 EditAction::SetObstacleMotion {
@@ -631,12 +749,50 @@ impl SceneFile {
                 _ => {}
             }
             out.push(ScheduledEdit {
-                time: e.time,
+                due,
                 edit,
+                name: e.name.clone(),
                 path: path.to_string(),
             });
         }
         Ok(out)
+    }
+}
+
+/// A trigger entry, checked.
+fn trigger(w: &TriggerEntry, ctx: &Ctx<'_>, path: &FieldPath) -> Result<Trigger, SceneError> {
+    match *w {
+        TriggerEntry::Settled {
+            speed,
+            after,
+            latest,
+        } => {
+            if !(speed.is_finite() && speed > 0.0) {
+                return Err(ctx.invalid(
+                    &path.field("speed"),
+                    format!("the settled speed must be positive and finite (m/s), got {speed}"),
+                ));
+            }
+            if !(after.is_finite() && after >= 0.0) {
+                return Err(ctx.invalid(
+                    &path.field("after"),
+                    format!("`after` must be finite and not negative (s), got {after}"),
+                ));
+            }
+            if let Some(l) = latest
+                && !(l.is_finite() && l >= 0.0)
+            {
+                return Err(ctx.invalid(
+                    &path.field("latest"),
+                    format!("`latest` must be finite and not negative (s), got {l}"),
+                ));
+            }
+            Ok(Trigger::Settled {
+                speed,
+                after,
+                latest,
+            })
+        }
     }
 }
 

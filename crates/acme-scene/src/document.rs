@@ -58,9 +58,13 @@ pub struct SceneFile {
     /// What the run's summary reports, in order. Default nothing beyond the counts.
     #[serde(default)]
     pub report: Vec<ReportEntry>,
-    /// Changes made while the run goes, each at a simulated time.
+    /// Changes made while the run goes, each at a simulated time or when a condition holds.
     #[serde(default)]
     pub edits: Vec<EditEntry>,
+    /// Ends the run a time after a named edit is applied (`end` still bounds it). Default
+    /// none.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub end_after: Option<EndAfterEntry>,
     /// Where the document came from (not part of the file).
     #[serde(skip)]
     pub(crate) origin: crate::parse::Origin,
@@ -268,6 +272,11 @@ pub struct BodyEntry {
     pub name: Option<String>,
     /// The material's name.
     pub material: String,
+    /// RGB colour of this body, instead of its material's (bodies of one material told apart
+    /// in pictures; the material is otherwise the same, friction included). Default: the
+    /// material's.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub color: Option<[u8; 3]>,
     /// The shape, for a solid of one shell (give this or `shells`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub shape: Option<ShapeEntry>,
@@ -376,6 +385,55 @@ pub struct ObstacleEntry {
     /// Its friction with every body. Default: each body's own material's.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub friction: Option<FrictionEntry>,
+    /// Moves it, when it is added, to a place relative to the bodies then (a lid on a pile).
+    /// Default none: where `shape` puts it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub place: Option<PlaceEntry>,
+}
+
+/// Where an obstacle goes relative to the bodies when it is added: moved along an axis so that
+/// its side facing the bodies lies `gap` beyond their farthest particle (its centre) along it.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, rename = "Place")]
+pub enum PlaceEntry {
+    /// Above the bodies: its lowest point along `axis` at the highest particle plus `gap`.
+    Above {
+        /// `X`, `Y` or `Z`.
+        axis: AxisEntry,
+        /// How far above (m), finite; negative presses into the bodies.
+        gap: Real,
+    },
+    /// Below the bodies: its highest point along `axis` at the lowest particle minus `gap`.
+    Below {
+        /// `X`, `Y` or `Z`.
+        axis: AxisEntry,
+        /// How far below (m), finite.
+        gap: Real,
+    },
+}
+
+/// A coordinate axis.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename = "Axis")]
+pub enum AxisEntry {
+    /// x.
+    X,
+    /// y.
+    Y,
+    /// z.
+    Z,
+}
+
+impl AxisEntry {
+    /// 0, 1 or 2.
+    #[must_use]
+    pub fn index(self) -> usize {
+        match self {
+            Self::X => 0,
+            Self::Y => 1,
+            Self::Z => 2,
+        }
+    }
 }
 
 /// A prescribed motion, from where the obstacle or the held particles are when it is set.
@@ -625,14 +683,50 @@ pub struct HertzEntry {
     pub speed: Real,
 }
 
-/// A change made while the run goes.
+/// A change made while the run goes: at a time, or when a condition first holds.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, rename = "Edit")]
 pub struct EditEntry {
-    /// When (s): before the first step that starts at or after it.
-    pub time: Real,
+    /// Its name (`end_after` refers to it). Default none.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub name: Option<String>,
+    /// When (s): before the first step that starts at or after it. Give `time` or `when`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub time: Option<Real>,
+    /// A condition instead of a time: applied once, before the first step at which it holds.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub when: Option<TriggerEntry>,
     /// What.
     pub action: EditAction,
+}
+
+/// A condition on the run's state that triggers an edit.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, rename = "Trigger")]
+pub enum TriggerEntry {
+    /// The bodies have settled: once the time is past `after`, the mean speed of all particles
+    /// is below `speed`; or the time has reached `latest`, settled or not.
+    Settled {
+        /// The mean particle speed (m/s), positive.
+        speed: Real,
+        /// Not before this time (s): the condition holds only after it. Default 0.
+        #[serde(default)]
+        after: Real,
+        /// At this time (s) at the latest. Default none: only when settled.
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        latest: Option<Real>,
+    },
+}
+
+/// The end of a run measured from an edit.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, rename = "EndAfter")]
+pub struct EndAfterEntry {
+    /// The edit's `name`.
+    pub edit: String,
+    /// How long after it is applied the run ends (s), finite, not negative: the run steps
+    /// while the time is below the edit's time plus this (and below `end`).
+    pub time: Real,
 }
 
 /// What an edit does. Bodies and obstacles are named as in the scene (a body added by an

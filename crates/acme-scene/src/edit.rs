@@ -134,7 +134,8 @@ pub enum Edit {
         /// The body's name.
         body: String,
     },
-    /// Adds an obstacle on a motion, with its friction.
+    /// Adds an obstacle on a motion, with its friction, placed relative to the bodies when
+    /// `place` says so.
     AddObstacle {
         /// Its name, if any.
         name: Option<String>,
@@ -144,6 +145,8 @@ pub enum Edit {
         motion: PrescribedMotion,
         /// Its friction with every body (default: each body's material's).
         friction: Option<Friction>,
+        /// Where it goes relative to the bodies when added (default: where it is).
+        place: Option<Place>,
     },
     /// Sets how a named obstacle moves from now on.
     SetObstacleMotion {
@@ -160,6 +163,10 @@ pub enum EditError {
     /// A name that matches no live body (or obstacle), or several.
     #[error("{0}")]
     Name(String),
+    /// An obstacle cannot be placed relative to the bodies (there are none, a half-space that
+    /// does not face them, a gap that is not finite).
+    #[error("{0}")]
+    Placement(String),
     /// The acme API refused the change.
     #[error(transparent)]
     Refused(#[from] Cause),
@@ -226,13 +233,13 @@ impl Edit {
                 obstacle,
                 motion,
                 friction,
+                place,
             } => {
-                let parts = (
-                    name.clone(),
-                    (**obstacle).clone(),
-                    motion.clone(),
-                    *friction,
-                );
+                let obstacle = match place {
+                    Some(p) => p.apply(obstacle, sim).map_err(EditError::Placement)?,
+                    None => (**obstacle).clone(),
+                };
+                let parts = (name.clone(), obstacle, motion.clone(), *friction);
                 let i = crate::build::add_obstacle(sim, parts)?;
                 if let Some(n) = name {
                     names.add_obstacle(n, i);
@@ -257,13 +264,156 @@ fn translate(sim: &mut Simulation, h: BodyHandle, by: Vector) {
     }
 }
 
-/// An edit with the simulated time it is due at (s) and its place in the scene file.
+/// An edit with when it is due and its place in the scene file.
 #[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
 pub struct ScheduledEdit {
-    /// When: applied before the first step that starts at or after it.
-    pub time: Real,
+    /// When.
+    pub due: Due,
     /// What.
     pub edit: Edit,
+    /// Its name in the scene file, if it has one (`end_after` refers to it).
+    pub name: Option<String>,
     /// Its field path in the scene file (`edits[2]`), for errors.
     pub path: String,
+}
+
+/// When an edit is applied.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub enum Due {
+    /// Before the first step that starts at or after this time (s).
+    At(Real),
+    /// Before the first step at which the condition holds (checked before every step, after
+    /// the timed edits of that step).
+    When(Trigger),
+}
+
+/// A condition on a running simulation that triggers an edit.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub enum Trigger {
+    /// The bodies have settled: the time is past `after` (s) and the mean particle speed
+    /// ([`mean_particle_speed`]) is below `speed` (m/s); or the time has reached `latest` (s).
+    Settled {
+        /// The mean particle speed below which the bodies count as settled (m/s).
+        speed: Real,
+        /// The condition holds only once the time is past this (s).
+        after: Real,
+        /// At this time (s) it holds, settled or not; `None`: only when settled.
+        latest: Option<Real>,
+    },
+}
+
+impl Trigger {
+    /// Whether the condition holds for `sim` now.
+    #[must_use]
+    pub fn holds(&self, sim: &Simulation) -> bool {
+        match *self {
+            Self::Settled {
+                speed,
+                after,
+                latest,
+            } => {
+                let t = sim.time();
+                latest.is_some_and(|l| t >= l) || (t > after && mean_particle_speed(sim) < speed)
+            }
+        }
+    }
+}
+
+/// The mean speed of every particle of every body (m/s): Σ|v| over the bodies in scene
+/// order, each body's sum in particle order, over the particle count (0 without particles).
+#[must_use]
+pub fn mean_particle_speed(sim: &Simulation) -> Real {
+    let (mut sum, mut n) = (0.0, 0usize);
+    for (_, b) in sim.scene().iter() {
+        sum += b
+            .particles
+            .velocity
+            .iter()
+            .map(|v| v.length())
+            .sum::<Real>();
+        n += b.particle_count();
+    }
+    sum / n.max(1) as Real
+}
+
+/// Where an obstacle goes relative to the bodies when it is added: moved along `axis` so that
+/// its side facing the bodies lies `gap` beyond their farthest particle (its centre).
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Place {
+    /// Above the bodies (`true`: its lowest point at the highest particle plus `gap`) or below
+    /// them (`false`: its highest point at the lowest particle minus `gap`).
+    pub above: bool,
+    /// 0, 1 or 2: x, y or z.
+    pub axis: usize,
+    /// How far from the bodies (m).
+    pub gap: Real,
+}
+
+impl Place {
+    /// `obstacle` moved to its place beside the bodies of `sim` now: a half-space's plane is
+    /// set to the place (its normal must face the bodies along the axis), any other obstacle is
+    /// moved along the axis by the difference.
+    ///
+    /// # Errors
+    /// A sentence saying why: no particle to place it against, an axis that is not 0, 1 or 2,
+    /// a gap that is not finite, a half-space whose normal does not face the bodies.
+    pub fn apply(&self, obstacle: &Obstacle, sim: &Simulation) -> Result<Obstacle, String> {
+        let (k, s) = (self.axis, if self.above { 1.0 } else { -1.0 });
+        if k > 2 {
+            return Err(format!("axis {k}: expected 0, 1 or 2 (x, y, z)"));
+        }
+        if !self.gap.is_finite() {
+            return Err(format!("the gap must be finite (m), got {}", self.gap));
+        }
+        let axis_name = ["x", "y", "z"][k];
+        // The bodies' farthest particle along s·axis.
+        let far = sim
+            .scene()
+            .iter()
+            .flat_map(|(_, b)| b.particles.position.iter().map(move |p| s * p[k]))
+            .fold(None, |m: Option<Real>, x| Some(m.map_or(x, |m| m.max(x))))
+            .ok_or_else(|| "there are no particles to place it against".to_string())?;
+        let target = s * far + s * self.gap;
+        let e = Vector::AXES[k];
+        // The obstacle's coordinate on the side facing the bodies.
+        let facing = match obstacle {
+            Obstacle::HalfSpace { point, normal } => {
+                let n = normal.normalize_or_zero();
+                let across = n - n[k] * e;
+                if !(n[k] * s < 0.0 && across.length() <= 1e-12) {
+                    return Err(format!(
+                        "a half-space placed {} the bodies along {axis_name} needs its normal along {}{axis_name}, got {normal}",
+                        if self.above { "above" } else { "below" },
+                        if self.above { "-" } else { "+" }
+                    ));
+                }
+                let mut point = *point;
+                point[k] = target;
+                return Ok(Obstacle::HalfSpace {
+                    point,
+                    normal: *normal,
+                });
+            }
+            Obstacle::Cuboid {
+                centre,
+                half_extents,
+                rotation,
+            } => {
+                let reach: Real = (0..3)
+                    .map(|j| (*rotation * Vector::AXES[j])[k].abs() * half_extents[j])
+                    .sum();
+                centre[k] - s * reach
+            }
+            Obstacle::Ball { centre, radius } => centre[k] - s * radius,
+            Obstacle::TriMesh(mesh) => {
+                mesh.parry_mesh()
+                    .vertices()
+                    .iter()
+                    .map(|v| -s * Real::from(v[k]))
+                    .fold(Real::NEG_INFINITY, Real::max)
+                    * -s
+            }
+        };
+        Ok(obstacle.translated(e * (target - facing)))
+    }
 }

@@ -15,6 +15,10 @@
 //!
 //! Gravity, obstacles, holds and edits bend that straight-line motion: a scene with any of them
 //! is not estimated (the estimate is its `end`, saying why).
+//!
+//! With `end_after`, the run ends a time after a named edit: after a timed edit that is exact;
+//! after a triggered one the estimate is the latest end (the condition's `latest`), the
+//! condition may come sooner.
 
 use std::fmt;
 
@@ -23,6 +27,7 @@ use acme_shape::{Dim, Real, Vector};
 use acme_sim::analysis::HertzReference;
 
 use crate::Setup;
+use crate::edit::{Due, Trigger};
 
 /// How long a contact is expected to last, and by which model.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -110,6 +115,12 @@ pub enum EndBasis {
     AfterContact,
     /// The contact (and `stop_after_contact` after it) is expected to outlast `end`.
     ContactOutlastsEnd,
+    /// `end_after`: the run ends a time after an edit at a known time.
+    AfterTimedEdit,
+    /// `end_after`: the run ends a time after an edit that a condition triggers; the estimate
+    /// is the latest it can end (the condition's `latest`, or `end`), the condition may come
+    /// sooner.
+    AfterTriggeredEdit,
 }
 
 /// When a run of a setup is expected to end, and why ([`Setup::estimate_end`]).
@@ -158,6 +169,15 @@ impl fmt::Display for EndEstimate {
                 f,
                 "end {end:e} s (the scene's `end`: the contact and `stop_after_contact` are \
                  expected to outlast it)"
+            )?,
+            EndBasis::AfterTimedEdit => write!(
+                f,
+                "expected end {t:.4e} s: `end_after` its edit, before the scene's `end` {end:e} s"
+            )?,
+            EndBasis::AfterTriggeredEdit => write!(
+                f,
+                "end at most {t:.4e} s: `end_after` an edit that a condition triggers (at its \
+                 `latest`, or sooner once the condition holds; the scene's `end` is {end:e} s)"
             )?,
         }
         if let Some(c) = &self.first_contact {
@@ -320,6 +340,34 @@ impl Setup {
     /// ```
     #[must_use]
     pub fn estimate_end(&self) -> EndEstimate {
+        let mut estimate = self.contact_end_estimate();
+        let Some(after) = &self.end_after else {
+            return estimate;
+        };
+        let Some(edit) = self
+            .edits
+            .iter()
+            .find(|e| e.name.as_deref() == Some(after.edit.as_str()))
+        else {
+            return estimate;
+        };
+        let (at, basis) = match edit.due {
+            Due::At(t) => (t, EndBasis::AfterTimedEdit),
+            Due::When(Trigger::Settled { latest, .. }) => (
+                latest.unwrap_or(self.end_time),
+                EndBasis::AfterTriggeredEdit,
+            ),
+        };
+        let t = at + after.time;
+        if t < estimate.time {
+            estimate.time = t;
+            estimate.basis = basis;
+        }
+        estimate
+    }
+
+    /// The estimate from the scene's `end` and `stop_after_contact` alone.
+    fn contact_end_estimate(&self) -> EndEstimate {
         let sim = &self.simulation;
         let mut estimate = EndEstimate {
             time: self.end_time,

@@ -73,14 +73,15 @@ mod path;
 mod run;
 mod shape;
 
-pub use build::{FrameSetup, Setup};
+pub use build::{EndAfter, FrameSetup, Setup};
 pub use document::{
-    BodyEntry, ConfigEntry, ContactEntry, EditAction, EditEntry, EveryEntry, FieldEntry, FillEntry,
-    FormatsEntry, FramesEntry, FrictionEntry, FrictionPairEntry, GifEntry, HertzEntry, HoldEntry,
-    ImageEntry, MaterialEntry, MotionEntry, ObstacleEntry, ObstacleShapeEntry, ParticlesEntry,
-    PictureEntry, ReportEntry, ResolutionEntry, SceneFile, TimestepEntry,
+    AxisEntry, BodyEntry, ConfigEntry, ContactEntry, EditAction, EditEntry, EndAfterEntry,
+    EveryEntry, FieldEntry, FillEntry, FormatsEntry, FramesEntry, FrictionEntry, FrictionPairEntry,
+    GifEntry, HertzEntry, HoldEntry, ImageEntry, MaterialEntry, MotionEntry, ObstacleEntry,
+    ObstacleShapeEntry, ParticlesEntry, PictureEntry, PlaceEntry, ReportEntry, ResolutionEntry,
+    SceneFile, TimestepEntry, TriggerEntry,
 };
-pub use edit::{Edit, EditError, Names, ScheduledEdit};
+pub use edit::{Due, Edit, EditError, Names, Place, ScheduledEdit, Trigger, mean_particle_speed};
 pub use error::{Cause, Location, SceneError};
 pub use estimate::{ContactEstimate, ContactModel, EndBasis, EndEstimate};
 pub use run::{Report, ReportOutcome, Run, RunSummary};

@@ -16,7 +16,8 @@ use acme_sim::analysis::{
 use acme_sim::{Event, Simulation, StepReport, WorkAccount};
 
 use crate::Setup;
-use crate::edit::{EditError, Names, ScheduledEdit};
+use crate::build::EndAfter;
+use crate::edit::{Due, EditError, Names, ScheduledEdit};
 use crate::error::{Cause, SceneError};
 
 /// A report the summary gives, its bodies resolved.
@@ -111,7 +112,12 @@ pub struct Run {
     /// One meter per impact report, by its index in `reports`.
     meters: Vec<(usize, ImpactMeter)>,
     tally: Tally,
+    /// The timed edits to come, in order of time.
     edits: VecDeque<ScheduledEdit>,
+    /// The triggered edits still waiting for their condition, in file order.
+    triggered: Vec<ScheduledEdit>,
+    /// The end measured from an edit, until that edit is applied.
+    end_after: Option<EndAfter>,
     events: Vec<Event>,
     file: String,
     description: Option<String>,
@@ -135,9 +141,13 @@ impl Run {
             frames,
             reports,
             edits,
+            end_after,
             description,
             file,
         } = setup;
+        let (triggered, timed): (Vec<ScheduledEdit>, Vec<ScheduledEdit>) = edits
+            .into_iter()
+            .partition(|e| matches!(e.due, Due::When(_)));
         let (options, pictures, dir) = match frames {
             Some(f) => (f.options, f.pictures, out_dir),
             None => (placeholder_options(end_time), Vec::new(), None),
@@ -168,7 +178,9 @@ impl Run {
             reports,
             meters: Vec::new(),
             tally: Tally::default(),
-            edits: edits.into(),
+            edits: timed.into(),
+            triggered,
+            end_after,
             events: Vec::new(),
             file,
             description,
@@ -199,28 +211,63 @@ impl Run {
         }
     }
 
-    /// Applies every edit whose time has come.
+    /// Applies every timed edit whose time has come, then every triggered edit whose
+    /// condition holds (all conditions read the state before any of them is applied).
     fn apply_due_edits(&mut self) -> Result<(), SceneError> {
         while self
             .edits
             .front()
-            .is_some_and(|e| e.time <= self.sim.time())
+            .is_some_and(|e| matches!(e.due, Due::At(t) if t <= self.sim.time()))
         {
             let Some(e) = self.edits.pop_front() else {
                 break;
             };
-            match e.edit.apply(&mut self.sim, &mut self.names) {
-                Ok(()) => {}
-                Err(EditError::Name(reason)) => {
-                    return Err(SceneError::Edit {
-                        file: self.file.clone(),
-                        path: e.path,
-                        time: self.sim.time(),
-                        reason,
-                    });
-                }
-                Err(EditError::Refused(cause)) => return Err(self.fail(e.path, cause)),
+            self.apply(e)?;
+        }
+        if self.triggered.is_empty() {
+            return Ok(());
+        }
+        let holds: Vec<bool> = self
+            .triggered
+            .iter()
+            .map(|e| matches!(e.due, Due::When(w) if w.holds(&self.sim)))
+            .collect();
+        if !holds.contains(&true) {
+            return Ok(());
+        }
+        let mut waiting = Vec::with_capacity(self.triggered.len());
+        for (e, due) in std::mem::take(&mut self.triggered).into_iter().zip(holds) {
+            if due {
+                self.apply(e)?;
+            } else {
+                waiting.push(e);
             }
+        }
+        self.triggered = waiting;
+        Ok(())
+    }
+
+    /// Applies one edit now; an edit that `end_after` names sets the end.
+    fn apply(&mut self, e: ScheduledEdit) -> Result<(), SceneError> {
+        let time = self.sim.time();
+        let error = |reason: String, this: &Self| SceneError::Edit {
+            file: this.file.clone(),
+            path: e.path.clone(),
+            time,
+            reason,
+        };
+        match e.edit.apply(&mut self.sim, &mut self.names) {
+            Ok(()) => {}
+            Err(EditError::Name(reason) | EditError::Placement(reason)) => {
+                return Err(error(reason, self));
+            }
+            Err(EditError::Refused(cause)) => return Err(self.fail(e.path, cause)),
+        }
+        if let Some(after) = &self.end_after
+            && e.name.as_deref() == Some(after.edit.as_str())
+        {
+            self.end = self.end.min(time + after.time);
+            self.end_after = None;
         }
         Ok(())
     }
@@ -274,6 +321,8 @@ impl Run {
             meters: self.meters.clone(),
             tally: self.tally,
             edits: self.edits.iter().cloned().collect(),
+            triggered: self.triggered.clone(),
+            end_after: self.end_after.clone(),
             events: self.events.clone(),
             file: self.file.clone(),
             description: self.description.clone(),
@@ -362,6 +411,8 @@ impl Run {
             meters: saved.meters,
             tally: saved.tally,
             edits: saved.edits.into(),
+            triggered: saved.triggered,
+            end_after: saved.end_after,
             events: saved.events,
             file: saved.file,
             description: saved.description,
@@ -419,10 +470,10 @@ impl Run {
         &self.events
     }
 
-    /// The edits still to come.
+    /// The edits still to come (timed, and triggered ones still waiting for their condition).
     #[must_use]
     pub fn pending_edits(&self) -> usize {
-        self.edits.len()
+        self.edits.len() + self.triggered.len()
     }
 
     /// Writes the pictures of the state now (needs feature `png`).
@@ -516,8 +567,9 @@ impl Run {
 /// Options for a recorder that writes nothing (a scene without frames).
 /// The format of [`Run::save`]'s bytes (the simulation's checkpoint inside has its own).
 /// Format 2 added the contact watch (`stop_after_contact`); format 3 the bodies' built springs
-/// (in the bodies that edits add: the simulation's checkpoint, format 2, has its own).
-const RUN_FORMAT: u32 = 3;
+/// (in the bodies that edits add: the simulation's checkpoint, format 2, has its own); format 4
+/// triggered edits, placed obstacles and `end_after`.
+const RUN_FORMAT: u32 = 4;
 
 /// Watches the contact force between bodies for `stop_after_contact`: the run stops at the
 /// first step more than `delay` after the last step with a contact force.
@@ -571,6 +623,8 @@ struct SavedRun {
     meters: Vec<(usize, ImpactMeter)>,
     tally: Tally,
     edits: Vec<ScheduledEdit>,
+    triggered: Vec<ScheduledEdit>,
+    end_after: Option<EndAfter>,
     events: Vec<Event>,
     file: String,
     description: Option<String>,

@@ -176,3 +176,42 @@ fn a_body_added_by_a_scene_edit_collides_and_a_late_edit_of_a_gone_body_is_an_er
         e => panic!("expected an edit error, got {e}"),
     }
 }
+
+#[test]
+fn obstacles_are_placed_above_or_below_the_bodies() {
+    let text = scene(
+        "        (material: \"rubber\", shape: Sphere(centre: (0, 0, 0), radius: 0.01), resolution: Cells(4)),",
+        "    obstacles: [
+        (shape: Box(centre: (5, 5, 5), half_extents: (0.02, 0.01, 0.02)), place: Above(axis: Y, gap: 0.002)),
+        (shape: Ball(centre: (0, 0, 0), radius: 0.005), place: Below(axis: Y, gap: 0.001)),
+        (shape: HalfSpace(point: (1, 2, 3), normal: (0, 0, -1)), place: Above(axis: Z, gap: 0)),
+    ],",
+        1e-3,
+    );
+    let s = SceneFile::from_str(&text, "place.ron")
+        .and_then(|f| f.build())
+        .unwrap_or_else(|e| panic!("{e}"));
+    let body = s.simulation.scene().iter().next().unwrap().1;
+    let ys = body.particles.position.iter().map(|p| p.y);
+    let (low, high) = ys.fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), y| {
+        (l.min(y), h.max(y))
+    });
+    let zs = body.particles.position.iter().map(|p| p.z);
+    let top_z = zs.fold(f64::NEG_INFINITY, f64::max);
+    match s.simulation.obstacles() {
+        [
+            acme_collide::Obstacle::Cuboid { centre: c, .. },
+            acme_collide::Obstacle::Ball { centre: b, .. },
+            acme_collide::Obstacle::HalfSpace { point, .. },
+        ] => {
+            // The box's bottom face 2 mm above the highest particle, moved along y only.
+            assert!((c.y - 0.01 - (high + 0.002)).abs() < 1e-15, "{c}");
+            assert_eq!((c.x, c.z), (5.0, 5.0));
+            // The ball's top 1 mm below the lowest particle.
+            assert!((b.y + 0.005 - (low - 0.001)).abs() < 1e-15, "{b}");
+            // The half-space's plane at the highest z, its point's x and y kept.
+            assert_eq!(*point, Vector::new(1.0, 2.0, top_z));
+        }
+        other => panic!("{other:?}"),
+    }
+}

@@ -204,3 +204,114 @@ fn an_unreadable_file_is_named() {
     assert!(matches!(e, SceneError::Read { .. }), "{e}");
     assert!(e.to_string().contains("/nonexistent/scene.ron"), "{e}");
 }
+
+/// The path and reason of an `Invalid` build error.
+fn invalid(text: &str) -> (String, String) {
+    match build_error(text) {
+        SceneError::Invalid { path, reason, .. } => (path, reason),
+        e => panic!("expected an invalid entry, got {e}"),
+    }
+}
+
+#[test]
+fn triggered_edits_placements_and_end_after_are_checked_naming_the_field() {
+    let lid = "AddObstacle(obstacle: (shape: HalfSpace(point: (0, 0, 0), normal: (0, -1, 0)), place: Above(axis: Y, gap: 0.001)))";
+    for (edits, rest, field, words) in [
+        (
+            format!("(time: 0, when: Settled(speed: 1e-3), action: {lid})"),
+            "",
+            "edits[0].when",
+            "not both",
+        ),
+        (format!("(action: {lid})"), "", "edits[0]", "`time`"),
+        (
+            format!("(when: Settled(speed: -1), action: {lid})"),
+            "",
+            "edits[0].when.speed",
+            "positive",
+        ),
+        (
+            format!("(when: Settled(speed: 1e-3, after: -1), action: {lid})"),
+            "",
+            "edits[0].when.after",
+            "not negative",
+        ),
+        (
+            format!("(when: Settled(speed: 1e-3, latest: inf), action: {lid})"),
+            "",
+            "edits[0].when.latest",
+            "finite",
+        ),
+        (
+            format!(
+                "(name: \"lid\", time: 0, action: {lid}), (name: \"lid\", time: 1, action: {lid})"
+            ),
+            "",
+            "edits[1].name",
+            "a second edit named `lid`",
+        ),
+        (
+            format!("(name: \"lid\", time: 0, action: {lid})"),
+            "    end_after: (edit: \"squeeze\", time: 0.1),",
+            "end_after.edit",
+            "`lid`",
+        ),
+        (
+            format!("(name: \"lid\", time: 0, action: {lid})"),
+            "    end_after: (edit: \"lid\", time: -1),",
+            "end_after.time",
+            "not negative",
+        ),
+        (
+            "(time: 0, action: AddObstacle(obstacle: (shape: Ball(centre: (0, 0, 0), radius: 1), place: Above(axis: Y, gap: inf))))"
+                .to_string(),
+            "",
+            "edits[0].action.obstacle.place.gap",
+            "finite",
+        ),
+    ] {
+        let text = scene(SPHERE, &format!("{rest}\n    edits: [{edits}],"), 1e-3);
+        let (path, reason) = invalid(&text);
+        assert_eq!(path, field, "{reason}");
+        assert!(reason.contains(words), "{field}: {reason}");
+    }
+    // A half-space placed above the bodies must face them; at the build it is refused there.
+    let text = scene(
+        SPHERE,
+        "    obstacles: [(shape: HalfSpace(point: (0, 0, 0), normal: (0, 1, 0)), place: Above(axis: Y, gap: 0))],",
+        1e-3,
+    );
+    let (path, reason) = invalid(&text);
+    assert_eq!(path, "obstacles[0].place");
+    assert!(reason.contains("normal along -y"), "{reason}");
+}
+
+#[test]
+fn an_obstacle_placed_with_no_bodies_left_stops_the_run_naming_the_edit() {
+    use acme_scene::Run;
+    let text = scene(
+        SPHERE,
+        "    config: (timestep: Fixed(1e-6)),
+    edits: [(time: 0, action: Delete(body: \"rubber\")),
+        (time: 1e-6, action: AddObstacle(obstacle: (shape: Ball(centre: (0, 0, 0), radius: 0.01), place: Below(axis: Z, gap: 0))))],",
+        1e-3,
+    );
+    let setup = SceneFile::from_str(&text, "bad.ron")
+        .and_then(|f| f.build())
+        .unwrap_or_else(|e| panic!("{e}"));
+    let mut run = Run::new(setup, None, false).unwrap();
+    let err = loop {
+        match run.step() {
+            Err(e) => break e,
+            Ok(_) if run.is_done() => panic!("the placement never failed"),
+            Ok(_) => {}
+        }
+    };
+    match err {
+        SceneError::Edit { path, reason, .. } => {
+            assert_eq!(path, "edits[1]");
+            assert!(reason.contains("no particles"), "{reason}");
+        }
+        e => panic!("expected an edit error, got {e}"),
+    }
+}

@@ -208,3 +208,39 @@ fn a_cube_is_not_a_sphere() -> Result<(), SceneError> {
     assert!(e.to_string().contains("rough"), "{e}");
     Ok(())
 }
+
+#[test]
+fn end_after_an_edit_ends_sooner() -> Result<(), SceneError> {
+    let lid = "AddObstacle(obstacle: (shape: HalfSpace(point: (0, 0, 0), normal: (0, -1, 0)), place: Above(axis: Y, gap: 0.001)))";
+    // A timed edit: exactly its time plus `end_after`.
+    let text = spheres(
+        &format!(
+            "    edits: [(name: \"lid\", time: 1e-3, action: {lid})],\n    end_after: (edit: \"lid\", time: 2e-3),"
+        ),
+        0.05,
+    );
+    let e = build(&text)?.estimate_end();
+    assert_eq!(
+        (e.basis, e.time),
+        (EndBasis::AfterTimedEdit, 1e-3 + 2e-3),
+        "{e}"
+    );
+    // A triggered one: at most its `latest` plus `end_after`.
+    let text = spheres(
+        &format!(
+            "    edits: [(name: \"lid\", when: Settled(speed: 1e-3, latest: 0.01), action: {lid})],\n    end_after: (edit: \"lid\", time: 2e-3),"
+        ),
+        0.05,
+    );
+    let e = build(&text)?.estimate_end();
+    assert_eq!(
+        (e.basis, e.time),
+        (EndBasis::AfterTriggeredEdit, 0.01 + 2e-3),
+        "{e}"
+    );
+    assert!(e.to_string().contains("at most"), "{e}");
+    // And the run ends there (the spheres never settle below 1 mm/s: the lid comes at 10 ms).
+    let (_, stopped) = run(build(&text)?)?;
+    assert!(stopped >= 0.012 && stopped < 0.0121, "{stopped}");
+    Ok(())
+}
