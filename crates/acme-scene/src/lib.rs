@@ -20,7 +20,10 @@
 //!   reports; [`Run::finish`] gives the [`RunSummary`], whose `Display` prints them with the
 //!   library's tables.
 //! - [`Edit`]: adding, moving, setting moving and deleting bodies (and adding or moving
-//!   obstacles) between steps, by name ([`Names`]).
+//!   obstacles, placed relative to the bodies with [`Place`]) between steps, by name
+//!   ([`Names`]); each due at a time or when a [`Trigger`] holds (the grains have settled), and
+//!   the run may end a time after a named one (`end_after`).
+//! - [`Setup::estimate_end`]: when a run is expected to end, and why.
 //!
 //! ```
 //! use acme_scene::{Run, SceneFile};
