@@ -95,6 +95,13 @@ pub(crate) struct SpringScratch {
     built_for: Option<TableKey>,
     /// Pass 1's result per chunk, merged in chunk order.
     chunks: Vec<SpringExtremes>,
+    /// Per run of [`RUN`] particles, the smallest spring index their table entries name
+    /// (`u32::MAX` for a run without springs).
+    run_lo: Vec<u32>,
+    /// Per run of [`RUN`] particles, one past the largest spring index the entries of this run
+    /// and of every run before it name: once pass 1 has done the springs below it, pass 2 can
+    /// sum the run's forces.
+    run_hi: Vec<u32>,
 }
 
 /// Identifies a spring table and the spring ends it indexes: their buffers' addresses and
@@ -140,6 +147,18 @@ impl SpringScratch {
                     // The other end, without a branch.
                     a ^ b ^ i as u32
                 }));
+            }
+            self.run_lo.clear();
+            self.run_hi.clear();
+            let mut hi = 0;
+            for first in (0..table.particle_count()).step_by(RUN) {
+                let last = (first + RUN).min(table.particle_count());
+                let entries = table.offsets[first] as usize..table.offsets[last] as usize;
+                let springs = &table.springs[entries];
+                self.run_lo
+                    .push(springs.iter().copied().min().unwrap_or(u32::MAX));
+                hi = springs.iter().map(|&sp| sp + 1).fold(hi, u32::max);
+                self.run_hi.push(hi);
             }
             self.built_for = Some(key);
         }
@@ -329,12 +348,15 @@ fn spring_scales_fast<const PLANAR: bool, const CLASSIC: bool>(
     }
 }
 
-/// Pass 2 for particles `first..first + out.len()`: `f_i = Σ s·(x_j − x_i)`.
+/// Pass 2 for particles `first..first + out.len()`: `f_i = Σ s·(x_j − x_i)`;
+/// `scale` holds the scales of springs `scale_first..`.
+#[allow(clippy::too_many_arguments)]
 #[inline(always)]
 fn gather<const PLANAR: bool>(
     body: &Body,
     neighbours: &[u32],
     scale: &[Real],
+    scale_first: usize,
     affected: Option<&[bool]>,
     first: usize,
     out: &mut [Vector],
@@ -356,7 +378,7 @@ fn gather<const PLANAR: bool>(
             // The same x and y sums as below, without a z lane of zeros.
             let (mut fx, mut fy) = (0.0, 0.0);
             for (&sp, &j) in pairs {
-                let (xj, s) = (pos[j as usize], scale[sp as usize]);
+                let (xj, s) = (pos[j as usize], scale[sp as usize - scale_first]);
                 fx += (xj.x - xi.x) * s;
                 fy += (xj.y - xi.y) * s;
             }
@@ -364,11 +386,142 @@ fn gather<const PLANAR: bool>(
         } else {
             let mut sum = Vector::ZERO;
             for (&sp, &j) in pairs {
-                sum += (pos[j as usize] - xi) * scale[sp as usize];
+                sum += (pos[j as usize] - xi) * scale[sp as usize - scale_first];
             }
             sum
         };
     }
+}
+
+/// Particles per run of the interleaved passes: pass 1 does the springs a run needs, then
+/// pass 2 sums the run's forces while those scales and positions are still in cache.
+const RUN: usize = 2048;
+
+/// Both passes of the common case (no dashpot, no affected mask) interleaved run by run, where
+/// the spring order allows it: the springs of the lattice builder are ordered by their first
+/// particle, so a run's forces need only the springs of the runs before it and its own. Each
+/// thread takes one contiguous block of runs and does the springs its block names into its own
+/// part of the scratch; a spring named by two blocks is done by both (the same value: the
+/// springs at a block boundary, about one lattice plane of them). The forces are those of the
+/// two separate passes bit for bit (the same scale per spring, the same sums in the same
+/// order), for any thread count. `None` (nothing written) when the blocks would redo more than
+/// a quarter of the springs: the caller then runs the passes one after the other.
+fn interleaved<const PLANAR: bool, const CLASSIC: bool>(
+    body: &Body,
+    e2: Real,
+    scratch: &mut SpringScratch,
+    out: &mut [Vector],
+) -> Option<SpringExtremes> {
+    let runs = scratch.run_hi.len();
+    if runs == 0 {
+        out.iter_mut().for_each(|f| *f = Vector::ZERO);
+        return Some(SpringExtremes::EMPTY);
+    }
+    #[cfg(feature = "parallel")]
+    let threads = if out.len() > CHUNK {
+        rayon::current_num_threads().max(1)
+    } else {
+        1
+    };
+    #[cfg(not(feature = "parallel"))]
+    let threads = 1;
+    let per_block = runs.div_ceil(threads);
+    let blocks = runs.div_ceil(per_block);
+    let SpringScratch {
+        scale,
+        neighbours,
+        run_lo,
+        run_hi,
+        ..
+    } = scratch;
+    let (neighbours, run_lo, run_hi) = (&neighbours[..], &run_lo[..], &run_hi[..]);
+    // Each block's spring range: from the smallest spring its runs name to its last run's
+    // prefix maximum.
+    let range = |b: usize| {
+        let first = b * per_block;
+        let last = (first + per_block).min(runs) - 1;
+        let lo = run_lo[first..=last]
+            .iter()
+            .copied()
+            .min()
+            .unwrap_or(u32::MAX);
+        let hi = run_hi[last];
+        (lo.min(hi) as usize, hi as usize)
+    };
+    let total: usize = (0..blocks).map(|b| range(b).1 - range(b).0).sum();
+    if total > body.springs.len() + body.springs.len() / 4 {
+        return None;
+    }
+    if scale.len() < total {
+        scale.resize(total, 0.0);
+    }
+    // The work of one block: its springs' scales into `seg` (springs `lo..hi`), its particles'
+    // forces into `forces`.
+    let block = |b: usize, seg: &mut [Real], forces: &mut [Vector]| {
+        let (lo, hi) = range(b);
+        let first_run = b * per_block;
+        let mut ext = SpringExtremes::EMPTY;
+        let mut done = lo;
+        for (r, f) in forces.chunks_mut(RUN).enumerate() {
+            let need = (run_hi[first_run + r] as usize).min(hi);
+            if need > done {
+                ext = ext.merge(spring_scales_fast::<PLANAR, CLASSIC>(
+                    body,
+                    e2,
+                    done,
+                    &mut seg[done - lo..need - lo],
+                ));
+                done = need;
+            }
+            gather::<PLANAR>(body, neighbours, seg, lo, None, (first_run + r) * RUN, f);
+        }
+        ext
+    };
+    Some(blocks_of(
+        &block,
+        &range,
+        0..blocks,
+        per_block * RUN,
+        scale,
+        out,
+    ))
+}
+
+/// Runs `block` on blocks `blocks`, halving the range on rayon until one block is left: each
+/// gets its own segment of `scale` (as long as its spring range) and of `out` (`particles` per
+/// block). No allocation; the extremes are merged by min / max only, so the order is free.
+fn blocks_of<B, R>(
+    block: &B,
+    range: &R,
+    blocks: std::ops::Range<usize>,
+    particles: usize,
+    scale: &mut [Real],
+    out: &mut [Vector],
+) -> SpringExtremes
+where
+    B: Fn(usize, &mut [Real], &mut [Vector]) -> SpringExtremes + Sync,
+    R: Fn(usize) -> (usize, usize) + Sync,
+{
+    if blocks.len() == 1 {
+        let (lo, hi) = range(blocks.start);
+        return block(blocks.start, &mut scale[..hi - lo], out);
+    }
+    let mid = blocks.start + blocks.len() / 2;
+    let springs: usize = (blocks.start..mid).map(|b| range(b).1 - range(b).0).sum();
+    let (s0, s1) = scale.split_at_mut(springs);
+    let (f0, f1) = out.split_at_mut(((mid - blocks.start) * particles).min(out.len()));
+    let (left, right) = (blocks.start..mid, mid..blocks.end);
+    #[cfg(feature = "parallel")]
+    let (a, b) = rayon::join(
+        || blocks_of(block, range, left, particles, s0, f0),
+        || blocks_of(block, range, right, particles, s1, f1),
+    );
+    #[cfg(not(feature = "parallel"))]
+    let (a, b) = (
+        blocks_of(block, range, left, particles, s0, f0),
+        blocks_of(block, range, right, particles, s1, f1),
+    );
+    a.merge(b)
 }
 
 fn spring_forces_in<const PLANAR: bool>(
@@ -379,10 +532,20 @@ fn spring_forces_in<const PLANAR: bool>(
     scratch: &mut SpringScratch,
     out: &mut [Vector],
 ) -> SpringExtremes {
-    let scale = &mut scratch.scale;
-    scale.resize(body.springs.len(), 0.0);
     let fast = affected.is_none() && law.dashpot.is_none();
     let e2 = law.classic_extension.map_or(1.0, |e| e * e);
+    if fast {
+        scratch.refresh_neighbours(body);
+        let done = match law.classic_extension {
+            None => interleaved::<PLANAR, false>(body, e2, scratch, out),
+            Some(_) => interleaved::<PLANAR, true>(body, e2, scratch, out),
+        };
+        if let Some(ext) = done {
+            return ext;
+        }
+    }
+    let scale = &mut scratch.scale;
+    scale.resize(body.springs.len(), 0.0);
     let pass1 = |(c, chunk): (usize, &mut [Real])| match (fast, law.classic_extension) {
         (true, None) => spring_scales_fast::<PLANAR, false>(body, e2, c * CHUNK, chunk),
         (true, Some(_)) => spring_scales_fast::<PLANAR, true>(body, e2, c * CHUNK, chunk),
@@ -412,7 +575,7 @@ fn spring_forces_in<const PLANAR: bool>(
     scratch.refresh_neighbours(body);
     let (scale, neighbours) = (&scratch.scale[..], &scratch.neighbours[..]);
     let pass2 = |(c, chunk): (usize, &mut [Vector])| {
-        gather::<PLANAR>(body, neighbours, scale, affected, c * CHUNK, chunk)
+        gather::<PLANAR>(body, neighbours, scale, 0, affected, c * CHUNK, chunk)
     };
     #[cfg(feature = "parallel")]
     if out.len() > CHUNK {
@@ -734,6 +897,49 @@ mod tests {
                         .all(|(a, b)| a.to_array().map(f64::to_bits)
                             == b.to_array().map(f64::to_bits))
                 );
+            }
+        }
+    }
+
+    #[cfg(feature = "parallel")]
+    #[test]
+    fn interleaved_passes_equal_the_separate_ones_for_any_split() {
+        // Several runs of particles, in pools of 1 to 3 threads; then the same springs in
+        // reverse order (every block then names nearly every spring: the separate passes run).
+        let mut body = block(Dim::Three, [19, 17, 16], Stencil::FaceDiagonal);
+        assert!(body.particle_count() > 2 * RUN);
+        disturb(&mut body);
+        let mut reversed = body.clone();
+        reversed.springs.ends.reverse();
+        reversed.springs.rest_length.reverse();
+        reversed.springs.stiffness.reverse();
+        reversed.rebuild_spring_table().unwrap();
+        let v = body.particles.velocity.clone();
+        let all = vec![true; body.particle_count()];
+        for b in [&body, &reversed] {
+            for law in &laws()[..2] {
+                let n = b.particle_count();
+                let mut general = vec![Vector::ZERO; n];
+                let mut scratch = SpringScratch::default();
+                let e0 = spring_forces(b, &v, *law, Some(&all), &mut scratch, &mut general);
+                for threads in 1..=3 {
+                    let pool = rayon::ThreadPoolBuilder::new()
+                        .num_threads(threads)
+                        .build()
+                        .unwrap();
+                    let mut fused = vec![Vector::ZERO; n];
+                    let e1 =
+                        pool.install(|| spring_forces(b, &v, *law, None, &mut scratch, &mut fused));
+                    assert_eq!(e0, e1, "{threads} threads");
+                    assert!(
+                        general
+                            .iter()
+                            .zip(&fused)
+                            .all(|(a, b)| a.to_array().map(f64::to_bits)
+                                == b.to_array().map(f64::to_bits)),
+                        "{threads} threads"
+                    );
+                }
             }
         }
     }

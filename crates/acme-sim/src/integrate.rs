@@ -80,6 +80,46 @@ pub fn kick_verlet(velocity: &mut [Vector], accel_old: &[Vector], accel_new: &[V
     kick(velocity, accel_old, accel_new);
 }
 
+/// `a = f/m + g` into `accel`, then the velocity update of `integrator` with `accel_old` (and,
+/// for velocity Verlet, the new `accel`): the accelerations stage and the kick fused in one
+/// pass, with the same operations in the same order as the two apart.
+#[allow(clippy::too_many_arguments)]
+#[inline]
+pub(crate) fn accelerate_and_kick(
+    velocity: &mut [Vector],
+    accel: &mut [Vector],
+    accel_old: &[Vector],
+    force: &[Vector],
+    mass: &[Real],
+    gravity: Vector,
+    integrator: Integrator,
+    t: Real,
+) {
+    let run = |v: &mut [Vector], a: &mut [Vector], a0: &[Vector], f: &[Vector], m: &[Real]| {
+        let h = 0.5 * t;
+        for ((((v, a), a0), f), m) in v.iter_mut().zip(a).zip(a0).zip(f).zip(m) {
+            *a = *f / *m + gravity;
+            match integrator {
+                Integrator::Classic => *v += *a0 * t,
+                Integrator::VelocityVerlet => *v += (*a0 + *a) * h,
+            }
+        }
+    };
+    #[cfg(feature = "parallel")]
+    if velocity.len() > PARALLEL_ABOVE {
+        use rayon::prelude::*;
+        velocity
+            .par_chunks_mut(CHUNK)
+            .zip(accel.par_chunks_mut(CHUNK))
+            .zip(accel_old.par_chunks(CHUNK))
+            .zip(force.par_chunks(CHUNK))
+            .zip(mass.par_chunks(CHUNK))
+            .for_each(|((((v, a), a0), f), m)| run(v, a, a0, f, m));
+        return;
+    }
+    run(velocity, accel, accel_old, force, mass);
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -606,6 +606,12 @@ impl Holds {
         power
     }
 
+    /// Whether any hold is live (a released one is not): without one, nothing changes the
+    /// accelerations between the force pass and the kick, which may then be fused.
+    pub(crate) fn any(&self) -> bool {
+        self.list.iter().any(Option::is_some)
+    }
+
     /// The first hold that moves on a closure path (which a checkpoint cannot save).
     pub(crate) fn closure_path(&self) -> Option<usize> {
         self.list

@@ -380,8 +380,21 @@ impl Simulation {
         if self.config.skip_unaffected {
             affected::advance_front(self.scene.bodies(), &mut self.states);
         }
-        self.force_pass(dt)?;
-        motion::kick(&mut self.scene, &self.states, self.config.integrator, dt);
+        // Without a live hold nothing touches the accelerations between the force pass and the
+        // kick: they are computed in the kick's pass (the same bits, one pass fewer).
+        let fuse = !self.holds.any();
+        self.force_pass(dt, !fuse)?;
+        if fuse {
+            motion::accelerate_and_kick(
+                &mut self.scene,
+                &mut self.states,
+                self.config.gravity,
+                self.config.integrator,
+                dt,
+            );
+        } else {
+            motion::kick(&mut self.scene, &self.states, self.config.integrator, dt);
+        }
         self.time += dt;
         self.step += 1;
         let damage_work = damage::damage_and_split(
@@ -495,7 +508,7 @@ impl Simulation {
         if self.config.skip_unaffected {
             affected::advance_front(self.scene.bodies(), &mut self.states);
         }
-        self.force_pass(0.0)?;
+        self.force_pass(0.0, true)?;
         self.watchdog.reset(
             Energy {
                 contact: self.contacts.ledger.contact_energy,
@@ -527,8 +540,9 @@ impl Simulation {
     }
 
     /// The force pass: forces and accelerations at the current positions. `dt` > 0 inside a
-    /// step: velocity-dependent forces then use the half-step velocity `v + ½·a·dt`.
-    fn force_pass(&mut self, dt: Real) -> Result<(), SimError> {
+    /// step: velocity-dependent forces then use the half-step velocity `v + ½·a·dt`. Without
+    /// `accelerations` the forces alone: the caller computes the accelerations with the kick.
+    fn force_pass(&mut self, dt: Real, accelerations: bool) -> Result<(), SimError> {
         let bodies = self.scene.bodies();
         let c = &mut self.contacts;
         self.dashpot_power = springs::spring_pass(bodies, &mut self.states, &self.config, dt);
@@ -579,7 +593,9 @@ impl Simulation {
         spare.clear();
         self.pipeline.spare_sliders = spare;
         c.ledger.close(dt, self.config.integrator);
-        springs::accelerations(bodies, &mut self.states, self.config.gravity);
+        if accelerations {
+            springs::accelerations(bodies, &mut self.states, self.config.gravity);
+        }
         self.hold_power = self.holds.react(&self.scene, &mut self.states);
         Ok(())
     }

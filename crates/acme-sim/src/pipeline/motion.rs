@@ -4,7 +4,12 @@
 use acme_core::Scene;
 use acme_shape::Real;
 
-use crate::integrate::{Integrator, drift as drift_positions, kick_classic, kick_verlet};
+use acme_shape::Vector;
+
+use crate::integrate::{
+    Integrator, accelerate_and_kick as accelerate_and_kick_particles, drift as drift_positions,
+    kick_classic, kick_verlet,
+};
 use crate::state::BodyStates;
 
 /// Stage: moves every particle by `v·dt + ½·a·dt²` and keeps its acceleration as the step's
@@ -28,5 +33,32 @@ pub(crate) fn kick(bodies: &mut Scene, states: &BodyStates, integrator: Integrat
             Integrator::Classic => kick_classic(v, &st.accel_old, dt),
             Integrator::VelocityVerlet => kick_verlet(v, &st.accel_old, &st.accel, dt),
         }
+    }
+}
+
+/// Stage, in place of the accelerations stage and [`kick`] when nothing reads or changes the
+/// accelerations between them (no hold is live): `a = f/m + g` and the velocity update in one
+/// pass over the particles, bit for bit the two stages' result. Reads the masses and the
+/// states' forces; writes the states' accelerations and the velocities.
+pub(crate) fn accelerate_and_kick(
+    bodies: &mut Scene,
+    states: &mut BodyStates,
+    gravity: Vector,
+    integrator: Integrator,
+    dt: Real,
+) {
+    for (h, body) in bodies.iter_mut() {
+        let st = states.get_mut(h).expect("state of a live body");
+        let p = &mut body.particles;
+        accelerate_and_kick_particles(
+            &mut p.velocity,
+            &mut st.accel,
+            &st.accel_old,
+            &st.force,
+            &p.mass,
+            gravity,
+            integrator,
+            dt,
+        );
     }
 }

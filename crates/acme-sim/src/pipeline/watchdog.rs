@@ -90,7 +90,7 @@ impl Watchdog {
         contact_energy: Real,
     ) -> Result<(), SimError> {
         let (step, time) = (report.step, report.time);
-        for (_, body) in bodies.iter() {
+        for (_, body) in bodies.iter().filter(|(_, b)| !all_sane(&b.particles)) {
             let p = &body.particles;
             if let Some(i) =
                 (0..p.len()).find(|&i| !(p.position[i].is_finite() && p.velocity[i].is_finite()))
@@ -190,6 +190,33 @@ impl Watchdog {
         Ok(())
     }
 }
+
+/// Whether every position has all coordinates within ±`MAX_COORDINATE` (so finite) and every
+/// velocity is finite: the watchdog's two per-particle tests in one branch-free pass (on rayon
+/// in chunks for a large body; the flags combine by `&`, so the answer is the same for any
+/// split). Only a body that fails it is searched for the particle to name.
+fn all_sane(p: &acme_core::Particles) -> bool {
+    let limit = acme_shape::Vector::splat(acme_shape::MAX_COORDINATE);
+    let sane = |x: &[acme_shape::Vector], v: &[acme_shape::Vector]| {
+        x.iter().zip(v).fold(true, |ok, (x, v)| {
+            ok & x.abs().cmple(limit).all() & v.is_finite()
+        })
+    };
+    #[cfg(feature = "parallel")]
+    if p.position.len() > SANE_CHUNK && p.position.len() == p.velocity.len() {
+        use rayon::prelude::*;
+        return p
+            .position
+            .par_chunks(SANE_CHUNK)
+            .zip(p.velocity.par_chunks(SANE_CHUNK))
+            .all(|(x, v)| sane(x, v));
+    }
+    p.position.len() == p.velocity.len() && sane(&p.position, &p.velocity)
+}
+
+/// Particles per task of [`all_sane`].
+#[cfg(feature = "parallel")]
+const SANE_CHUNK: usize = 8192;
 
 fn fastest_particle(bodies: &BodySet) -> (String, usize) {
     let mut best = (String::new(), 0, -1.0);
