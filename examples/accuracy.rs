@@ -17,8 +17,8 @@ use acme::io::{Points, ScatterPlot};
 use acme::prelude::*;
 use acme::sim::analysis::accuracy::ErrorLaw;
 use acme_validate::accuracy::{
-    Case, Run, Setting, Summary, base, fit_laws, laws_as_rust, library_mismatches, pareto, pct,
-    read_csv, settings, summarise, sweep,
+    Case, Run, Setting, Summary, fit_laws, in_series, laws_as_rust, library_mismatches, pareto,
+    pct, read_csv, series_beta, settings, summarise, sweep,
 };
 use clap::Parser;
 
@@ -207,11 +207,12 @@ fn write_report(
     }
     writeln!(
         md,
-        "\n## The error laws\n\nFitted to the default configuration's runs (modern, β = 1, \
-         safety 0.5), both alignments, as an upper bound: |error| ≤ C·(a/l)^(−p), a the Hertz \
+        "\n## The error laws\n\nFitted to the resolution series (modern, β = {}, safety \
+         0.5: the default configuration when the sweep ran), both alignments, as an upper bound: |error| ≤ C·(a/l)^(−p), a the Hertz \
          contact radius, l the cell size, at the case's contact strain a/R* \
          (`acme::sim::analysis::accuracy::ErrorLaw::fit`). `ErrorModel::measured()` carries \
-         these laws and picks a resolution from them (`ErrorModel::resolution_for`, below).\n"
+         these laws and picks a resolution from them (`ErrorModel::resolution_for`, below).\n",
+        series_beta(runs)
     )?;
     for (case, law) in laws {
         match law {
@@ -222,12 +223,24 @@ fn write_report(
     writeln!(md, "\n{}", library_line(laws))?;
     md.push_str(API_SECTION);
     std::fs::write(dir.join("accuracy.md"), md)?;
-    write_plot(&dir.join("accuracy.svg"), &summaries)?;
+    write_plot(&dir.join("accuracy.svg"), &summaries, series_beta(runs))?;
     Ok(())
 }
 
 /// How to use the laws, the page's last section.
 const API_SECTION: &str = r#"
+## What the sweep says about β and the step
+
+- **β.** In the resolved regime (rubber, a/l ≥ 1.6 from 10 cells per radius) β = 2 halves the
+  error for about 5 % more steps, and is on the Pareto front at 10 and 20 cells per radius. In
+  the under-resolved regime (steel, a/l ≤ 1.3 at every resolution here, where the lattice is
+  stiff rather than soft) it makes the site alignment worse. The default stays β = 1 for a
+  reason outside this page: at β = 2 a rubber disc resting on the floor with friction keeps
+  vibrating (docs/contact.md §5). Choose `ContactModel::Surface { beta: 2.0 }` for an impact
+  study in the resolved regime; the laws below are β = 1's.
+- **The safety factor.** At 0.9 the errors are those at 0.5 to the printed digit, for 55–60 %
+  of the CPU time: the step's own error is negligible here beside the lattice's. Only this case
+  was measured at 0.9; the default stays 0.5.
 ## The grid from an accuracy target
 
 `ErrorModel::resolution_for` turns a tolerance on a named quantity into cells per radius for
@@ -277,6 +290,7 @@ fn library_line(laws: &[(Case, Result<ErrorLaw, String>)]) -> String {
 fn write_plot(
     path: &std::path::Path,
     summaries: &[Summary],
+    beta: f64,
 ) -> Result<(), Box<dyn std::error::Error>> {
     let mut plot = ScatterPlot::new(
         "Hertz impact: error against run time",
@@ -297,14 +311,15 @@ fn write_plot(
             pts.sort_by(|a, b| a.0.total_cmp(&b.0));
             pts
         };
-        let sweep = pick(&|s| *s == base(s.case, s.cells));
-        let varied = pick(&|s| s.mode == Mode::Modern && *s != base(s.case, s.cells));
+        let sweep = pick(&|s| in_series(s, beta));
+        let varied = pick(&|s| s.mode == Mode::Modern && !in_series(s, beta));
         let classic = pick(&|s| s.mode == Mode::Classic);
-        plot =
-            plot.with(Points::new(format!("{material}: n = 5…40, β = 1, s = 0.5"), sweep).joined());
+        plot = plot.with(
+            Points::new(format!("{material}: n = 5…40, β = {beta}, s = 0.5"), sweep).joined(),
+        );
         if !varied.is_empty() {
             plot = plot.with(Points::new(
-                format!("{material}: β = 2, 3 or s = 0.25, 0.9"),
+                format!("{material}: other β or s = 0.25, 0.9"),
                 varied,
             ));
         }

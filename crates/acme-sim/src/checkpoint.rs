@@ -337,7 +337,10 @@ fn check_restored(s: &Saved<'_>) -> Result<(), CheckpointError> {
     let sim_err = |field: &str, e: SimError| inconsistent(field, e);
     crate::world::validate_config(&s.config).map_err(|e| sim_err("config", e))?;
     crate::validate::check_scene(&s.scene, s.dim).map_err(|e| sim_err("scene", e))?;
-    crate::validate::check_modes(&s.scene, &s.config, |_| true).map_err(|e| sim_err("scene", e))?;
+    // As `Simulation::validate`: a body with a step state is no longer new (a fracture piece
+    // without a surface keeps its parent's standing), the others are checked as at `new`.
+    crate::validate::check_modes(&s.scene, &s.config, |h| !s.states.contains(h))
+        .map_err(|e| sim_err("scene", e))?;
     if !(s.time.is_finite() && s.time >= 0.0) {
         return Err(inconsistent("time", format!("{} is not a time", s.time)));
     }

@@ -26,7 +26,7 @@ use std::time::Instant;
 
 use acme_core::Mode;
 use acme_sim::analysis::accuracy::{ErrorLaw, ErrorModel, ImpactQuantity, Observation};
-use acme_sim::{ContactModel, TimestepRule};
+use acme_sim::{ContactModel, SimConfig, TimestepRule};
 
 use crate::hertz::{
     Align, ElasticSphere, HertzReference, ImpactSetup, RUBBER, STEEL, lattice_reference, run_impact,
@@ -361,26 +361,76 @@ pub fn pct(x: f64) -> String {
     }
 }
 
+/// The default configuration's contact stiffness β ([`SimConfig::modern`]).
+#[must_use]
+pub fn default_beta() -> f64 {
+    match SimConfig::modern().contact {
+        ContactModel::Surface { beta } => beta,
+        ContactModel::Bumper { .. } => f64::NAN,
+    }
+}
+
+/// The β values the sweep tries beside the default: the others of 1, 2 and 3.
+#[must_use]
+pub fn other_betas() -> Vec<f64> {
+    [1.0, 2.0, 3.0]
+        .into_iter()
+        .filter(|&b| b != default_beta())
+        .collect()
+}
+
+/// The β of a sweep's resolution series: among the modern runs at safety 0.5, the β run at
+/// the most resolutions (the default configuration's when the sweep was run; a CSV written
+/// under another default keeps its own).
+#[must_use]
+pub fn series_beta(runs: &[Run]) -> f64 {
+    let mut best = (0, default_beta());
+    for r in runs {
+        let s = r.setting;
+        if s.mode != Mode::Modern || s.safety != 0.5 {
+            continue;
+        }
+        let mut cells: Vec<usize> = runs
+            .iter()
+            .filter(|o| o.setting.mode == Mode::Modern && o.setting.safety == 0.5)
+            .filter(|o| o.setting.beta == s.beta && o.setting.case == s.case)
+            .map(|o| o.setting.cells)
+            .collect();
+        cells.sort_unstable();
+        cells.dedup();
+        if cells.len() > best.0 {
+            best = (cells.len(), s.beta);
+        }
+    }
+    best.1
+}
+
+/// Whether `s` belongs to the resolution series of β `beta` (modern, safety 0.5).
+#[must_use]
+pub fn in_series(s: &Setting, beta: f64) -> bool {
+    s.mode == Mode::Modern && s.safety == 0.5 && s.beta == beta
+}
+
 /// The default configuration's setting at `cells` cells per radius.
 #[must_use]
 pub fn base(case: Case, cells: usize) -> Setting {
     Setting {
         case,
         cells,
-        beta: 1.0,
+        beta: default_beta(),
         safety: 0.5,
         mode: Mode::Modern,
     }
 }
 
 /// The settings of the sweep: every resolution in the default configuration, and at the
-/// `side` resolutions β = 2, 3, safety 0.25, 0.9 and classic mode.
+/// `side` resolutions the other β of 1, 2, 3, safety 0.25, 0.9 and classic mode.
 pub fn settings(cells: &[usize], side: &[usize]) -> Vec<Setting> {
     let mut settings = Vec::new();
     for case in Case::ALL {
         settings.extend(cells.iter().map(|&n| base(case, n)));
         for &n in side {
-            for beta in [2.0, 3.0] {
+            for beta in other_betas() {
                 settings.push(Setting {
                     beta,
                     ..base(case, n)
@@ -442,14 +492,16 @@ pub fn sweep(settings: &[Setting], csv_path: &std::path::Path) -> std::io::Resul
     Ok(runs)
 }
 
-/// The error laws of the default configuration, both alignments' runs at each resolution.
+/// The error laws of the resolution series ([`series_beta`]), both alignments' runs at each
+/// resolution.
 pub fn fit_laws(runs: &[Run]) -> Vec<(Case, Result<ErrorLaw, String>)> {
+    let beta = series_beta(runs);
     let mut laws = Vec::new();
     for case in Case::ALL {
         for q in ImpactQuantity::ALL {
             let obs: Vec<Observation> = runs
                 .iter()
-                .filter(|r| r.setting == base(case, r.setting.cells))
+                .filter(|r| r.setting.case == case && in_series(&r.setting, beta))
                 .filter_map(|r| r.observation(q))
                 .collect();
             laws.push((case, ErrorLaw::fit(q, &obs).map_err(|e| e.to_string())));

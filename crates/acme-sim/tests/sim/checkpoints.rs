@@ -279,3 +279,28 @@ fn a_moving_mesh_obstacle_is_saved_and_rebuilt() {
     );
     resumes_bit_exactly(sim, 30);
 }
+
+/// A fracture piece may have complete cells and no surface patches (a chunk from the inside of
+/// its parent); the step accepts it, since it keeps its parent's standing, and so must a
+/// restore. Found when the default β was tried at 2: this test's plate then shed such a piece
+/// and its checkpoint was refused as `Inconsistent` (docs/contact.md §5).
+#[test]
+fn a_piece_without_a_surface_is_restored() {
+    let (mut sim, broken) = impact(Mode::Modern, 20.0, 1.5, 300);
+    assert!(broken > 0);
+    let (handle, _) = sim
+        .scene()
+        .iter()
+        .max_by_key(|(_, b)| b.particle_count())
+        .unwrap();
+    let body = sim.scene_mut().get_mut(handle).unwrap();
+    body.surface = acme_core::EmbeddedSurface::empty(
+        body.dim,
+        body.surface.lattice_origin,
+        body.surface.cell_size,
+    );
+    // The running simulation takes the piece as it is ...
+    sim.validate().unwrap();
+    // ... and its checkpoint restores and runs on bit for bit.
+    resumes_bit_exactly(sim, 50);
+}
