@@ -241,6 +241,6 @@ fn end_after_an_edit_ends_sooner() -> Result<(), SceneError> {
     assert!(e.to_string().contains("at most"), "{e}");
     // And the run ends there (the spheres never settle below 1 mm/s: the lid comes at 10 ms).
     let (_, stopped) = run(build(&text)?)?;
-    assert!(stopped >= 0.012 && stopped < 0.0121, "{stopped}");
+    assert!((0.012..0.0121).contains(&stopped), "{stopped}");
     Ok(())
 }
