@@ -385,3 +385,25 @@ fn cells_below_the_resolution_of_the_coordinates_are_refused() {
     let near = Solid::from_shell(Sphere::new(Vector::new(1e4, 0.0, 0.0), 1.0).unwrap());
     assert!(near.rasterize(&RasterOptions::with_cells(10)).is_ok());
 }
+
+/// Fuzz, 10⁶ inputs of `nurbs_curve` (seed 2026, inputs 111159, 128293, 326899, 590800): a
+/// domain far narrower than the knots' magnitude passed the knot checks, and the curve's
+/// reversal (a clockwise control net) rounded it to nothing: no tessellation point, an index
+/// out of bounds in the bounding box. Now `BadKnots` naming the domain.
+#[test]
+fn a_domain_too_narrow_for_its_knots_is_refused_not_reversed_to_nothing() {
+    // A clockwise octagon of degree 1: its knots run to 1e115, its domain is [1, 8].
+    let pts: Vec<DVec2> = (0..8)
+        .map(|i| {
+            let a = -std::f64::consts::TAU * f64::from(i % 7) / 7.0;
+            DVec2::new(a.cos(), a.sin())
+        })
+        .collect();
+    let knots = vec![0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 1e115];
+    let e = NurbsCurve::new(1, knots, pts.clone(), vec![1.0; 8]).unwrap_err();
+    assert!(matches!(e, ShapeError::BadKnots { .. }), "{e:?}");
+    assert!(reason_of(&e).contains("cannot be told apart"), "{e}");
+    // The same net on ordinary knots is a curve.
+    let knots = vec![0.0, 0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 7.0];
+    assert!(NurbsCurve::new(1, knots, pts, vec![1.0; 8]).is_ok());
+}

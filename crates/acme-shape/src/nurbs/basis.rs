@@ -11,6 +11,9 @@ pub(crate) const MAXP1: usize = MAX_DEGREE + 1;
 /// j-th non-zero basis function (index `span − degree + j`).
 pub(crate) type Ders = [[Real; MAXP1]; 3];
 
+/// The narrowest domain a knot vector may have, relative to its largest knot's magnitude.
+pub const MIN_RELATIVE_DOMAIN: Real = 1e-9;
+
 /// A validated knot vector of a given degree for a given number of control points.
 #[derive(Clone, Debug, PartialEq)]
 pub(crate) struct KnotVector {
@@ -70,6 +73,16 @@ impl KnotVector {
         let (a, b) = (knots[degree], knots[count]);
         if a >= b {
             return Err(bad(format!("empty domain [{a}, {b}]")));
+        }
+        // A domain this narrow beside the knots' magnitude cannot be sampled (its parameters
+        // round together) and the reversed curve's domain rounds to nothing (fuzz:
+        // nurbs_curve 111159, seed 2026: knots up to 5e114 round a domain of width ~1e100).
+        let scale = knots[0].abs().max(knots[knots.len() - 1].abs());
+        if b - a <= MIN_RELATIVE_DOMAIN * scale {
+            return Err(bad(format!(
+                "the domain [{a}, {b}] is narrower than {MIN_RELATIVE_DOMAIN:e} of the largest \
+                 knot ({scale:e}): its parameters cannot be told apart"
+            )));
         }
         let mut i = degree + 1;
         while i < count {

@@ -9,7 +9,7 @@ mod bounds;
 mod curve;
 mod surface;
 
-pub use basis::MAX_DEGREE;
+pub use basis::{MAX_DEGREE, MIN_RELATIVE_DOMAIN};
 pub(crate) use bounds::RefinedSpan;
 pub(crate) use curve::CURVE_BYTES_PER_SAMPLE;
 pub(crate) use curve::CurveTessellation;
