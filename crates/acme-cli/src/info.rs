@@ -67,6 +67,9 @@ pub(crate) fn info(args: &InfoArgs) -> CliResult {
         "{:<20} {:>10} {:>10} {:>9}",
         "total", f.particles, f.springs, f.patches
     );
+    for (name, choice) in &setup.accuracy {
+        println!("resolution of `{name}` from its accuracy target: {choice}");
+    }
     let budget = MemoryBudget::current().bytes();
     println!(
         "memory: bodies {} + step state {} = {} (budget {})",

@@ -1,9 +1,10 @@
 //! Building a scene document into a simulation and what its run needs: [`Setup`].
 
 use acme_collide::{MeshObstacle, Obstacle};
-use acme_core::{Body, BodyBuilder, Friction, Material, Mode, Resolution, Scene};
+use acme_core::{Body, BodyBuilder, Friction, MassSpec, Material, Mode, Resolution, Scene};
 use acme_io::{FrameFields, FrameFormats, FrameSchedule, GifOptions, PngOptions, RecorderOptions};
 use acme_shape::{Dim, FillMethod, Real, Solid, Vector};
+use acme_sim::analysis::accuracy::{AccuracyTarget, ErrorModel, ImpactQuantity, ResolutionChoice};
 use acme_sim::analysis::{ElasticSphere, HertzReference};
 use acme_sim::{ContactModel, FrictionPair, PrescribedMotion, SimConfig, Simulation, TimestepRule};
 
@@ -11,13 +12,14 @@ use crate::SceneFile;
 use crate::document::{
     BodyEntry, ConfigEntry, ContactEntry, EditAction, FillEntry, FramesEntry, FrictionEntry,
     ImageEntry, MotionEntry, ObstacleEntry, ObstacleShapeEntry, ParticlesEntry, PlaceEntry,
-    ReportEntry, ResolutionEntry, TimestepEntry, TriggerEntry,
+    QuantityEntry, ReportEntry, ResolutionEntry, TimestepEntry, TriggerEntry,
 };
 use crate::edit::{Due, Edit, Names, Place, ScheduledEdit, Trigger};
 use crate::error::{Cause, SceneError};
 use crate::parse::Origin;
 use crate::path::FieldPath;
 use crate::run::Report;
+use crate::shape::ShapeEntry;
 use crate::shape::v3;
 
 /// A built scene: the simulation with its bodies, obstacles and holds, and what its run needs
@@ -46,6 +48,9 @@ pub struct Setup {
     pub description: Option<String>,
     /// The scene file's name (errors of the run name it).
     pub file: String,
+    /// The bodies whose resolution an accuracy target chose (`Accuracy` in the file), by
+    /// name, with what was chosen and the error the model expects.
+    pub accuracy: Vec<(String, ResolutionChoice)>,
 }
 
 /// The end of a run measured from an edit: `time` (s) after the edit named `edit` is applied.
@@ -207,7 +212,104 @@ impl Materials {
     }
 }
 
+/// A body of the document as an elastic sphere, for accuracy targets.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct SphereBody {
+    centre: Vector,
+    velocity: Vector,
+    sphere: ElasticSphere,
+}
+
 impl BodyEntry {
+    /// The body as an elastic sphere: one `Sphere` or `NurbsSphere` shell and a material given
+    /// by density (the lattice's ν = 1/4); `None` for any other body.
+    fn as_sphere(
+        &self,
+        ctx: &Ctx<'_>,
+        path: &FieldPath,
+        materials: &Materials,
+    ) -> Option<SphereBody> {
+        let shell = match (&self.shape, self.shells.as_slice()) {
+            (Some(s), []) | (None, [s]) => s,
+            _ => return None,
+        };
+        let (centre, radius) = match shell {
+            ShapeEntry::Sphere { centre, radius } | ShapeEntry::NurbsSphere { centre, radius } => {
+                (v3(*centre), *radius)
+            }
+            _ => return None,
+        };
+        let material = materials
+            .get(ctx, &path.field("material"), &self.material)
+            .ok()?;
+        let MassSpec::Density(density) = material.mass_spec() else {
+            return None;
+        };
+        Some(SphereBody {
+            centre: centre + self.offset.map_or(Vector::ZERO, v3),
+            velocity: v3(self.velocity),
+            sphere: ElasticSphere {
+                radius,
+                young_modulus: material.young_modulus(),
+                poisson: 0.25,
+                density,
+            },
+        })
+    }
+
+    /// The resolution for an accuracy target: the finest over the approaching partners.
+    fn accuracy_cells(
+        &self,
+        ctx: &Ctx<'_>,
+        path: &FieldPath,
+        materials: &Materials,
+        partners: &[Option<SphereBody>],
+        quantity: QuantityEntry,
+        tolerance: Real,
+    ) -> Result<ResolutionChoice, SceneError> {
+        let me = self.as_sphere(ctx, path, materials).ok_or_else(|| {
+            ctx.invalid(
+                path,
+                "an accuracy target needs a 3D body of one sphere shell whose material gives a \
+                 density (the error laws are measured for sphere impacts)",
+            )
+        })?;
+        let quantity = match quantity {
+            QuantityEntry::ContactDuration => ImpactQuantity::ContactDuration,
+            QuantityEntry::PeakForce => ImpactQuantity::PeakForce,
+            QuantityEntry::Approach => ImpactQuantity::Approach,
+        };
+        let target = AccuracyTarget::new(quantity, tolerance).map_err(|e| ctx.refused(path, e))?;
+        let model = ErrorModel::measured();
+        let mut finest: Option<ResolutionChoice> = None;
+        for other in partners.iter().flatten() {
+            let d = other.centre - me.centre;
+            if d.length() == 0.0 {
+                continue;
+            }
+            // The closing speed along the line of centres.
+            let closing = -(other.velocity - me.velocity).dot(d.normalize());
+            if closing.is_nan() || closing <= 0.0 {
+                continue;
+            }
+            let hertz = HertzReference::two_spheres(&me.sphere, &other.sphere, closing)
+                .map_err(|e| ctx.refused(path, e))?;
+            let choice = model
+                .resolution_for(&target, &hertz, me.sphere.radius)
+                .map_err(|e| ctx.refused(path, e))?;
+            if finest.is_none_or(|f| choice.cells_per_radius > f.cells_per_radius) {
+                finest = Some(choice);
+            }
+        }
+        finest.ok_or_else(|| {
+            ctx.invalid(
+                path,
+                "no sphere approaches this body at the start: an accuracy target needs an \
+                 impact to size (give Cells or CellSize instead)",
+            )
+        })
+    }
+
     /// The builder of this body.
     fn builder(
         &self,
@@ -215,7 +317,8 @@ impl BodyEntry {
         path: &FieldPath,
         materials: &Materials,
         dim: Dim,
-    ) -> Result<BodyBuilder, SceneError> {
+        partners: &[Option<SphereBody>],
+    ) -> Result<(BodyBuilder, Option<ResolutionChoice>), SceneError> {
         let named = materials.get(ctx, &path.field("material"), &self.material)?;
         let recoloured;
         let material = match self.color {
@@ -273,12 +376,23 @@ impl BodyEntry {
         } else {
             Solid::new(built).map_err(|e| ctx.refused(&path.field("shells"), e))?
         };
+        let mut chosen = None;
         let mut b = Body::builder(&solid, material)
             .velocity(v3(self.velocity))
             .spin(v3(self.spin));
         b = match self.resolution {
             Some(ResolutionEntry::Cells(n)) => b.resolution(Resolution::Cells(n)),
             Some(ResolutionEntry::CellSize(l)) => b.resolution(Resolution::CellSize(l)),
+            Some(ResolutionEntry::Accuracy {
+                quantity,
+                tolerance,
+            }) => {
+                let p = path.field("resolution");
+                let choice =
+                    self.accuracy_cells(ctx, &p, materials, partners, quantity, tolerance)?;
+                chosen = Some(choice);
+                b.resolution(Resolution::Cells(2 * choice.cells_per_radius))
+            }
             None => b,
         };
         if let Some(fill) = self.fill {
@@ -296,7 +410,7 @@ impl BodyEntry {
         if let Some(s) = self.surface_correction {
             b = b.surface_correction(s);
         }
-        Ok(b)
+        Ok((b, chosen))
     }
 
     /// The name the body gets: its own or its material's.
@@ -485,9 +599,16 @@ impl SceneFile {
         })?;
 
         let mut names = Names::default();
+        let partners = self.sphere_bodies(&ctx, &root, &materials);
+        let mut accuracy = Vec::new();
         for (i, b) in self.bodies.iter().enumerate() {
             let path = root.field("bodies").index(i);
-            let builder = b.builder(&ctx, &path, &materials, dim)?;
+            let mut others = partners.clone();
+            others[i] = None;
+            let (builder, chosen) = b.builder(&ctx, &path, &materials, dim, &others)?;
+            if let Some(choice) = chosen {
+                accuracy.push((b.body_name().to_owned(), choice));
+            }
             let h = sim.add_body(&builder).map_err(|e| ctx.refused(&path, e))?;
             names.add_body(b.body_name(), h);
         }
@@ -561,7 +682,7 @@ impl SceneFile {
             .enumerate()
             .map(|(i, r)| report(r, &names, &ctx, &root.field("report").index(i)))
             .collect::<Result<_, _>>()?;
-        let edits = self.edits(&ctx, &materials, dim, mode, &names)?;
+        let edits = self.edits(&ctx, &materials, dim, mode, &names, &partners)?;
         let end_after = match &self.end_after {
             None => None,
             Some(a) => {
@@ -613,6 +734,7 @@ impl SceneFile {
             end_after,
             description: self.description.clone(),
             file: self.origin.name.clone(),
+            accuracy,
         })
     }
 
@@ -625,6 +747,21 @@ impl SceneFile {
             .map(crate::shape::ShapeEntry::is_planar)
     }
 
+    /// The document's bodies as elastic spheres where they are ones (3D only), for accuracy
+    /// targets.
+    fn sphere_bodies(
+        &self,
+        ctx: &Ctx<'_>,
+        root: &FieldPath,
+        materials: &Materials,
+    ) -> Vec<Option<SphereBody>> {
+        self.bodies
+            .iter()
+            .enumerate()
+            .map(|(i, b)| b.as_sphere(ctx, &root.field("bodies").index(i), materials))
+            .collect()
+    }
+
     /// The edits, checked and their bodies built, in order of time (stable).
     fn edits(
         &self,
@@ -633,6 +770,7 @@ impl SceneFile {
         dim: Dim,
         mode: Mode,
         names: &Names,
+        partners: &[Option<SphereBody>],
     ) -> Result<Vec<ScheduledEdit>, SceneError> {
         // Timed edits in order of time (stable), then the triggered ones in file order.
         let mut order: Vec<usize> = (0..self.edits.len()).collect();
@@ -684,7 +822,7 @@ impl SceneFile {
             let edit = match &e.action {
                 EditAction::AddBody { body } => {
                     let p = action.field("body");
-                    let builder = body.builder(ctx, &p, materials, dim)?;
+                    let (builder, _) = body.builder(ctx, &p, materials, dim, partners)?;
                     let built = builder.build(mode).map_err(|e| ctx.refused(&p, e))?;
                     Edit::AddBody(Box::new(built))
                 }

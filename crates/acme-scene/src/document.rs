@@ -315,6 +315,29 @@ pub enum ResolutionEntry {
     Cells(usize),
     /// Cells of this size (m).
     CellSize(Real),
+    /// The coarsest lattice whose error on `quantity` stays within `tolerance` (relative) in
+    /// this body's impacts, from the measured error laws
+    /// (`acme_sim::analysis::accuracy::ErrorModel`, docs/accuracy.md): for a 3D body of one
+    /// sphere shell and a material given by density, against every other such body that
+    /// approaches it at the start; the finest of those pairs' resolutions.
+    Accuracy {
+        /// The quantity the tolerance is on.
+        quantity: QuantityEntry,
+        /// The largest relative error, in (0, 1).
+        tolerance: Real,
+    },
+}
+
+/// A quantity of an impact an accuracy target names.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename = "Quantity")]
+pub enum QuantityEntry {
+    /// The contact time t_c.
+    ContactDuration,
+    /// The peak contact force F_max.
+    PeakForce,
+    /// The largest approach δ_max.
+    Approach,
 }
 
 /// How the inside of a solid is found.

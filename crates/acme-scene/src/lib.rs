@@ -81,8 +81,8 @@ pub use document::{
     AxisEntry, BodyEntry, ConfigEntry, ContactEntry, EditAction, EditEntry, EndAfterEntry,
     EveryEntry, FieldEntry, FillEntry, FormatsEntry, FramesEntry, FrictionEntry, FrictionPairEntry,
     GifEntry, HertzEntry, HoldEntry, ImageEntry, MaterialEntry, MotionEntry, ObstacleEntry,
-    ObstacleShapeEntry, ParticlesEntry, PictureEntry, PlaceEntry, ReportEntry, ResolutionEntry,
-    SceneFile, TimestepEntry, TriggerEntry,
+    ObstacleShapeEntry, ParticlesEntry, PictureEntry, PlaceEntry, QuantityEntry, ReportEntry,
+    ResolutionEntry, SceneFile, TimestepEntry, TriggerEntry,
 };
 pub use edit::{Due, Edit, EditError, Names, Place, ScheduledEdit, Trigger, mean_particle_speed};
 pub use error::{Cause, Location, SceneError};

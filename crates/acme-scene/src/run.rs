@@ -144,6 +144,7 @@ impl Run {
             end_after,
             description,
             file,
+            accuracy: _,
         } = setup;
         let (triggered, timed): (Vec<ScheduledEdit>, Vec<ScheduledEdit>) = edits
             .into_iter()

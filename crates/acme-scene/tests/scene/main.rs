@@ -9,6 +9,7 @@
 //! - `estimate`: the end a run is expected to reach, from the built scene
 //!   (`Setup::estimate_end`), against the runs.
 
+mod accuracy;
 mod documents;
 mod edits;
 mod errors;
