@@ -85,3 +85,31 @@ fn seeded_inputs_replay_to_the_same_outcome() {
         }
     }
 }
+
+/// The inputs the 10⁶-input runs found panicking (seed 2026; docs/reliability.md), replayed:
+/// each must now end in an outcome, not a panic. nurbs_curve's four and body_builder's two
+/// were one class: a knot domain too narrow for its knots' magnitude, rounded to nothing when
+/// the curve was reversed (now `BadKnots`, acme-shape's regression test
+/// `a_domain_too_narrow_for_its_knots_is_refused_not_reversed_to_nothing`).
+#[test]
+fn the_crashes_the_long_runs_found_stay_fixed() {
+    for (name, index) in [
+        ("nurbs_curve", 111_159),
+        ("nurbs_curve", 128_293),
+        ("nurbs_curve", 326_899),
+        ("nurbs_curve", 590_800),
+        ("body_builder", 283_210),
+        ("body_builder", 884_533),
+    ] {
+        let (number, (_, target)) = TARGETS
+            .iter()
+            .enumerate()
+            .find(|(_, (n, _))| *n == name)
+            .expect("a target of that name");
+        MemoryBudget::from_bytes(FUZZ_BUDGET_BYTES).scoped(|| {
+            let _ = target(&mut Source::from_seed(acme_fuzz::input_seed(
+                2026, number, index,
+            )));
+        });
+    }
+}

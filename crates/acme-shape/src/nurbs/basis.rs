@@ -178,14 +178,15 @@ impl KnotVector {
         if u >= b {
             // Last non-empty span.
             let mut s = n - 1;
-            while self.knots[s] >= self.knots[s + 1] {
+            // `new` keeps the domain non-empty, so a non-empty span exists at or above p.
+            while s > p && self.knots[s] >= self.knots[s + 1] {
                 s -= 1;
             }
             return s;
         }
         if u <= a {
             let mut s = p;
-            while self.knots[s + 1] <= a {
+            while s + 1 < n && self.knots[s + 1] <= a {
                 s += 1;
             }
             return s;
