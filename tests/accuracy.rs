@@ -28,7 +28,10 @@ fn chosen_resolution_meets(quantity: ImpactQuantity, tolerance: f64, speed: f64)
         .resolution_for(&target, &hertz, RUBBER.radius)
         .unwrap();
     assert!(choice.expected_error <= tolerance, "{choice}");
-    assert!(!choice.extrapolated, "{choice}: the case lies inside the sweep's strains");
+    assert!(
+        !choice.extrapolated,
+        "{choice}: the case lies inside the sweep's strains"
+    );
     let mut errors = Vec::new();
     for align in [Align::Site, Align::Corner] {
         let run = run_impact(&modern_setup(RUBBER, speed, choice.cells_per_radius, align)).unwrap();

@@ -66,7 +66,10 @@ pub use budget::{BUDGET_ENV, DEFAULT_BUDGET_FRACTION, FALLBACK_BUDGET_BYTES, Mem
 pub use error::{MAX_COORDINATE, MIN_LENGTH, ShapeError};
 pub use grid::{CellGrid, CellState, Dim};
 pub use mesh::{MAX_ICOSPHERE_SUBDIVISIONS, PolyMesh};
-pub use nurbs::{MAX_DEGREE, MAX_WEIGHT_RATIO, MIN_RELATIVE_DOMAIN, NurbsCurve, NurbsPatch, NurbsProfile, NurbsSurface};
+pub use nurbs::{
+    MAX_DEGREE, MAX_WEIGHT_RATIO, MIN_RELATIVE_DOMAIN, NurbsCurve, NurbsPatch, NurbsProfile,
+    NurbsSurface,
+};
 pub use polygon::Polygon;
 pub use raster::{FillMethod, MAX_GRID_CELLS, MIN_RELATIVE_CELL_SIZE, RasterOptions};
 pub use shell::Shell;

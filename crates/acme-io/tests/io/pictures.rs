@@ -218,7 +218,10 @@ mod plots {
         assert!(svg.contains("<polyline"));
         // Decades label the log axes: 0.1 … 10 s on x, 10 % on y (1.3 … 40 %).
         for decade in ["0.1", "1.0", "10.0"] {
-            assert!(svg.contains(&format!("\n{decade}\n")), "decade label {decade}");
+            assert!(
+                svg.contains(&format!("\n{decade}\n")),
+                "decade label {decade}"
+            );
         }
 
         let zero = ScatterPlot::new("t", "x", "y")
