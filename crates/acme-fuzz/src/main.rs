@@ -1,7 +1,7 @@
 //! The fuzz driver.
 //!
 //! ```text
-//! acme-fuzz run [--target NAME|all] [--inputs N] [--seed S] [--jobs J]
+//! acme-fuzz run [--target NAME|all] [--inputs N] [--from I] [--seed S] [--jobs J]
 //!               [--time-limit SECONDS] [--memory-limit MIB] [--budget MIB] [--show K]
 //! acme-fuzz replay TARGET INDEX [--seed S] [--budget MIB]
 //! ```
@@ -12,6 +12,8 @@
 //! is caught in the worker, an abort (a signal: out of memory, stack overflow) or a hang (the
 //! timer ran out, the worker is killed) is seen by the driver, which records the input and
 //! restarts the worker after it. Exit status 1 when any input panicked, aborted or hung.
+//! Input `i` of a target depends only on the seed, the target and `i`, so `--from I` runs
+//! inputs `I..I+N` and a long count can be made in ranges (the same inputs as one run).
 //! `replay` runs one input in this process, for a debugger.
 
 use std::collections::{BTreeMap, VecDeque};
@@ -31,6 +33,7 @@ static ALLOC: alloc::Counting = alloc::Counting;
 struct Config {
     targets: Vec<usize>,
     inputs: u64,
+    from: u64,
     seed: u64,
     jobs: u64,
     time_limit: Duration,
@@ -41,7 +44,7 @@ struct Config {
 
 fn usage() -> ! {
     eprintln!(
-        "usage: acme-fuzz run [--target NAME|all] [--inputs N] [--seed S] [--jobs J] \
+        "usage: acme-fuzz run [--target NAME|all] [--inputs N] [--from I] [--seed S] [--jobs J] \
          [--time-limit SECONDS] [--memory-limit MIB] [--budget MIB] [--show K]\n       \
          acme-fuzz replay TARGET INDEX [--seed S] [--budget MIB]\n       targets: {}",
         TARGETS.map(|t| t.0).join(", ")
@@ -67,6 +70,7 @@ fn main() -> ExitCode {
             let mut c = Config {
                 targets: (0..TARGETS.len()).collect(),
                 inputs: 10_000,
+                from: 0,
                 seed: 1,
                 jobs: std::thread::available_parallelism().map_or(1, |n| n.get() as u64),
                 time_limit: Duration::from_secs(1),
@@ -83,6 +87,7 @@ fn main() -> ExitCode {
                         }
                     }
                     "--inputs" => c.inputs = parse(args.next()),
+                    "--from" => c.from = parse(args.next()),
                     "--seed" => c.seed = parse(args.next()),
                     "--jobs" => c.jobs = parse::<u64>(args.next()).max(1),
                     "--time-limit" => {
@@ -372,10 +377,11 @@ fn cpu_ticks(pid: u32) -> Option<u64> {
 
 fn run(c: &Config) -> ExitCode {
     println!(
-        "acme-fuzz: seed {}, {} inputs per target, {} jobs, {:.1} s and {} MiB per input, \
+        "acme-fuzz: seed {}, {} inputs per target from input {}, {} jobs, {:.1} s and {} MiB per input, \
          budget {} MiB",
         c.seed,
         c.inputs,
+        c.from,
         c.jobs,
         c.time_limit.as_secs_f64(),
         c.memory_limit_mib,
@@ -390,7 +396,7 @@ fn run(c: &Config) -> ExitCode {
             let handles: Vec<_> = (0..c.jobs)
                 .map(|j| (j * chunk, ((j + 1) * chunk).min(c.inputs)))
                 .filter(|(a, b)| a < b)
-                .map(|(a, b)| s.spawn(move || run_range(c, t, a, b)))
+                .map(|(a, b)| s.spawn(move || run_range(c, t, c.from.saturating_add(a), c.from.saturating_add(b))))
                 .collect();
             let mut all = Stats::default();
             for h in handles {
