@@ -31,6 +31,7 @@ mod error;
 pub mod fracture;
 pub mod friction;
 pub mod hertz;
+pub mod kalthoff;
 pub mod lattice;
 pub mod runner;
 pub mod statics;

@@ -16,6 +16,7 @@ mod dynamics;
 mod fracture;
 mod friction;
 mod hertz;
+mod kalthoff;
 mod lattice;
 mod statics;
 mod tunnel;
