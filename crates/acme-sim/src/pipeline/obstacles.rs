@@ -92,13 +92,21 @@ pub(crate) fn obstacle_contacts(
         } else {
             (&body.particles.position, 0.5 * d_t)
         };
-        let (lo, hi) = points.iter().fold(
+        let grow = |(lo, hi): (Vector, Vector), p: &Vector| (lo.min(*p), hi.max(*p));
+        let (mut lo, mut hi) = points.iter().fold(
             (
                 Vector::splat(Real::INFINITY),
                 Vector::splat(Real::NEG_INFINITY),
             ),
-            |(lo, hi), p| (lo.min(*p), hi.max(*p)),
+            grow,
         );
+        if surface {
+            // The deep-particle pass below looks at the particles, which an overrun lattice
+            // carries past its own patches: skipping an obstacle on the patches' box alone let
+            // a particle sink deep unseen, and its whole penalty then appeared in one step
+            // when a patch touched (issue 12: +0.85 J in one step of a 6 m egg drop).
+            (lo, hi) = body.particles.position.iter().fold((lo, hi), grow);
+        }
         for (oi, obstacle) in obstacles.current.iter().enumerate() {
             if obstacle.is_beyond(lo, hi, reach) {
                 continue;
