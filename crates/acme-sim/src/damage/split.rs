@@ -387,7 +387,19 @@ pub(super) fn tie_to_intact_cell(
         xi = solved;
         patch.centroid = site_origin(body, c) + l * Vector::from_array(xi);
     }
-    let (weights, gradients) = trilinear(xi, dim, l);
+    let outside = xi.iter().take(d).any(|v| !(0.0..=1.0).contains(v));
+    if outside
+        && let Some(target) = at
+        && let Some(solved) = solve_affine(body, &corners, c, target)
+    {
+        xi = solved;
+        patch.centroid = site_origin(body, c) + l * Vector::from_array(xi);
+    }
+    let (weights, gradients) = if outside {
+        affine_weights(xi, dim, l)
+    } else {
+        trilinear(xi, dim, l)
+    };
     Some(TiedPatch {
         patch,
         corners,
@@ -452,6 +464,61 @@ pub(super) fn retie_cut_patches(body: &mut Body, broken: &[[u32; 2]]) -> usize {
 /// Reference position of lattice site `c`.
 fn site_origin(body: &Body, c: [i32; 3]) -> Vector {
     body.lattice_origin + body.cell_size * Vector::new(c[0] as Real, c[1] as Real, c[2] as Real)
+}
+
+/// Weights that move a point at local coordinate ξ (in cells, outside the dual cell) with the
+/// cell's affine part only: `x = x̄ + F̄·(X − X̄)`, `x̄` the corners' mean and `F̄` the
+/// deformation gradient at the cell's centre; the gradients are the centre's. Trilinear
+/// weights extrapolated outside a cell multiply its non-affine (hourglass) modes by the
+/// distance, in the patch's position and in its normal (`F` at ξ): a crack patch tied 1.5 cells
+/// out carried weights up to 3.8 (Σ|w| 9.5), and its normal, turning with the cell's
+/// vibration, drove that vibration on: a 10 m egg drop's pieces accelerated by 6 m/s a step
+/// against the slab (issue 12). The centre's gradient does not see those modes, and the
+/// weights stay near 1/n. Both reproduce affine motion exactly.
+fn affine_weights(xi: [Real; 3], dim: Dim, l: Real) -> ([Real; 8], [Vector; 8]) {
+    let d = dim.count();
+    let centre = [0, 1, 2].map(|a| if a < d { 0.5 } else { 0.0 });
+    let (mut w, g) = trilinear(centre, dim, l);
+    let dx = l * (Vector::from_array(xi) - Vector::from_array(centre));
+    for (wi, gi) in w.iter_mut().zip(&g).take(1 << d) {
+        *wi += gi.dot(dx);
+    }
+    (w, g)
+}
+
+/// Local coordinates ξ whose [`affine_weights`] in dual cell `c` (corners `corners`) put a
+/// patch at `target` now: `ξ = ξ̄ + F̄⁻¹·(target − X̄ − ū)/l`, exact for the affine map. `None`
+/// when the cell is inverted or degenerate, or ξ lies more than a cell outside it.
+fn solve_affine(body: &Body, corners: &[u32; 8], c: [i32; 3], target: Vector) -> Option<[Real; 3]> {
+    let (dim, l) = (body.dim, body.cell_size);
+    let d = dim.count();
+    let n = 1usize << d;
+    let centre = [0, 1, 2].map(|a| if a < d { 0.5 } else { 0.0 });
+    let (_, g) = trilinear(centre, dim, l);
+    let mut f = glam::DMat3::IDENTITY;
+    let mut u_mean = Vector::ZERO;
+    for (i, &p) in corners.iter().take(n).enumerate() {
+        let u = body.particles.position[p as usize] - body.reference_position(p as usize);
+        u_mean += u / n as Real;
+        f += glam::DMat3::from_cols(u * g[i].x, u * g[i].y, u * g[i].z);
+    }
+    if dim == Dim::Two {
+        f.z_axis = Vector::Z;
+    }
+    let det = f.determinant();
+    if det.is_nan() || det <= 1e-6 {
+        return None;
+    }
+    let x_centre = site_origin(body, c) + l * Vector::from_array(centre);
+    let step = f.inverse() * (target - x_centre - u_mean) / l;
+    let mut xi = centre;
+    for (a, v) in xi.iter_mut().enumerate().take(d) {
+        *v += step[a];
+    }
+    xi.iter()
+        .take(d)
+        .all(|v| (-1.0..=2.0).contains(v))
+        .then_some(xi)
 }
 
 /// Coordinates of reference point `x` in the dual cell with lower corner site `c`, in cells.

@@ -462,13 +462,14 @@ fn surface_contacts(
                     (&mut *sb, &mut *sa)
                 }
             };
+            let k = push.stiffness_scale() * (push.stiffness + k_extra);
             for (c, w) in push.own.as_slice() {
                 on.force[*c as usize] += *w * f;
-                on.contact_k[*c as usize] += w.abs() * (push.stiffness + k_extra);
+                on.contact_k[*c as usize] += w.abs() * k;
             }
             for (c, w) in push.other.as_slice() {
                 other.force[*c as usize] -= *w * f;
-                other.contact_k[*c as usize] += w.abs() * (push.stiffness + k_extra);
+                other.contact_k[*c as usize] += w.abs() * k;
             }
         }
         if damped {
@@ -523,6 +524,29 @@ struct Push {
     stiffness: Real,
     own: Corners,
     other: Corners,
+}
+
+impl Push {
+    /// The factor on the push's stiffness in the particles' contact stiffness (what the
+    /// stability bound reads as `ω² = 2·k/m`). A push couples the particles of both patches
+    /// through `k·a·aᵀ`, `a` the own weights and the other's negated, whose rows sum to
+    /// `k·|a_i|·Σ|a_j|` (Gershgorin): with two partitions of unity `Σ|a_j| = 2`, what the
+    /// bound's factor 2 stands for. Weights linearised through a deformed cell, or fitted to
+    /// affine motion, can be negative and sum in magnitude to more (up to 3 for one side, the
+    /// fall-back limit of `collect_pushes`); the bound then underestimated ω, and a crushed
+    /// egg's contact with the slab grew exponentially at a step the bound allowed (issue 12:
+    /// a 6 m drop gained 21 %). Round-off above 2 is ignored, so intact contacts keep their
+    /// bit-exact step.
+    fn stiffness_scale(&self) -> Real {
+        let sum: Real = self
+            .own
+            .as_slice()
+            .iter()
+            .chain(self.other.as_slice())
+            .map(|(_, w)| w.abs())
+            .sum();
+        if sum > 2.0 + 1e-9 { 0.5 * sum } else { 1.0 }
+    }
 }
 
 /// Up to eight (particle, weight) pairs of a patch, in place (a push allocates nothing).

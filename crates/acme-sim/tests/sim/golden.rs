@@ -227,6 +227,14 @@ fn modern_pair_on_the_parallel_paths_is_unchanged() {
 // its energy in 2.75 s with dissipation off). Before: pair 0xb86c_2bc1_4847_2819, modern
 // 0x75d3_feac_d4a5_4076, classic 0xcf60_087e_f35a_2b98 (this classic impact runs the modern
 // rule's `TimestepRule::Stable`).
-const GOLDEN_PAIR: u64 = 0xe095_96f9_1569_0b2d;
-const GOLDEN_MODERN: u64 = 0xce05_ed40_3537_527c;
+//
+// Updated in session 8, meant (issue 12, fracture that gains energy): the stability bound reads
+// a contact's stiffness with the Gershgorin factor of its weights (`Push::stiffness_scale` in
+// pipeline/contact.rs: weights linearised or extrapolated past a partition of unity sum to more
+// than 1 in magnitude), so the pair's step is slightly shorter where such weights touch; and a
+// patch re-tied outside an intact cell after fracture moves with the cell's affine part
+// (`affine_weights` in damage/split.rs). Before: pair 0xe095_96f9_1569_0b2d, modern
+// 0xce05_ed40_3537_527c (the classic impact is unchanged).
+const GOLDEN_PAIR: u64 = 0x324a_3e4c_828f_2dbc;
+const GOLDEN_MODERN: u64 = 0xd001_b247_fa60_9037;
 const GOLDEN_CLASSIC: u64 = 0x0849_e05f_9d41_5726;
