@@ -28,6 +28,9 @@ pub enum ValidateError {
     /// The simulation stopped.
     #[error(transparent)]
     Sim(#[from] acme_sim::SimError),
+    /// A scene file of the examples did not parse or build.
+    #[error(transparent)]
+    Scene(#[from] Box<acme_scene::SceneError>),
     /// A reference or a measurement of acme-sim's analysis module failed.
     #[error(transparent)]
     Analysis(#[from] acme_sim::AnalysisError),

@@ -41,6 +41,7 @@ pub fn cases(size: Size) -> Vec<CaseResult> {
     out.extend(griffith(size));
     out.push(fracture_classic_mesh_dependence(size));
     out.push(split_conservation(size));
+    out.push(crate::fracture_energy::case(size));
     out.extend(crate::kalthoff::cases(size));
     out
 }

@@ -29,6 +29,7 @@ pub mod damping;
 pub mod dynamics;
 mod error;
 pub mod fracture;
+pub mod fracture_energy;
 pub mod friction;
 pub mod hertz;
 pub mod kalthoff;

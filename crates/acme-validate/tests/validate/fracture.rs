@@ -192,3 +192,22 @@ fn griffith_study() {
         );
     }
 }
+
+/// Fracture adds no energy (issue 12 item 1): with dissipation off, the 6 m egg drop at 12 cells
+/// and the plate struck at 15 m/s at 20 cells (the examples' scene files, coarser) never rise
+/// more than 0.5 % above their starting energy at any step. The full case (the egg at 1–10 m
+/// and the plate at 15 and 30 m/s, at the examples' lattices and finer ones) is the runner's
+/// `fracture-energy-balance`.
+#[test]
+fn fracture_adds_no_energy() {
+    use acme_validate::fracture_energy;
+    for (name, scene) in fracture_energy::scenes(Size::Fast).unwrap() {
+        let r = fracture_energy::run(&name, &scene).unwrap();
+        println!("{r:?}");
+        assert!(r.largest_rise <= 5e-3, "{name}: rose {}", r.largest_rise);
+    }
+    let line = fracture_energy::case(Size::Fast);
+    show(&line);
+    assert_eq!(line.case, "fracture-energy-balance");
+    assert_eq!(line.status, Status::Pass);
+}
