@@ -62,6 +62,9 @@ pub mod prelude {
         CellGrid, CellState, Circle, Dim, FillMethod, NurbsCurve, NurbsSurface, PolyMesh, Polygon,
         RasterOptions, Real, ShapeError, Shell, Solid, Sphere, Vector,
     };
+    pub use acme_sim::analysis::accuracy::{
+        AccuracyTarget, ErrorModel, ImpactQuantity, Prediction, ResolutionChoice,
+    };
     pub use acme_sim::analysis::{
         ElasticSphere, HertzReference, ImpactMeasurement, ImpactMeter, Piece, Tally, pieces,
         pieces_table,

@@ -183,9 +183,31 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         );
         if e_set == 1.0 {
             // At 10 cells per radius t_c is within 3 % of Hertz (docs/contact.md §4).
+            let error = (tc / o.hertz.contact_duration - 1.0).abs();
             check(
-                (tc / o.hertz.contact_duration - 1.0).abs() <= 0.05,
+                error <= 0.05,
                 format!("t_c = {tc} s against Hertz {}", o.hertz.contact_duration),
+            );
+            // The measured error laws (docs/accuracy.md) bound the error this resolution has,
+            // and pick a resolution for a tighter target.
+            let model = ErrorModel::measured();
+            let strain = o.hertz.contact_radius / o.hertz.effective_radius;
+            let cells_across = o.hertz.contact_radius / (2.0 * RADIUS / CELLS as f64);
+            let bound = model.predict(ImpactQuantity::ContactDuration, strain, cells_across)?;
+            let target = AccuracyTarget::new(ImpactQuantity::ContactDuration, 0.02)?;
+            let choice = model.resolution_for(&target, &o.hertz, RADIUS)?;
+            println!(
+                "used-by: t_c error {:.2} % at 10 cells per radius, the laws' bound {:.2} %; {choice}",
+                100.0 * error,
+                100.0 * bound.error
+            );
+            check(
+                error <= bound.error,
+                format!("t_c error {error} above the laws' bound {}", bound.error),
+            );
+            check(
+                choice.cells_per_radius > 10 && choice.expected_error <= 0.02,
+                format!("for t_c within 2 % the laws chose {choice}"),
             );
         }
     }
