@@ -10,7 +10,7 @@ use crate::targets::{Outcome, variant};
 /// Small valid scenes that between them use most of the format: every kind of section, 2D and
 /// 3D shapes, several shells, NURBS, inline meshes, obstacles of every kind, motions, holds,
 /// frames, reports and edits.
-const SEEDS: [&str; 3] = [
+const SEEDS: [&str; 4] = [
     r#"Scene(
     description: "disc",
     config: (gravity: (0, -9.81, 0), timestep: Stable(rho: 0.5, safety: 0.4), energy_balance: None),
@@ -64,10 +64,20 @@ const SEEDS: [&str; 3] = [
     end: 1e-3,
     frames: (every: Steps(10), max_frames: 4, formats: (plain: true, vtk: true, vtk_compression: Lz4)),
 )"#,
+    r#"Scene(
+    materials: [(name: "r", density: 1100, young_modulus: 1e7, restitution: 0.5)],
+    bodies: [
+        (name: "a", material: "r", color: (10, 20, 30), shape: Sphere(centre: (-0.0105, 0, 0), radius: 0.01), resolution: Accuracy(quantity: ContactDuration, tolerance: 0.3), velocity: (1, 0, 0)),
+        (name: "b", material: "r", shape: Sphere(centre: (0.0105, 0, 0), radius: 0.01), resolution: Accuracy(quantity: PeakForce, tolerance: 0.4), velocity: (-1, 0, 0)),
+    ],
+    edits: [(name: "floor", when: Settled(speed: 0.5, after: 1e-4, latest: 1e-3), action: AddObstacle(obstacle: (name: "f", shape: HalfSpace(point: (0, 0, 0), normal: (0, 0, 1)), place: Below(axis: Z, gap: 0.001))))],
+    end_after: (edit: "floor", time: 1e-4),
+    end: 2e-3,
+)"#,
 ];
 
 /// Words the format uses, for token mutations and random documents.
-const WORDS: [&str; 40] = [
+const WORDS: [&str; 50] = [
     "Scene",
     "(",
     ")",
@@ -108,6 +118,16 @@ const WORDS: [&str; 40] = [
     "0",
     "1e308",
     "-1",
+    "when",
+    "Settled",
+    "place",
+    "Above",
+    "Below",
+    "end_after",
+    "stop_after_contact",
+    "Accuracy",
+    "ContactDuration",
+    "color",
 ];
 
 /// A number in the text, written as the format reads it (special values as RON spells them).
