@@ -396,7 +396,11 @@ fn run(c: &Config) -> ExitCode {
             let handles: Vec<_> = (0..c.jobs)
                 .map(|j| (j * chunk, ((j + 1) * chunk).min(c.inputs)))
                 .filter(|(a, b)| a < b)
-                .map(|(a, b)| s.spawn(move || run_range(c, t, c.from.saturating_add(a), c.from.saturating_add(b))))
+                .map(|(a, b)| {
+                    s.spawn(move || {
+                        run_range(c, t, c.from.saturating_add(a), c.from.saturating_add(b))
+                    })
+                })
                 .collect();
             let mut all = Stats::default();
             for h in handles {
