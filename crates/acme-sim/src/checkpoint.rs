@@ -5,7 +5,7 @@
 //! What is saved is everything a step reads from the steps before it: the scene (particles,
 //! springs with rest lengths and broken flags, damage), the configuration, the obstacles with
 //! their motions, the holds, the per-body state (accelerations, contact stiffness, the classic
-//! affected front, the current patches), the contact histories and overlap offsets, friction
+//! affected front, the current patches, the rigid flight of a sleeping body), the contact histories and overlap offsets, friction
 //! sliders, the contact ledger, the held step, the watchdog's account, the piece names and the
 //! events not yet drained. The broadphases' scratch is not: the pairs they find never depend on
 //! it. A closure [`PrescribedMotion::Path`](crate::PrescribedMotion::Path) cannot be saved
@@ -44,9 +44,10 @@ use crate::state::{BodyStates, ContactState};
 use crate::{SimError, Simulation};
 
 /// The checkpoint format version this build writes and reads. Version 2: each body's
-/// particles carry the springs they were built with (`Particles::built_springs`); a version 1
-/// checkpoint is refused with [`CheckpointError::Version`].
-pub const CHECKPOINT_VERSION: u32 = 2;
+/// particles carry the springs they were built with (`Particles::built_springs`). Version 3:
+/// each body's state carries its rigid flight (pipeline/sleep.rs). An earlier version is
+/// refused with [`CheckpointError::Version`].
+pub const CHECKPOINT_VERSION: u32 = 3;
 
 /// The first bytes of every checkpoint.
 const MAGIC: &[u8; 8] = b"ACMECKPT";
@@ -372,6 +373,18 @@ fn check_restored(s: &Saved<'_>) -> Result<(), CheckpointError> {
             return Err(inconsistent(
                 &format!("states[{h:?}].affected"),
                 format!("{} flags for {n} particles", st.affected.len()),
+            ));
+        }
+        if let Some(flight) = &st.rigid_flight
+            && (flight.len() != n || !s.started)
+        {
+            return Err(inconsistent(
+                &format!("states[{h:?}].rigid_flight"),
+                format!(
+                    "a rigid flight of {} particles for {n} particles (started: {})",
+                    flight.len(),
+                    s.started
+                ),
             ));
         }
         if let Some(p) = st.peripheral.iter().find(|&&p| p as usize >= n) {

@@ -142,7 +142,23 @@ pub struct SimConfig {
     pub energy_balance: Option<Real>,
     /// Voxels per axis of the classic broadphase (thesis: 8).
     pub voxels_per_axis: usize,
+    /// Rigid flight (issue 10): a body with nothing but a translation to round-off — no
+    /// contact near it, no hold on it, every particle at the body's velocity and every net
+    /// spring force at round-off — advances as a rigid body until something can touch it or an
+    /// edit changes it (pipeline/sleep.rs gives the rule, the thresholds and what is exact).
+    /// `Some(strain)` turns it on with that strain threshold; `None` turns it off. Default
+    /// `Some(`[`RIGID_FLIGHT_STRAIN`]`)` in modern mode, `None` in classic mode (whose affected
+    /// front and update keep the thesis's behaviour). See
+    /// [`Simulation::in_rigid_flight`](crate::Simulation::in_rigid_flight).
+    #[serde(default)]
+    pub rigid_flight: Option<Real>,
 }
+
+/// The default strain threshold of rigid flight ([`SimConfig::rigid_flight`]): a body sleeps
+/// only while its internal motion is below `1e-13` of a cell (plus the positions' own
+/// round-off), so what rigid flight leaves out is below 1e-12 of the body's size and of its
+/// lattice's wave speed (pipeline/sleep.rs).
+pub const RIGID_FLIGHT_STRAIN: Real = 1e-13;
 
 impl SimConfig {
     /// The friction between materials `a` and `b`: a [`FrictionPair`] that names them, else
@@ -201,6 +217,7 @@ impl SimConfig {
             energy_blowup: 10.0,
             energy_balance: Some(0.5),
             voxels_per_axis: 8,
+            rigid_flight: Some(RIGID_FLIGHT_STRAIN),
         }
     }
 
@@ -223,6 +240,7 @@ impl SimConfig {
             energy_blowup: 10.0,
             energy_balance: None,
             voxels_per_axis: 8,
+            rigid_flight: None,
         }
     }
 

@@ -22,7 +22,7 @@ pub struct Footprint {
     pub body_bytes: u64,
     /// The step's state beside them: per particle the accelerations, forces, contact stiffness
     /// and affected flag; per patch its current position and normal; per spring the force
-    /// pass's scratch.
+    /// pass's scratch; for a body in rigid flight, the positions it fell asleep at.
     pub state_bytes: u64,
 }
 
@@ -83,7 +83,7 @@ impl Simulation {
     #[must_use]
     pub fn footprint(&self) -> Footprint {
         let mut f = Footprint::default();
-        for (_, b) in self.scene.iter() {
+        for (h, b) in self.scene.iter() {
             let (n, m, k) = (
                 b.particle_count(),
                 b.spring_count(),
@@ -95,6 +95,9 @@ impl Simulation {
             f.body_bytes += body_bytes(b) as u64;
             f.state_bytes +=
                 (n * STATE_PER_PARTICLE + k * STATE_PER_PATCH + m * STATE_PER_SPRING) as u64;
+            if self.in_rigid_flight(h) {
+                f.state_bytes += (n * size_of::<Vector>()) as u64;
+            }
         }
         f
     }

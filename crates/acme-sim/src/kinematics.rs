@@ -612,6 +612,14 @@ impl Holds {
         self.list.iter().any(Option::is_some)
     }
 
+    /// Whether a live hold has particles of `body`.
+    pub(crate) fn holds_body(&self, body: acme_core::BodyHandle) -> bool {
+        self.list
+            .iter()
+            .flatten()
+            .any(|h| h.parts.iter().any(|p| p.body == body))
+    }
+
     /// The first hold that moves on a closure path (which a checkpoint cannot save).
     pub(crate) fn closure_path(&self) -> Option<usize> {
         self.list

@@ -49,6 +49,9 @@
 //! [`Simulation::step`] runs these stages in order (pipeline/ in the sources; each is a
 //! function of exactly the state it reads and writes). Per-body state and contact histories
 //! are keyed by generational [`BodyHandle`](acme_core::BodyHandle)s.
+//! A body in rigid flight (asleep) skips stages 3–7 and 9: its drift and kick are a rigid
+//! translation under gravity, and the step rule and the watchdog read its rigid state instead
+//! of its particles ([`Simulation::in_rigid_flight`]).
 //!
 //! | # | stage | reads | writes |
 //! |---|---|---|---|
@@ -56,6 +59,7 @@
 //! | 1 | **timestep**: the configured rule against 2/ω_max of the lattices and the last pass's contacts | config, bodies (velocities, masses), states (ω², contact stiffness, spring extremes) | — |
 //! | 2 | **drift**: `x += v·dt + ½·a·dt²`, the accelerations kept as the step's start; moving obstacles and held particles go where their motion puts them | velocities, accelerations, motions | positions, `accel_old`, obstacles |
 //! | 2a | **affected front** (classic `skip_unaffected`): neighbours of affected particles join | springs | affected masks |
+//! | 2b | **wake** ([`SimConfig::rigid_flight`]): a body in rigid flight whose box comes within reach of another body or an obstacle wakes | boxes, obstacles | rigid flights, accelerations of the woken |
 //! | 3 | **springs**: internal forces (spring dashpot on the half-step velocity) | positions, velocities, springs, masks | forces, spring extremes; clears contact stiffness and patches |
 //! | 4 | **body contacts**: bumper springs between peripheral particles, then the embedded-surface traction with pair damping | positions, velocities, `accel_old`, surfaces | forces, contact stiffness, bumper histories and offsets, patch offsets, pair histories, contact ledger |
 //! | 5 | **obstacle contacts**: every body against every obstacle (patches or bumpers) | as 4, obstacles | as 4 (obstacle histories) |
@@ -63,6 +67,7 @@
 //! | 7 | **accelerations**: `a = f/m + g`; held particles' cancelled, the holds take their forces | forces, masses | accelerations, hold reactions |
 //! | 8 | **kick**: `v += ½(a_start + a)·dt` (velocity Verlet) or `a_start·dt` (classic) | accelerations | velocities |
 //! | 9 | **damage**: dents, fractures, splits into pieces (see [`damage`]) | positions, springs, masks | springs, rest lengths, classes, surfaces, bodies, states, events |
+//! | 9a | **settle** ([`SimConfig::rigid_flight`]): a body far from everything, unheld, whose particles share one velocity and feel no net force to round-off, falls asleep | boxes, velocities, forces, holds | velocities, rigid flights |
 //! | 10 | **watchdog**: non-finite values, dissipative work > 0; every 16 steps, energy blow-up and the energy balance ([`WorkAccount`]) | bodies, the step's report | the energy peak, the account |
 //!
 //! A body's fields are public: an edit through [`Simulation::scene_mut`] that breaks what the
@@ -95,7 +100,9 @@ mod world;
 
 pub use analysis::AnalysisError;
 pub use checkpoint::{CHECKPOINT_VERSION, CheckpointError};
-pub use config::{ContactModel, FrictionPair, InternalDamping, SimConfig, TimestepRule};
+pub use config::{
+    ContactModel, FrictionPair, InternalDamping, RIGID_FLIGHT_STRAIN, SimConfig, TimestepRule,
+};
 pub use dissipation::ContactDamping;
 pub use error::{BodyItem, EnergySource, SimError};
 pub use events::{Event, Partner};

@@ -63,6 +63,9 @@ pub struct StepReport {
     /// Work the moving obstacles did on the bodies in this step (J): each one's force on the
     /// bodies times its velocity, averaged over the step's two ends.
     pub external_work: Real,
+    /// Bodies in rigid flight at the end of the step ([`SimConfig::rigid_flight`](crate::SimConfig::rigid_flight);
+    /// which ones: [`Simulation::bodies_in_rigid_flight`](crate::Simulation::bodies_in_rigid_flight)).
+    pub rigid_flight: usize,
 }
 
 /// The energy account of a run from its first step (J): the mechanical energy then, the work

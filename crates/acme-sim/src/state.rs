@@ -16,6 +16,7 @@ use crate::forces::{SpringExtremes, SpringScratch};
 use crate::friction::Slider;
 use crate::integrate::Integrator;
 use crate::kinematics::Reaction;
+use crate::pipeline::sleep::RigidFlight;
 use crate::report::ContactForce;
 
 /// Serializes a map in key order, so that the same state always gives the same checkpoint
@@ -60,6 +61,8 @@ pub(crate) struct BodyState {
     pub(crate) patch_ids: Vec<u32>,
     /// Spring extremes of the last force pass.
     pub(crate) extremes: Option<SpringExtremes>,
+    /// The body's rigid flight while it sleeps (pipeline/sleep.rs); `None` while awake.
+    pub(crate) rigid_flight: Option<RigidFlight>,
     /// Scratch of the spring-force pass (kept so that a step allocates nothing; rebuilt
     /// after a checkpoint is read).
     #[serde(skip)]
@@ -67,6 +70,13 @@ pub(crate) struct BodyState {
     /// Scratch: the half-step velocities the spring dashpots see (spring stage).
     #[serde(skip)]
     pub(crate) half_velocity: Vec<Vector>,
+}
+
+impl BodyState {
+    /// Whether the body is in rigid flight (pipeline/sleep.rs).
+    pub(crate) fn asleep(&self) -> bool {
+        self.rigid_flight.is_some()
+    }
 }
 
 /// The state of every body, by handle.

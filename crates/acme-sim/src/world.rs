@@ -16,7 +16,8 @@ use crate::pipeline::damage::Split;
 use crate::pipeline::timestep::Lattice;
 use crate::pipeline::watchdog::{Watchdog, scene_energy};
 use crate::pipeline::{
-    Pipeline, affected, contact, damage, events, motion, obstacles, prepare, springs, timestep,
+    Pipeline, affected, contact, damage, events, motion, obstacles, prepare, sleep, springs,
+    timestep,
 };
 use crate::report::{ContactForce, Energy, StepReport, WorkAccount};
 use crate::state::{BodyStates, ContactState};
@@ -168,6 +169,8 @@ impl Simulation {
         particles: &[u32],
         motion: PrescribedMotion,
     ) -> Result<HoldId, SimError> {
+        // A hold is an edit: bodies in rigid flight wake (pipeline/sleep.rs).
+        sleep::wake_all(&mut self.states, self.config.gravity);
         let id = self
             .holds
             .add(&mut self.scene, body, particles, motion, self.time)?;
@@ -185,6 +188,7 @@ impl Simulation {
         id: HoldId,
         motion: PrescribedMotion,
     ) -> Result<(), SimError> {
+        sleep::wake_all(&mut self.states, self.config.gravity);
         self.holds
             .set_motion(&mut self.scene, id, motion, self.time)?;
         self.rehold();
@@ -237,7 +241,26 @@ impl Simulation {
     pub fn scene_mut(&mut self) -> &mut Scene {
         self.started = false;
         self.checked = false;
+        // An edit wakes every body in rigid flight (pipeline/sleep.rs).
+        sleep::wake_all(&mut self.states, self.config.gravity);
         &mut self.scene
+    }
+
+    /// Whether body `h` is in rigid flight now ([`SimConfig::rigid_flight`]): asleep, it
+    /// advances as a rigid translation, skipping every force and contact stage, until something
+    /// comes within reach of it or an edit wakes it (false for no such body).
+    #[must_use]
+    pub fn in_rigid_flight(&self, h: BodyHandle) -> bool {
+        self.states.get(h).is_some_and(|s| s.asleep())
+    }
+
+    /// The bodies in rigid flight now, in handle order (see
+    /// [`in_rigid_flight`](Self::in_rigid_flight)).
+    pub fn bodies_in_rigid_flight(&self) -> impl Iterator<Item = BodyHandle> + '_ {
+        self.scene
+            .iter()
+            .map(|(h, _)| h)
+            .filter(|h| self.in_rigid_flight(*h))
     }
 
     /// Checks every body against the invariants the step relies on: one entry per particle
@@ -327,7 +350,7 @@ impl Simulation {
         }
         Energy {
             contact: self.contacts.ledger.contact_energy,
-            ..scene_energy(self.scene.bodies(), &self.config)
+            ..scene_energy(self.scene.bodies(), &self.states, &self.config)
         }
     }
 
@@ -371,10 +394,17 @@ impl Simulation {
             self.obstacles.velocities(),
             &mut self.pipeline.hold,
         )?;
-        motion::drift(&mut self.scene, &mut self.states, dt);
+        motion::drift(&mut self.scene, &mut self.states, self.config.gravity, dt);
         self.obstacles.advance(self.time + dt, dt)?;
         let hold_start = self.hold_power;
         self.holds.advance(&mut self.scene, self.time + dt, dt)?;
+        sleep::wake(
+            self.scene.bodies(),
+            &mut self.states,
+            &self.obstacles.current,
+            &self.config,
+            &mut self.pipeline.boxes,
+        );
         // The walls' power with the loads of the step's start, at this step's velocities.
         let external_start = self.external_power();
         if self.config.skip_unaffected {
@@ -393,7 +423,13 @@ impl Simulation {
                 dt,
             );
         } else {
-            motion::kick(&mut self.scene, &self.states, self.config.integrator, dt);
+            motion::kick(
+                &mut self.scene,
+                &mut self.states,
+                self.config.gravity,
+                self.config.integrator,
+                dt,
+            );
         }
         self.time += dt;
         self.step += 1;
@@ -410,6 +446,16 @@ impl Simulation {
         for (parent, pieces) in &self.splits {
             self.holds.follow_split(*parent, pieces);
         }
+        if self.splits.is_empty() {
+            sleep::settle(
+                &mut self.scene,
+                &mut self.states,
+                &self.obstacles.current,
+                &self.holds,
+                &self.config,
+                &self.pipeline.boxes,
+            );
+        }
         let hold_work = 0.5 * (hold_start + self.hold_power) * dt
             + std::mem::take(&mut self.holds.pending_work);
         let report = StepReport {
@@ -423,9 +469,11 @@ impl Simulation {
             internal_damping_work: self.dashpot_power * dt,
             external_work: 0.5 * (external_start + self.external_power()) * dt + hold_work,
             damage_work,
+            rigid_flight: self.states.iter().filter(|(_, s)| s.asleep()).count(),
         };
         let mut checked = self.watchdog.check(
             self.scene.bodies(),
+            &self.states,
             &self.config,
             &report,
             self.contacts.ledger.contact_energy,
@@ -512,7 +560,7 @@ impl Simulation {
         self.watchdog.reset(
             Energy {
                 contact: self.contacts.ledger.contact_energy,
-                ..scene_energy(self.scene.bodies(), &self.config)
+                ..scene_energy(self.scene.bodies(), &self.states, &self.config)
             },
             self.scene.bodies(),
         );
@@ -677,6 +725,14 @@ pub(crate) fn validate_config(c: &SimConfig) -> Result<(), SimError> {
         return bad(
             "energy_balance",
             format!("must be positive and finite, got {b}"),
+        );
+    }
+    if let Some(s) = c.rigid_flight
+        && !(s.is_finite() && s >= 0.0)
+    {
+        return bad(
+            "rigid_flight",
+            format!("the strain threshold must be ≥ 0 and finite, got {s}"),
         );
     }
     if c.voxels_per_axis == 0 {

@@ -11,6 +11,9 @@ use crate::state::BodyStates;
 pub(crate) fn advance_front(bodies: &BodySet, states: &mut BodyStates) {
     for (h, body) in bodies.iter() {
         let st = states.get_mut(h).expect("state of a live body");
+        if st.asleep() {
+            continue;
+        }
         let before = st.affected.clone();
         for &[a, b] in &body.springs.ends {
             if before[a as usize] || before[b as usize] {

@@ -143,11 +143,13 @@ fn bumper_contacts(
     dt: Real,
     touching: &mut Touching,
 ) -> Result<(), SimError> {
-    // Bumpers need two bodies without patches: counted first, so that a scene of surface
-    // bodies costs (and allocates) nothing here.
+    // Bumpers need two awake bodies without patches (a body in rigid flight is out of every
+    // contact's reach, pipeline/sleep.rs): counted first, so that a scene of surface bodies
+    // costs (and allocates) nothing here.
+    let awake = |h: BodyHandle| states.get(h).is_some_and(|s| !s.asleep());
     if bodies
         .iter()
-        .filter(|(_, b)| !uses_surface(config, b))
+        .filter(|(h, b)| !uses_surface(config, b) && awake(*h))
         .nth(1)
         .is_none()
     {
@@ -156,7 +158,7 @@ fn bumper_contacts(
     let d_t = tolerance(config, bodies)?;
     let handles: Vec<BodyHandle> = bodies
         .iter()
-        .filter(|(_, b)| !uses_surface(config, b))
+        .filter(|(h, b)| !uses_surface(config, b) && awake(*h))
         .map(|(h, _)| h)
         .collect();
     let list = {
@@ -264,21 +266,23 @@ fn surface_contacts(
         offsets_now,
     } = scratch;
     handles.clear();
-    handles.extend(
-        bodies
-            .iter()
-            .filter(|(_, b)| uses_surface(config, b))
-            .map(|(h, _)| h),
-    );
+    // The search reaches the largest cell of every surface body, asleep or not (so that a body
+    // falling asleep changes no other pair's search); bodies in rigid flight are out of every
+    // contact's reach (pipeline/sleep.rs) and take no part.
+    let mut search: Real = 0.0;
+    for (h, b) in bodies.iter().filter(|(_, b)| uses_surface(config, b)) {
+        search = search.max(b.cell_size);
+        if states.get(h).is_some_and(|s| !s.asleep()) {
+            handles.push(h);
+        }
+    }
     if handles.len() < 2 {
         return Ok(());
     }
-    let mut search: Real = 0.0;
     for h in handles.iter() {
         let body = bodies.get(*h).expect("a live body");
         let st = states.get_mut(*h).expect("state of a live body");
         refresh_patches(body, st);
-        search = search.max(body.cell_size);
     }
     {
         // Few bodies carry patches at once: a small array, not a heap list, names their clouds.

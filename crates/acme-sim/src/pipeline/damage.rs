@@ -45,6 +45,10 @@ pub(crate) fn damage_and_split(
         let Some(st) = states.get_mut(h) else {
             continue;
         };
+        // In rigid flight every spring is at its rest length to round-off: nothing to judge.
+        if st.asleep() {
+            continue;
+        }
         let affected = skip_unaffected.then_some(st.affected.as_slice());
         let report = damage_body(body, &th, affected)?;
         energy_change += report.spring_energy_change;

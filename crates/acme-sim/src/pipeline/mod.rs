@@ -13,6 +13,7 @@ pub(crate) mod events;
 pub(crate) mod motion;
 pub(crate) mod obstacles;
 pub(crate) mod prepare;
+pub(crate) mod sleep;
 pub(crate) mod springs;
 pub(crate) mod timestep;
 pub(crate) mod watchdog;
@@ -36,6 +37,8 @@ pub(crate) struct Pipeline {
     /// An empty slider map with the memory of an earlier pass's, for the next pass to fill.
     pub(crate) spare_sliders:
         std::collections::HashMap<crate::state::SliderKey, crate::friction::Slider>,
+    /// The bodies' boxes of the step, for rigid flight's wake and sleep tests.
+    pub(crate) boxes: sleep::Boxes,
 }
 
 impl Pipeline {
@@ -60,6 +63,7 @@ impl Pipeline {
             touching: Default::default(),
             spare_sliders: Default::default(),
             obstacle_scratch: Default::default(),
+            boxes: Default::default(),
         })
     }
 }

@@ -81,6 +81,10 @@ pub(crate) fn obstacle_contacts(
     for (h, body) in bodies.iter() {
         let surface = beta.is_some() && !body.surface.is_empty();
         let st = states.get_mut(h).expect("state of a live body");
+        // A body in rigid flight is farther than any contact reaches (pipeline/sleep.rs).
+        if st.asleep() {
+            continue;
+        }
         let e = body.material.restitution();
         if surface && (st.patches.len() != body.surface.len() || st.patch_pos.is_empty()) {
             refresh_patches(body, st);

@@ -9,7 +9,7 @@ use crate::dissipation::ContactDamping;
 use crate::forces::{SpringLaw, spring_forces};
 use crate::state::BodyStates;
 
-/// Stage: every body's spring forces at the current positions (overwriting the states'
+/// Stage: every awake body's spring forces at the current positions (overwriting the states'
 /// forces), with the spring dashpot on the half-step velocity `v + ½·a·dt` when `dt` > 0.
 /// Clears the contact stiffnesses and the patches of the last pass. Reads the bodies and
 /// the configuration; writes the states (forces, spring extremes, scratch). Returns the
@@ -25,6 +25,10 @@ pub(crate) fn spring_pass(
     let skip = config.skip_unaffected;
     for (h, body) in bodies.iter() {
         let st = states.get_mut(h).expect("state of a live body");
+        // A body in rigid flight has no spring force to round-off (pipeline/sleep.rs).
+        if st.asleep() {
+            continue;
+        }
         let zeta = config
             .internal_damping
             .ratio(body.material.restitution(), config.damping);
@@ -77,6 +81,9 @@ pub(crate) fn spring_pass(
 pub(crate) fn accelerations(bodies: &BodySet, states: &mut BodyStates, gravity: Vector) {
     for (h, body) in bodies.iter() {
         let st = states.get_mut(h).expect("state of a live body");
+        if st.asleep() {
+            continue;
+        }
         for ((a, f), m) in st.accel.iter_mut().zip(&st.force).zip(&body.particles.mass) {
             *a = *f / *m + gravity;
         }

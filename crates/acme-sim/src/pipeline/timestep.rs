@@ -48,7 +48,8 @@ pub(crate) fn stability_bound(
         };
         let mut contact: Real = 0.0;
         // A state sized for other particles is reset before the next pass: no contact then.
-        if let Some(st) = st.filter(|s| s.accel.len() == body.particle_count()) {
+        // A body in rigid flight has no contact (pipeline/sleep.rs): nothing to scan.
+        if let Some(st) = st.filter(|s| s.accel.len() == body.particle_count() && !s.asleep()) {
             for (k, m) in st.contact_k.iter().zip(&body.particles.mass) {
                 if *k > 0.0 {
                     contact = contact.max(2.0 * k / m);
@@ -167,8 +168,17 @@ fn displacement_bound(
     let mut m_min = Real::INFINITY;
     let mut velocities = VelocityBox::EMPTY;
     for (h, body) in bodies.iter() {
-        velocities.extend(&body.particles.velocity);
-        m_min = body.particles.mass.iter().fold(m_min, |a, &b| a.min(b));
+        match states.get(h).and_then(|s| s.rigid_flight.as_ref()) {
+            // Every particle of a body in rigid flight has its velocity (pipeline/sleep.rs).
+            Some(flight) => {
+                velocities.add(flight.velocity);
+                m_min = m_min.min(flight.m_min);
+            }
+            None => {
+                velocities.extend(&body.particles.velocity);
+                m_min = body.particles.mass.iter().fold(m_min, |a, &b| a.min(b));
+            }
+        }
         match states.get(h).and_then(|s| s.extremes) {
             Some(x) if x.d_max > 0.0 => {
                 d_min = d_min.min(x.d_min);

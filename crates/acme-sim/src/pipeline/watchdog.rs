@@ -10,13 +10,22 @@ use crate::dissipation::ContactDamping;
 use crate::error::EnergySource;
 use crate::forces::spring_energy;
 use crate::report::{Energy, StepReport, WorkAccount};
+use crate::state::BodyStates;
 
 /// Energy of the bodies now under `config` (its gravity, and the thesis's extension rule for
-/// the springs when its damping is [`ContactDamping::ClassicSpring`]).
-pub(crate) fn scene_energy(bodies: &BodySet, config: &SimConfig) -> Energy {
+/// the springs when its damping is [`ContactDamping::ClassicSpring`]); a body in rigid flight
+/// gives its rigid energies (pipeline/sleep.rs) without a pass over its particles.
+pub(crate) fn scene_energy(bodies: &BodySet, states: &BodyStates, config: &SimConfig) -> Energy {
     let classic = config.damping == ContactDamping::ClassicSpring;
     let mut e = Energy::default();
-    for (_, body) in bodies.iter() {
+    for (h, body) in bodies.iter() {
+        if let Some(flight) = states.get(h).and_then(|s| s.rigid_flight.as_ref()) {
+            let (kinetic, spring, gravity) = flight.energies(config.gravity);
+            e.kinetic += kinetic;
+            e.spring += spring;
+            e.gravity += gravity;
+            continue;
+        }
         let p = &body.particles;
         for i in 0..p.len() {
             e.kinetic += 0.5 * p.mass[i] * p.velocity[i].length_squared();
@@ -85,12 +94,20 @@ impl Watchdog {
     pub(crate) fn check(
         &mut self,
         bodies: &BodySet,
+        states: &BodyStates,
         config: &SimConfig,
         report: &StepReport,
         contact_energy: Real,
     ) -> Result<(), SimError> {
         let (step, time) = (report.step, report.time);
-        for (_, body) in bodies.iter().filter(|(_, b)| !all_sane(&b.particles)) {
+        // A body in rigid flight is sane when its box and velocity are (pipeline/sleep.rs).
+        let sane =
+            |h, p: &acme_core::Particles| match states.get(h).and_then(|s| s.rigid_flight.as_ref())
+            {
+                Some(flight) if flight.len() == p.len() => flight.sane(),
+                _ => all_sane(p),
+            };
+        for (_, body) in bodies.iter().filter(|(h, b)| !sane(*h, &b.particles)) {
             let p = &body.particles;
             if let Some(i) =
                 (0..p.len()).find(|&i| !(p.position[i].is_finite() && p.velocity[i].is_finite()))
@@ -145,7 +162,7 @@ impl Watchdog {
         if step.is_multiple_of(16) {
             let e = Energy {
                 contact: contact_energy,
-                ..scene_energy(bodies, config)
+                ..scene_energy(bodies, states, config)
             };
             let total = e.kinetic + e.spring;
             // The moving obstacles' work is energy the bodies may gain.

@@ -20,4 +20,5 @@ mod overlap_offsets;
 mod parallel;
 mod resting_energy;
 mod single_body_wall;
+mod sleep;
 mod slot_reuse;
