@@ -556,6 +556,7 @@ impl Simulation {
         if self.config.skip_unaffected {
             affected::advance_front(self.scene.bodies(), &mut self.states);
         }
+        sleep::refresh_boxes(self.scene.bodies(), &self.states, &mut self.pipeline.boxes);
         self.force_pass(0.0, true)?;
         self.watchdog.reset(
             Energy {
@@ -611,6 +612,7 @@ impl Simulation {
             (&sliders_then, &mut c.sliders),
             &mut c.ledger,
             &mut self.pipeline.broadphase,
+            &self.pipeline.boxes,
             &self.config,
             dt,
             &mut touching,

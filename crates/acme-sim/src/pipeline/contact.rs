@@ -11,6 +11,7 @@ use acme_core::{Body, BodyHandle, BodySet, Mode, PatchBinding};
 use acme_shape::{Real, Vector};
 use glam::DMat3;
 
+use super::sleep::Boxes;
 use crate::SimError;
 use crate::config::{ContactModel, SimConfig};
 use crate::contact::{
@@ -101,6 +102,7 @@ pub(crate) fn body_contacts(
     sliders: (&HashMap<SliderKey, Slider>, &mut HashMap<SliderKey, Slider>),
     ledger: &mut ContactLedger,
     broadphase: &mut Broadphases,
+    boxes: &Boxes,
     config: &SimConfig,
     dt: Real,
     touching: &mut Touching,
@@ -108,8 +110,19 @@ pub(crate) fn body_contacts(
     if bodies.len() < 2 {
         return Ok(());
     }
+    // A body whose box is farther from every other body's than any contact reaches (the
+    // margin of pipeline/sleep.rs) takes no part: neither its patches nor the broadphase are
+    // computed for it. Like a body in rigid flight, it has no pair to find.
+    let reach = if boxes.current(bodies) {
+        Some(super::sleep::margin(config, bodies))
+    } else {
+        None
+    };
+    let meets = |h: BodyHandle, states: &BodyStates| {
+        states.get(h).is_some_and(|s| !s.asleep()) && reach.is_none_or(|r| !boxes.isolated(h, r))
+    };
     bumper_contacts(
-        bodies, states, bumpers, ledger, broadphase, config, dt, touching,
+        bodies, states, bumpers, ledger, broadphase, config, dt, touching, &meets,
     )?;
     if let ContactModel::Surface { beta } = config.contact {
         surface_contacts(
@@ -125,6 +138,7 @@ pub(crate) fn body_contacts(
             beta,
             dt,
             touching,
+            &meets,
         )?;
     }
     Ok(())
@@ -142,11 +156,12 @@ fn bumper_contacts(
     config: &SimConfig,
     dt: Real,
     touching: &mut Touching,
+    meets: &dyn Fn(BodyHandle, &BodyStates) -> bool,
 ) -> Result<(), SimError> {
-    // Bumpers need two awake bodies without patches (a body in rigid flight is out of every
-    // contact's reach, pipeline/sleep.rs): counted first, so that a scene of surface bodies
-    // costs (and allocates) nothing here.
-    let awake = |h: BodyHandle| states.get(h).is_some_and(|s| !s.asleep());
+    // Bumpers need two bodies without patches that may meet others (not in rigid flight, not
+    // isolated: [`body_contacts`]): counted first, so that a scene of surface bodies costs (and
+    // allocates) nothing here.
+    let awake = |h: BodyHandle| meets(h, states);
     if bodies
         .iter()
         .filter(|(h, b)| !uses_surface(config, b) && awake(*h))
@@ -254,6 +269,7 @@ fn surface_contacts(
     beta: Real,
     dt: Real,
     touching: &mut Touching,
+    meets: &dyn Fn(BodyHandle, &BodyStates) -> bool,
 ) -> Result<(), SimError> {
     let SurfaceScratch {
         handles,
@@ -266,13 +282,13 @@ fn surface_contacts(
         offsets_now,
     } = scratch;
     handles.clear();
-    // The search reaches the largest cell of every surface body, asleep or not (so that a body
-    // falling asleep changes no other pair's search); bodies in rigid flight are out of every
-    // contact's reach (pipeline/sleep.rs) and take no part.
+    // The search reaches the largest cell of every surface body, taking part or not (so that
+    // a body falling asleep or far away changes no other pair's search); bodies in rigid
+    // flight and isolated ones take no part ([`body_contacts`]).
     let mut search: Real = 0.0;
     for (h, b) in bodies.iter().filter(|(_, b)| uses_surface(config, b)) {
         search = search.max(b.cell_size);
-        if states.get(h).is_some_and(|s| !s.asleep()) {
+        if meets(h, states) {
             handles.push(h);
         }
     }

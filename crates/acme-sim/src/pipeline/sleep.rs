@@ -141,6 +141,25 @@ impl Boxes {
         }
     }
 
+    /// Whether the boxes are those of `bodies` (refreshed this step, no body added or split
+    /// since).
+    pub(crate) fn current(&self, bodies: &BodySet) -> bool {
+        self.0.len() == bodies.len() && self.0.iter().all(|(h, _, _)| bodies.contains(*h))
+    }
+
+    /// Whether body `h`'s box is farther than `reach` from every other body's (false when
+    /// `h` has no box).
+    pub(crate) fn isolated(&self, h: BodyHandle, reach: Real) -> bool {
+        let Some((_, lo, hi)) = self.0.iter().find(|(o, _, _)| *o == h) else {
+            return false;
+        };
+        let (lo, hi) = (*lo - Vector::splat(reach), *hi + Vector::splat(reach));
+        !self
+            .0
+            .iter()
+            .any(|&(o, olo, ohi)| o != h && lo.cmple(ohi).all() && olo.cmple(hi).all())
+    }
+
     /// Whether body `i` (an index into the list) is within `reach` of another body or of an
     /// obstacle.
     fn near(&self, i: usize, obstacles: &[Obstacle], reach: Real) -> bool {
@@ -172,10 +191,11 @@ fn wake_body(st: &mut BodyState, gravity: Vector) {
     }
 }
 
-/// Stage: after the drift (bodies, obstacles and holds moved), every sleeping body whose box is
-/// within the wake margin of another body's box or of an obstacle wakes, so this step's force
-/// pass sees it. Reads the bodies and obstacles; writes the states (rigid flights ended) and
-/// the boxes, which [`settle`] reads at the end of the step.
+/// Stage: after the drift (bodies, obstacles and holds moved), every body's box, and every
+/// sleeping body whose box is within the wake margin of another body's box or of an obstacle
+/// wakes, so this step's force pass sees it. Reads the bodies and obstacles; writes the states
+/// (rigid flights ended) and the boxes, which the body-contact stage (a body whose box is
+/// farther than the margin from every other's meets none) and [`settle`] read.
 pub(crate) fn wake(
     bodies: &BodySet,
     states: &mut BodyStates,
@@ -183,7 +203,14 @@ pub(crate) fn wake(
     config: &SimConfig,
     boxes: &mut Boxes,
 ) {
+    // The boxes serve the contact stages too (a body far from all others skips them), so they
+    // are kept whenever two bodies may meet.
     if config.rigid_flight.is_none() {
+        if bodies.len() >= 2 {
+            boxes.refresh(bodies, states);
+        } else {
+            boxes.0.clear();
+        }
         return;
     }
     boxes.refresh(bodies, states);
@@ -195,6 +222,12 @@ pub(crate) fn wake(
             wake_body(st, config.gravity);
         }
     }
+}
+
+/// Every body's box afresh (a run that starts or restarts: the force pass before the first
+/// step reads them). Reads the bodies; writes the boxes.
+pub(crate) fn refresh_boxes(bodies: &BodySet, states: &BodyStates, boxes: &mut Boxes) {
+    boxes.refresh(bodies, states);
 }
 
 /// Wakes every sleeping body (an edit, a hold set or changed).
