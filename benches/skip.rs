@@ -11,8 +11,8 @@
 //!   stays awake) without thresholds (the damage pass skips it) against the same with a
 //!   fracture threshold no spring reaches (the pass judges every spring).
 //! - `contact`: two strained spheres whose boxes are apart (the contact stages skip them)
-//!   against two pressed together at 2 m/s (restored from a checkpoint every 16 steps so they
-//!   stay in contact).
+//!   against two pressed together at 2 m/s (both restored from a checkpoint every 16 steps,
+//!   so the pair stays in contact).
 //! - `dissipation`: a strained sphere with e = 1 (no springs' dashpot) against e = 0.9 (the
 //!   dashpot on the half-step velocities).
 //! - `moving`: one strained sphere moving at 1 m/s alone, and beside 8 and 32 spheres at rest
@@ -116,9 +116,18 @@ fn pair_in_contact() -> Simulation {
     sim
 }
 
-/// Times `sim`'s steps in CPU time at one thread, restoring it from its start every 16 steps
-/// (outside the timing) so that a contact lasts however long criterion runs.
-fn bench_steps(c: &mut Criterion, group: &str, row: &str, param: &str, start: Simulation) {
+/// Times `sim`'s steps in CPU time at one thread, in runs of up to `every` steps timed
+/// together (reading the CPU clock costs tens of microseconds, more than a sleeping body's
+/// step), restoring it from its start after every `every` steps (outside the timing) so that a
+/// contact lasts however long criterion runs.
+fn bench_steps(
+    c: &mut Criterion,
+    group: &str,
+    row: &str,
+    param: &str,
+    start: Simulation,
+    every: u64,
+) {
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(1)
         .build()
@@ -131,21 +140,31 @@ fn bench_steps(c: &mut Criterion, group: &str, row: &str, param: &str, start: Si
     g.bench_function(BenchmarkId::new(row, param), |b| {
         b.iter_custom(|iters| {
             let mut spent = Duration::ZERO;
-            for _ in 0..iters {
-                if since == 16 {
+            let mut left = iters;
+            while left > 0 {
+                if since == every {
                     sim = Simulation::restore(&saved).expect("restore");
                     since = 0;
                 }
+                let run = left.min(every - since);
                 spent += cpu_timed(|| {
-                    black_box(pool.install(|| sim.step().expect("step")));
+                    pool.install(|| {
+                        for _ in 0..run {
+                            black_box(sim.step().expect("step"));
+                        }
+                    });
                 });
-                since += 1;
+                since += run;
+                left -= run;
             }
             spent
         });
     });
     g.finish();
 }
+
+/// Steps between restores where nothing needs one (bodies in free flight): none, in effect.
+const LONG: u64 = u64::MAX;
 
 fn rigid_flight(c: &mut Criterion) {
     let gravity = Vector::new(0.0, 0.0, -9.81);
@@ -159,7 +178,7 @@ fn rigid_flight(c: &mut Criterion) {
             },
         );
         assert_eq!(sim.bodies_in_rigid_flight().count(), usize::from(on));
-        bench_steps(c, "rigid_flight", row, "one", sim);
+        bench_steps(c, "rigid_flight", row, "one", sim, LONG);
     }
 }
 
@@ -170,7 +189,7 @@ fn skipped_passes(c: &mut Criterion) {
             vec![strained(&rubber(1.0, fracture))],
             with_rigid_flight(false),
         );
-        bench_steps(c, "damage", row, "one", sim);
+        bench_steps(c, "damage", row, "one", sim, LONG);
     }
     let m = rubber(1.0, false);
     let apart = simulation(
@@ -180,11 +199,11 @@ fn skipped_passes(c: &mut Criterion) {
         ],
         with_rigid_flight(false),
     );
-    bench_steps(c, "contact", "apart", "pair", apart);
-    bench_steps(c, "contact", "touching", "pair", pair_in_contact());
+    bench_steps(c, "contact", "apart", "pair", apart, 16);
+    bench_steps(c, "contact", "touching", "pair", pair_in_contact(), 16);
     for (row, e) in [("e1", 1.0), ("e0.9", 0.9)] {
         let sim = simulation(vec![strained(&rubber(e, false))], with_rigid_flight(false));
-        bench_steps(c, "dissipation", row, "one", sim);
+        bench_steps(c, "dissipation", row, "one", sim, LONG);
     }
 }
 
@@ -213,7 +232,7 @@ fn moving(c: &mut Criterion) {
     for (row, rigid) in [("rigid_flight", true), ("full", false)] {
         for resting in [0usize, 8, 32] {
             let sim = moving_among(resting, rigid);
-            bench_steps(c, "moving", row, &format!("1+{resting}"), sim);
+            bench_steps(c, "moving", row, &format!("1+{resting}"), sim, LONG);
         }
     }
 }

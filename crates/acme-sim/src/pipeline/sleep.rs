@@ -28,7 +28,9 @@
 //!   net force anywhere — is at rest as it is and translates exactly).
 //!
 //! Its particles then take the body's mass-weighted mean velocity (what is dropped is a
-//! vibration below `τ`: kinetic energy below `½·M·ω_max²·τ²`), and their positions are kept as
+//! vibration below `τ`: kinetic energy below `½·M·ω_max²·τ²`), or zero when that mean is itself
+//! below `ω_max·τ` (a body at rest in free space, whose full evaluation leaves it a round-off
+//! drift: at rest it costs nothing per step), and their positions are kept as
 //! `origin + shift`, one rounding from where they fell asleep (no random walk of round-off).
 //! It wakes ([`wake`]), after the drift of a step and before its force pass, as soon as its box
 //! comes within `M` of another body's box or of an obstacle; at every edit through
@@ -273,11 +275,12 @@ pub(crate) fn settle(
         let x_max = lo.abs().max(hi.abs()).max_element();
         let tau = strain * body.cell_size + ROUNDOFF * Real::EPSILON * x_max;
         let omega_sq = st.lattice_omega_sq;
-        if !at_rest(body, st, omega_sq.sqrt() * tau, omega_sq * tau) {
+        let dv = omega_sq.sqrt() * tau;
+        if !at_rest(body, st, dv, omega_sq * tau) {
             continue;
         }
         let law = classic.then(|| body.material.restitution());
-        st.rigid_flight = Some(fall_asleep(body, lo, hi, law));
+        st.rigid_flight = Some(fall_asleep(body, lo, hi, law, dv));
     }
 }
 
@@ -294,8 +297,16 @@ fn at_rest(body: &Body, st: &BodyState, dv: Real, da: Real) -> bool {
             .all(|(f, m)| f.length() <= m * da)
 }
 
-/// The rigid flight of `body` from now: its velocities set to their mass-weighted mean.
-fn fall_asleep(body: &mut Body, lo: Vector, hi: Vector, law: Option<Real>) -> RigidFlight {
+/// The rigid flight of `body` from now: its velocities set to their mass-weighted mean, or to
+/// zero where that mean is itself below the velocity threshold `dv` (a body at rest stays
+/// exactly at rest, and its positions are not written again).
+fn fall_asleep(
+    body: &mut Body,
+    lo: Vector,
+    hi: Vector,
+    law: Option<Real>,
+    dv: Real,
+) -> RigidFlight {
     let p = &mut body.particles;
     let (mut mass, mut momentum, mut moment) = (0.0, Vector::ZERO, Vector::ZERO);
     let mut m_min = Real::INFINITY;
@@ -305,7 +316,10 @@ fn fall_asleep(body: &mut Body, lo: Vector, hi: Vector, law: Option<Real>) -> Ri
         moment += *m * *x;
         m_min = m_min.min(*m);
     }
-    let velocity = momentum / mass;
+    let mut velocity = momentum / mass;
+    if velocity.length() <= dv {
+        velocity = Vector::ZERO;
+    }
     p.velocity.iter_mut().for_each(|v| *v = velocity);
     let origin = p.position.clone();
     RigidFlight {
