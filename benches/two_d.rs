@@ -19,7 +19,7 @@ use acme::collide::{Broadphase, GridBroadphase, PointCloud, SceneExtents, VoxelB
 use acme::core::statics::block_grid;
 use acme::core::{Body, LatticeOptions, Material, Scene, Stencil};
 use acme::shape::{Dim, Real, Vector};
-use acme::sim::{SimConfig, Simulation, TimestepRule};
+use acme::sim::{ContactModel, SimConfig, Simulation, TimestepRule};
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 
 const L: Real = 0.01;
@@ -61,6 +61,9 @@ fn simulation(dim: Dim, stencil: Stencil) -> (Simulation, usize) {
     scene.insert(body).expect("body");
     let config = SimConfig {
         timestep: TimestepRule::Fixed(1e-6),
+        // A lone body meets nothing; the bumper model needs no embedded surface (the surface
+        // model refuses a body without one since 4af4bac, and this lattice is cut without it).
+        contact: ContactModel::Bumper { tolerance: None },
         ..SimConfig::modern()
     };
     let mut sim = Simulation::new(scene, config).expect("simulation");
@@ -135,9 +138,11 @@ fn rim(radius: i64, centre: Vector) -> Vec<Vector> {
 
 fn planar_broadphase(c: &mut Criterion) {
     let r = 150;
-    // Overlapping by one cell, so the contact zone is a few cells wide.
+    // Overlapping by one cell, so the contact zone is a few cells wide (a rim reaches r − 1
+    // cells from its centre: centres 2r − 1 cells apart left the rims exactly d_t apart, which
+    // the broadphase's strict test does not count).
     let a = rim(r, Vector::ZERO);
-    let b = rim(r, Vector::new((2 * r - 1) as Real * L, 0.0, 0.0));
+    let b = rim(r, Vector::new((2 * r - 3) as Real * L, 0.0, 0.0));
     let active_a: Vec<u32> = (0..a.len() as u32).collect();
     let active_b: Vec<u32> = (0..b.len() as u32).collect();
     let clouds = [
