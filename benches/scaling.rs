@@ -103,7 +103,15 @@ fn scaling(c: &mut Criterion) {
         .num_threads(1)
         .build()
         .expect("thread pool");
-    for particles in [10_000usize, 100_000, 1_000_000] {
+    // Under `cargo test --benches` (criterion's test mode: no `--bench` argument) each row runs
+    // once, in the test profile, so CI checks that the bench still runs; the 10⁶-particle
+    // set-up alone would take minutes there, so only the smallest size runs.
+    let sizes: &[usize] = if std::env::args().any(|a| a == "--bench") {
+        &[10_000, 100_000, 1_000_000]
+    } else {
+        &[10_000]
+    };
+    for &particles in sizes {
         for kind in ["one", "pair"] {
             let start = if kind == "one" {
                 one_body(particles)

@@ -42,10 +42,14 @@
 //! Rigid flight leaves out internal motion of amplitude below `τ`. For the default threshold
 //! that is below 1e-13 of a cell plus the round-off of the positions, so positions stay within
 //! 1e-12 of the body's size of the full evaluation and velocities within 1e-12 of the
-//! lattice's wave speed `ω_max·l`; tests/sim/sleep.rs checks positions and velocities against
-//! the full evaluation (also relative to the body's speed). The full evaluation itself carries
-//! a round-off vibration of about `ω_max·ε·X` in its velocities (`X` the distance from the
-//! origin), which rigid flight does not have.
+//! lattice's wave speed `√(E/ρ)`. The full evaluation itself carries a round-off vibration of
+//! about `ω_max·ε·X` in its particles' velocities (`X` the distance from the origin), which
+//! rigid flight does not have: tests/sim/sleep.rs measures, over 500 steps of a rubber sphere
+//! at 1.6 m/s, positions within 5e-15 of its size, the centre of mass's velocity within
+//! 1.5e-14 of its speed, and particle velocities within 1.9e-12 m/s, the full evaluation's own
+//! spread (1.2e-12 of the speed; for steel at 30 cells across that spread is 2.3e-10 m/s,
+//! 4e-14 of the wave speed). The test asserts 1e-12 of the size, of the speed (centre of mass)
+//! and of the wave speed (every particle).
 //!
 //! ## What it costs
 //! A sleeping body skips the spring pass, the contact stages, the accelerations, the damage
