@@ -11,7 +11,9 @@
 //! (default 1 s) of the worker's CPU time (wall time at ten times the limit backs it up). A worker runs a range of inputs and reports each before and after; a panic
 //! is caught in the worker, an abort (a signal: out of memory, stack overflow) or a hang (the
 //! timer ran out, the worker is killed) is seen by the driver, which records the input and
-//! restarts the worker after it. Exit status 1 when any input panicked, aborted or hung.
+//! restarts the worker after it. An input stopped by the wall clock alone (its CPU time within
+//! the limit: a worker starved by a loaded machine) is run once more in a fresh worker before
+//! it counts as a hang. Exit status 1 when any input panicked, aborted or hung.
 //! Input `i` of a target depends only on the seed, the target and `i`, so `--from I` runs
 //! inputs `I..I+N` and a long count can be made in ranges (the same inputs as one run).
 //! `replay` runs one input in this process, for a debugger.
@@ -196,6 +198,8 @@ struct Stats {
     over_budget: Vec<(u64, usize)>,
     peak: (usize, u64),
     slowest: (u128, u64),
+    /// Inputs run again after only the wall clock stopped them (a starved worker).
+    retried: u64,
 }
 
 impl Stats {
@@ -211,6 +215,7 @@ impl Stats {
         self.over_budget.extend(o.over_budget);
         self.peak = self.peak.max(o.peak);
         self.slowest = self.slowest.max(o.slowest);
+        self.retried += o.retried;
     }
 
     fn failures(&self) -> usize {
@@ -240,6 +245,8 @@ fn spawn(c: &Config, target: usize, from: u64, to: u64) -> std::io::Result<Child
 fn run_range(c: &Config, target: usize, from: u64, to: u64) -> Stats {
     let mut stats = Stats::default();
     let mut next = from;
+    // The last input retried after a wall-clock stop (see the timeout below).
+    let mut retried: Option<u64> = None;
     while next < to {
         let mut child = match spawn(c, target, next, to) {
             Ok(child) => child,
@@ -309,23 +316,36 @@ fn run_range(c: &Config, target: usize, from: u64, to: u64) -> Stats {
                     stats.slowest = stats.slowest.max((micros, i));
                 }
                 Err(RecvTimeoutError::Timeout) => {
+                    // Whether only the wall clock stopped the input (its CPU time was within
+                    // the limit): a worker starved by a loaded machine, not a slow input.
+                    let mut wall_only = false;
                     if let Some((_, since, cpu0)) = running {
                         // The worker's own CPU time decides (a loaded machine does not turn a
                         // slow input into a hang); ten times the limit in wall time backs it.
                         let cpu = cpu0
                             .zip(cpu_ticks(pid))
                             .map(|(a, b)| Duration::from_millis(10 * b.saturating_sub(a)));
-                        let over = match cpu {
+                        let cpu_over = match cpu {
                             Some(cpu) => cpu > c.time_limit,
                             None => since.elapsed() > c.time_limit,
-                        } || since.elapsed() > 10 * c.time_limit;
+                        };
+                        let over = cpu_over || since.elapsed() > 10 * c.time_limit;
                         if !over {
                             continue;
                         }
+                        wall_only = !cpu_over;
                     }
                     let _ = child.kill();
                     let _ = child.wait();
                     match running {
+                        // Once per input, a wall-clock stop is retried in a fresh worker
+                        // (session 8: 101 such stops of a starved worker in a 10⁶ run, each
+                        // replaying in under 0.5 s); a second one counts as a hang.
+                        Some((i, _, _)) if wall_only && retried != Some(i) => {
+                            retried = Some(i);
+                            stats.retried += 1;
+                            next = i;
+                        }
                         Some((i, _, _)) => {
                             stats.inputs += 1;
                             stats.hangs.push(i);
@@ -411,7 +431,8 @@ fn run(c: &Config) -> ExitCode {
         let typed: u64 = stats.errors.values().sum();
         println!(
             "{:<14} {} inputs in {:.1} s: ok {}, typed errors {}, panics {}, aborts {}, hangs {}; \
-             peak {:.1} MiB (input {}), above the budget {}, slowest {:.3} s (input {})",
+             peak {:.1} MiB (input {}), above the budget {}, slowest {:.3} s (input {}); \
+             retried after a wall-clock stop {}",
             TARGETS[t].0,
             stats.inputs,
             start.elapsed().as_secs_f64(),
@@ -425,6 +446,7 @@ fn run(c: &Config) -> ExitCode {
             stats.over_budget.len(),
             stats.slowest.0 as f64 * 1e-6,
             stats.slowest.1,
+            stats.retried,
         );
         let mut common: Vec<_> = stats.errors.iter().collect();
         common.sort_by(|a, b| b.1.cmp(a.1));
