@@ -453,6 +453,11 @@ fn check_contacts(s: &Saved<'_>, obstacles: usize) -> Result<(), CheckpointError
             return bad("patch_offsets");
         }
     }
+    for (&(host, guest, j), e) in &c.deep_entries {
+        if j as usize >= particles(guest) || e.patch as usize >= patches(host) {
+            return bad("deep_entries");
+        }
+    }
     for &(a, o, p) in c.obstacle_entries.patches.keys() {
         if p as usize >= patches(a) || o >= obstacles {
             return bad("obstacle_entries.patches");

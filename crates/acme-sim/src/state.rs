@@ -128,6 +128,20 @@ impl<K> Default for BumperMaps<K> {
     }
 }
 
+/// A particle deep inside another body: (the host body, the particle's body, the particle).
+pub(crate) type DeepKey = (BodyHandle, BodyHandle, u32);
+
+/// What the backstop keeps of a deep particle (pipeline/backstop.rs).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub(crate) struct DeepEntry {
+    /// The host's reference patch it entered by.
+    pub(crate) patch: u32,
+    /// The part of its depth past half a cell that no motion explains.
+    pub(crate) offset: Real,
+    /// Its depth past half a cell.
+    pub(crate) overlap: Real,
+}
+
 /// A friction slider: the patch's body, its partner, the patch.
 pub(crate) type SliderKey = (BodyHandle, Partner, u32);
 
@@ -177,6 +191,10 @@ pub(crate) struct ContactState {
     /// explains (surfaces that fracture brings together already overlapping), contact.rs.
     #[serde(serialize_with = "sorted")]
     pub(crate) patch_offsets: HashMap<PatchKey, (Real, Real)>,
+    /// Per particle deeper than half a cell inside another body: the patch it entered by and
+    /// its offset (pipeline/backstop.rs).
+    #[serde(default, serialize_with = "sorted")]
+    pub(crate) deep_entries: HashMap<DeepKey, DeepEntry>,
     /// Pair-level damping history per body pair or body–obstacle contact.
     pub(crate) pair_history: BTreeMap<(BodyHandle, Partner), PairHistory>,
     /// Friction sliders per patch in contact: (the patch's body, its partner, the patch).
@@ -203,6 +221,7 @@ impl ContactState {
         self.obstacle_bumpers.history.retain(|&(a, _, _), _| a != h);
         self.obstacle_bumpers.offsets.retain(|&(a, _, _), _| a != h);
         self.patch_offsets.retain(|&(a, b, _), _| a != h && b != h);
+        self.deep_entries.retain(|&(a, b, _), _| a != h && b != h);
         self.obstacle_entries.patches.retain(|&(a, _, _), _| a != h);
         self.obstacle_entries
             .particles

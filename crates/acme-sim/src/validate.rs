@@ -260,6 +260,12 @@ fn check_spring_table(body: &Body, bad: &Bad<'_>) -> Result<(), SimError> {
         if lo > hi {
             return stale(format!("has offsets that decrease at particle {p}"));
         }
+        if hi as usize > t.springs.len() {
+            return stale(format!(
+                "has offsets past its {} entries at particle {p}",
+                t.springs.len()
+            ));
+        }
         let list = &t.springs[lo as usize..hi as usize];
         for (e, &sp) in list.iter().enumerate() {
             let ok = ends

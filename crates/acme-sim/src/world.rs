@@ -16,8 +16,8 @@ use crate::pipeline::damage::Split;
 use crate::pipeline::timestep::Lattice;
 use crate::pipeline::watchdog::{Watchdog, scene_energy};
 use crate::pipeline::{
-    Pipeline, affected, contact, damage, events, motion, obstacles, prepare, sleep, springs,
-    timestep,
+    Pipeline, affected, backstop, contact, damage, events, motion, obstacles, prepare, sleep,
+    springs, timestep,
 };
 use crate::report::{ContactForce, Energy, StepReport, WorkAccount};
 use crate::state::{BodyStates, ContactState};
@@ -613,6 +613,16 @@ impl Simulation {
             &mut c.ledger,
             &mut self.pipeline.broadphase,
             &self.pipeline.boxes,
+            &self.config,
+            dt,
+            &mut touching,
+        )?;
+        backstop::backstop(
+            bodies,
+            &mut self.states,
+            &mut c.deep_entries,
+            &mut c.ledger,
+            &mut self.pipeline.backstop_scratch,
             &self.config,
             dt,
             &mut touching,

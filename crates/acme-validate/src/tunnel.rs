@@ -195,9 +195,15 @@ pub fn fire(shot: &Shot) -> Fallible<ShotOutcome> {
         }
     };
     let e0 = sim.energy().total();
-    // A free projectile clears the plate in this time; a rebound ends the run sooner.
+    // A free projectile clears the plate in `span / speed`. A rebound ends the run sooner,
+    // once the projectile has left the contact, moves away, its centre of mass is back
+    // outside the face it entered by and no particle of it is inside the plate; one that the
+    // plate slowed gets up to four times as long to get there. (Judged as soon as the contact
+    // ended, a deformed projectile still had its centre inside that plane, and a plate whose
+    // crushed edge stays tangled has patches facing inwards next to it: rebounds counted as
+    // pass-throughs.)
     let span = 2.0 * (half.length() + r) + hi;
-    let end = span / shot.speed;
+    let end = 4.0 * span / shot.speed;
     let (mut penetration, mut touched, mut quiet): (Real, bool, u64) = (0.0, false, 0);
     while sim.time() < end {
         let report = sim.step()?;
@@ -206,13 +212,14 @@ pub fn fire(shot: &Shot) -> Fallible<ShotOutcome> {
         let contact = report.contact_force > 0.0 || report.obstacle_force > 0.0;
         let away =
             (body.momentum() / body.total_mass() - plate_velocity(&sim, plate)?).dot(entry) > 0.0;
+        let out = (body.centre_of_mass() - plate_centre(&sim, plate)?).dot(entry) >= half[axis];
         for e in sim.drain_events() {
             if matches!(e, Event::ContactBegan { .. }) {
                 touched = true;
             }
         }
         quiet = if contact { 0 } else { quiet + 1 };
-        if touched && quiet > 50 && away {
+        if touched && quiet > 50 && away && out && deepest(&sim, proj, plate, half)? <= L {
             break;
         }
     }

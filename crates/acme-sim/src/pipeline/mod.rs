@@ -7,6 +7,7 @@
 //! does; the state that carries from step to step is passed in.
 
 pub(crate) mod affected;
+pub(crate) mod backstop;
 pub(crate) mod contact;
 pub(crate) mod damage;
 pub(crate) mod events;
@@ -32,6 +33,8 @@ pub(crate) struct Pipeline {
     pub(crate) hold: timestep::StepHold,
     /// The contacts of the pass being made (the lists' memory, reused).
     pub(crate) touching: crate::state::Touching,
+    /// The backstop stage's buffers.
+    pub(crate) backstop_scratch: backstop::BackstopScratch,
     /// The obstacle stage's buffers.
     pub(crate) obstacle_scratch: obstacles::ObstacleScratch,
     /// An empty slider map with the memory of an earlier pass's, for the next pass to fill.
@@ -64,6 +67,7 @@ impl Pipeline {
             spare_sliders: Default::default(),
             obstacle_scratch: Default::default(),
             boxes: Default::default(),
+            backstop_scratch: Default::default(),
         })
     }
 }

@@ -236,5 +236,12 @@ fn modern_pair_on_the_parallel_paths_is_unchanged() {
 // (`affine_weights` in damage/split.rs). Before: pair 0xe095_96f9_1569_0b2d, modern
 // 0xce05_ed40_3537_527c (the classic impact is unchanged).
 const GOLDEN_PAIR: u64 = 0x324a_3e4c_828f_2dbc;
-const GOLDEN_MODERN: u64 = 0xd001_b247_fa60_9037;
+//
+// Updated in session 8 (issue 11 item 2), meant: the deep-particle backstop
+// (pipeline/backstop.rs) pushes out single-particle grit of the shattering plate that came
+// more than half a cell inside the steel ball (0.50–0.53 cell deep, logged before the rebase
+// on session 8's fracture-energy commit; before, nothing met a
+// particle without a surface inside a body that has one). It engages in no other golden scene:
+// the pair and classic hashes are unchanged. Before: modern 0xd001_b247_fa60_9037.
+const GOLDEN_MODERN: u64 = 0x7c99_6931_77c2_278a;
 const GOLDEN_CLASSIC: u64 = 0x0849_e05f_9d41_5726;

@@ -39,3 +39,81 @@ fn a_thin_obstacle_stops_fast_shots() {
         }
     }
 }
+
+/// A body plate stops a rubber sphere fired edge-on into its 3-cell edge at 50 m/s, and the
+/// shot gains no energy (e = 1). Before the deep-particle backstop (acme-sim,
+/// pipeline/backstop.rs) the plate's crushed edge slid into the sphere between its particles
+/// and the sphere went on at 46.6 m/s.
+#[test]
+fn a_body_plate_stops_an_edge_on_shot() {
+    let o = fire(&shot(Projectile::Sphere, Target::Body, 50.0, 90.0)).unwrap();
+    assert!(!o.passed_through && o.outside, "{o:?}");
+    // e = 1: no contact loses energy on purpose, and none may make it (measured 0.929: the
+    // rest is left in the plate's tangled edge and the bodies' vibration).
+    assert!(o.energy_ratio < 1.0, "{o:?}");
+}
+
+/// Grit (issue 12 item 2): a single particle without a surface, fired at 20 m/s face-on at a
+/// body plate 3 cells thick, ends on the side it came from, and the run gains no energy.
+/// Nothing but the backstop meets such a particle (it has no patches, and bumpers act only
+/// between bodies without surfaces): before it, the particle went through.
+#[test]
+fn grit_does_not_pass_through_a_body_plate() {
+    use acme_core::{Body, EmbeddedSurface, Material, Mode, Scene, Vector};
+    use acme_shape::{Dim, PolyMesh, Solid};
+    use acme_sim::{SimConfig, Simulation};
+
+    let l = 1e-3;
+    let rubber = Material::builder("rubber")
+        .density(1100.0)
+        .young_modulus(10e6)
+        .restitution(1.0)
+        .build()
+        .unwrap();
+    let half = Vector::new(15.0, 15.0, 1.5) * l;
+    let plate = Body::builder(
+        &Solid::from_shell(PolyMesh::cuboid(Vector::ZERO, half).unwrap()),
+        &rubber,
+    )
+    .cell_size(l)
+    .build(Mode::Modern)
+    .unwrap();
+    // One cell's cube: a single particle; its surface removed, as a fragment smaller than a
+    // dual cell has none.
+    let start = Vector::new(0.2 * l, 0.3 * l, half.z + 1.0 * l);
+    let mut grit = Body::builder(
+        &Solid::from_shell(PolyMesh::cube(start, 0.45 * l).unwrap()),
+        &rubber,
+    )
+    .cell_size(l)
+    .velocity(Vector::new(0.0, 0.0, -20.0))
+    .build(Mode::Modern)
+    .unwrap();
+    assert_eq!(grit.particle_count(), 1, "a single particle");
+    grit.surface = EmbeddedSurface::empty(Dim::Three, grit.lattice_origin, l);
+    let mut scene = Scene::new(Dim::Three);
+    let p = scene.insert(plate).unwrap();
+    let g = scene.insert(grit).unwrap();
+    let config = SimConfig {
+        gravity: Vector::ZERO,
+        ..SimConfig::modern()
+    };
+    let mut sim = Simulation::new(scene, config).unwrap();
+    let e0 = sim.energy().total();
+    // Long enough for the particle to cross the plate and a cell beyond at 20 m/s.
+    sim.run_until((2.0 * half.z + 3.0 * l) / 20.0).unwrap();
+    let z = |h| sim.scene().get(h).unwrap().centre_of_mass().z;
+    let (zg, zp) = (z(g), z(p));
+    assert!(
+        zg > zp + half.z,
+        "the particle ended at z = {zg:e}, the plate's face at {:e}",
+        zp + half.z
+    );
+    let v = sim.scene().get(g).unwrap().momentum().z;
+    assert!(
+        v > 0.0,
+        "the particle must be on its way back, momentum {v:e}"
+    );
+    let e1 = sim.energy().total();
+    assert!(e1 <= e0 * (1.0 + 1e-3), "energy {e0:e} → {e1:e}");
+}
