@@ -130,8 +130,9 @@ fn key(x: Vector, l: Real) -> [i64; 3] {
 pub(crate) struct BackstopScratch {
     grid: Option<GridBroadphase>,
     handles: Vec<BodyHandle>,
-    /// `0..n` for the largest body: every particle's index (a cloud's active list).
-    all: Vec<u32>,
+    /// Per body (in `handles` order), its box and the particles near another body's box.
+    boxes: Vec<(Vector, Vector)>,
+    actives: Vec<Vec<u32>>,
     list: CollisionList,
     frames: HashMap<BodyHandle, Frame>,
     /// Per guest particle, its nearest host particle and their distance.
@@ -261,7 +262,8 @@ pub(crate) fn backstop(
     let BackstopScratch {
         grid,
         handles,
-        all,
+        boxes,
+        actives,
         list,
         frames,
         nearest,
@@ -270,22 +272,74 @@ pub(crate) fn backstop(
     handles.clear();
     handles.extend(bodies.iter().map(|(h, _)| h));
     let mut search: Real = 0.0;
-    let mut most = 0;
     for (_, b) in bodies.iter() {
         search = search.max(b.cell_size);
-        most = most.max(b.particle_count());
-    }
-    if all.len() < most {
-        all.extend(all.len() as u32..most as u32);
     }
     let dim = bodies.iter().next().map_or(Dim::Three, |(_, b)| b.dim);
     let grid = grid.get_or_insert_with(|| GridBroadphase::new(dim));
+    // Only particles within two cells of another body's box can be in its cells or hold one
+    // that is: the rest are left out before the broadphase, so bodies in light contact (the
+    // two-sphere impact) cost a box test per particle. A body's box is that of its current
+    // patches where they are fresh (they enclose its particles), else of its particles.
+    boxes.clear();
+    for h in handles.iter() {
+        let b = bodies.get(*h).expect("a live body");
+        let st = states.get(*h).expect("state of a live body");
+        let points: &[Vector] = if !b.surface.is_empty() && st.patch_pos.len() == b.surface.len() {
+            &st.patch_pos
+        } else {
+            &b.particles.position
+        };
+        let (lo, hi) = points.iter().fold(
+            (
+                Vector::splat(Real::INFINITY),
+                Vector::splat(Real::NEG_INFINITY),
+            ),
+            |(lo, hi), p| (lo.min(*p), hi.max(*p)),
+        );
+        let pad = Vector::splat(2.0 * search);
+        boxes.push((lo - pad, hi + pad));
+    }
+    actives.resize_with(handles.len(), Vec::new);
+    for (n, h) in handles.iter().enumerate() {
+        let b = bodies.get(*h).expect("a live body");
+        let act = &mut actives[n];
+        act.clear();
+        let others: Vec<(Vector, Vector)> = boxes
+            .iter()
+            .enumerate()
+            .filter(|(m, (lo, hi))| {
+                *m != n && lo.cmple(boxes[n].1).all() && boxes[n].0.cmple(*hi).all()
+            })
+            .map(|(_, b)| *b)
+            .collect();
+        if others.is_empty() {
+            continue;
+        }
+        act.extend(
+            b.particles
+                .position
+                .iter()
+                .enumerate()
+                .filter(|(_, x)| {
+                    others
+                        .iter()
+                        .any(|(lo, hi)| lo.cmple(**x).all() && x.cmple(*hi).all())
+                })
+                .map(|(i, _)| i as u32),
+        );
+    }
+    if actives.iter().filter(|a| !a.is_empty()).nth(1).is_none() {
+        entries.clear();
+        return Ok(());
+    }
     {
         let clouds: Vec<PointCloud<'_>> = handles
             .iter()
-            .map(|h| {
+            .zip(actives.iter())
+            .map(|(h, act)| {
                 let b = bodies.get(*h).expect("a live body");
-                PointCloud::new(h.index, &b.particles.position, &all[..b.particle_count()])
+                PointCloud::new(h.index, &b.particles.position, act)
             })
             .collect();
         grid.find_contacts_into(&clouds, search, list)?;
