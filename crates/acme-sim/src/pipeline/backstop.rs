@@ -39,7 +39,7 @@ use acme_core::{Body, BodyHandle, BodySet, Mode, corner_offsets, trilinear};
 use acme_shape::{Dim, Real, Vector};
 use glam::DMat3;
 
-use super::contact::Touching;
+use super::contact::{CloudList, Touching};
 use crate::SimError;
 use crate::config::{ContactModel, SimConfig};
 use crate::contact::{grown_offset, step_allowance};
@@ -132,6 +132,8 @@ pub(crate) struct BackstopScratch {
     handles: Vec<BodyHandle>,
     /// Per body (in `handles` order), its box and the particles near another body's box.
     boxes: Vec<(Vector, Vector)>,
+    /// The boxes of the bodies whose box meets the one being filtered.
+    others: Vec<(Vector, Vector)>,
     actives: Vec<Vec<u32>>,
     list: CollisionList,
     frames: HashMap<BodyHandle, Frame>,
@@ -263,6 +265,7 @@ pub(crate) fn backstop(
         grid,
         handles,
         boxes,
+        others,
         actives,
         list,
         frames,
@@ -305,14 +308,16 @@ pub(crate) fn backstop(
         let b = bodies.get(*h).expect("a live body");
         let act = &mut actives[n];
         act.clear();
-        let others: Vec<(Vector, Vector)> = boxes
-            .iter()
-            .enumerate()
-            .filter(|(m, (lo, hi))| {
-                *m != n && lo.cmple(boxes[n].1).all() && boxes[n].0.cmple(*hi).all()
-            })
-            .map(|(_, b)| *b)
-            .collect();
+        others.clear();
+        others.extend(
+            boxes
+                .iter()
+                .enumerate()
+                .filter(|(m, (lo, hi))| {
+                    *m != n && lo.cmple(boxes[n].1).all() && boxes[n].0.cmple(*hi).all()
+                })
+                .map(|(_, b)| *b),
+        );
         if others.is_empty() {
             continue;
         }
@@ -334,15 +339,12 @@ pub(crate) fn backstop(
         return Ok(());
     }
     {
-        let clouds: Vec<PointCloud<'_>> = handles
-            .iter()
-            .zip(actives.iter())
-            .map(|(h, act)| {
-                let b = bodies.get(*h).expect("a live body");
-                PointCloud::new(h.index, &b.particles.position, act)
-            })
-            .collect();
-        grid.find_contacts_into(&clouds, search, list)?;
+        let mut clouds = CloudList::new();
+        for (h, act) in handles.iter().zip(actives.iter()) {
+            let b = bodies.get(*h).expect("a live body");
+            clouds.push(PointCloud::new(h.index, &b.particles.position, act));
+        }
+        grid.find_contacts_into(clouds.as_slice(), search, list)?;
     }
     entries_now.clear();
     frames.retain(|h, _| bodies.contains(*h));

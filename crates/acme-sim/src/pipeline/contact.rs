@@ -596,7 +596,7 @@ impl Corners {
 
 /// The clouds of the bodies that carry patches, in place for up to [`CloudList::INLINE`]
 /// bodies (a scene with more spills to the heap).
-struct CloudList<'a> {
+pub(super) struct CloudList<'a> {
     inline: [PointCloud<'a>; CloudList::INLINE],
     len: usize,
     spill: Vec<PointCloud<'a>>,
@@ -605,7 +605,7 @@ struct CloudList<'a> {
 impl<'a> CloudList<'a> {
     const INLINE: usize = 8;
 
-    fn new() -> Self {
+    pub(super) fn new() -> Self {
         Self {
             inline: [PointCloud::new(0, &[], &[]); Self::INLINE],
             len: 0,
@@ -613,7 +613,7 @@ impl<'a> CloudList<'a> {
         }
     }
 
-    fn push(&mut self, cloud: PointCloud<'a>) {
+    pub(super) fn push(&mut self, cloud: PointCloud<'a>) {
         if self.len < Self::INLINE {
             self.inline[self.len] = cloud;
         } else {
@@ -625,7 +625,7 @@ impl<'a> CloudList<'a> {
         self.len += 1;
     }
 
-    fn as_slice(&self) -> &[PointCloud<'a>] {
+    pub(super) fn as_slice(&self) -> &[PointCloud<'a>] {
         if self.len <= Self::INLINE {
             &self.inline[..self.len]
         } else {
