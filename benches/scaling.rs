@@ -9,12 +9,16 @@
 //! docs/performance.md comes from this file.
 
 use std::hint::black_box;
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
 use acme::core::{Body, Material, Mode, Scene};
 use acme::shape::{Dim, Solid, Sphere, Vector};
 use acme::sim::{SimConfig, Simulation};
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
+
+#[path = "common/cpu.rs"]
+mod cpu;
+use cpu::cpu_timed;
 
 /// Rubber (E = 10 MPa, ρ = 1100 kg/m³, e = 1: no dashpot), as in the two_spheres example.
 fn rubber() -> Material {
@@ -136,16 +140,26 @@ fn scaling(c: &mut Criterion) {
             let id = BenchmarkId::new(kind, particles);
             group.bench_function(id, |b| {
                 b.iter_custom(|iters| {
+                    // The steps between two restores are timed as one run: reading the CPU
+                    // clock (a file per thread) around every step added its own cost to
+                    // each step of the 10⁴-particle rows.
                     let mut spent = Duration::ZERO;
-                    for _ in 0..iters {
+                    let mut left = iters;
+                    while left > 0 {
                         if since == 16 {
                             sim = Simulation::restore(&saved).expect("restore");
                             since = 0;
                         }
+                        let run = left.min(16 - since);
                         spent += cpu_timed(|| {
-                            black_box(pool.install(|| sim.step().expect("step")));
+                            pool.install(|| {
+                                for _ in 0..run {
+                                    black_box(sim.step().expect("step"));
+                                }
+                            });
                         });
-                        since += 1;
+                        since += run;
+                        left -= run;
                     }
                     spent
                 });
@@ -153,27 +167,6 @@ fn scaling(c: &mut Criterion) {
         }
     }
     group.finish();
-}
-
-/// The CPU time `work` takes (all threads of the process), or its wall time where Linux's
-/// schedstat is missing.
-fn cpu_timed(work: impl FnOnce()) -> Duration {
-    let (cpu0, wall0) = (cpu_time_ns(), Instant::now());
-    work();
-    match (cpu0, cpu_time_ns()) {
-        (Some(a), Some(b)) => Duration::from_nanos(b - a),
-        _ => wall0.elapsed(),
-    }
-}
-
-/// CPU time of every thread of this process so far (ns), where Linux's schedstat exists.
-fn cpu_time_ns() -> Option<u64> {
-    let mut total = 0;
-    for task in std::fs::read_dir("/proc/self/task").ok()? {
-        let stat = std::fs::read_to_string(task.ok()?.path().join("schedstat")).ok()?;
-        total += stat.split_whitespace().next()?.parse::<u64>().ok()?;
-    }
-    Some(total)
 }
 
 criterion_group!(benches, scaling);

@@ -23,12 +23,16 @@
 //! docs/performance.md comes from this file. Under `cargo test --benches` each row runs once.
 
 use std::hint::black_box;
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
 use acme::core::{Body, FractureThreshold, Material, Mode, Scene};
 use acme::shape::{Dim, Solid, Sphere, Vector};
 use acme::sim::{SimConfig, Simulation};
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
+
+#[path = "common/cpu.rs"]
+mod cpu;
+use cpu::cpu_timed;
 
 /// Cells across each sphere: 4,169 particles.
 const CELLS: usize = 20;
@@ -235,27 +239,6 @@ fn moving(c: &mut Criterion) {
             bench_steps(c, "moving", row, &format!("1+{resting}"), sim, LONG);
         }
     }
-}
-
-/// The CPU time `work` takes (all threads of the process), or its wall time where Linux's
-/// schedstat is missing.
-fn cpu_timed(work: impl FnOnce()) -> Duration {
-    let (cpu0, wall0) = (cpu_time_ns(), Instant::now());
-    work();
-    match (cpu0, cpu_time_ns()) {
-        (Some(a), Some(b)) => Duration::from_nanos(b - a),
-        _ => wall0.elapsed(),
-    }
-}
-
-/// CPU time of every thread of this process so far (ns), where Linux's schedstat exists.
-fn cpu_time_ns() -> Option<u64> {
-    let mut total = 0;
-    for task in std::fs::read_dir("/proc/self/task").ok()? {
-        let stat = std::fs::read_to_string(task.ok()?.path().join("schedstat")).ok()?;
-        total += stat.split_whitespace().next()?.parse::<u64>().ok()?;
-    }
-    Some(total)
 }
 
 criterion_group!(benches, rigid_flight, skipped_passes, moving);

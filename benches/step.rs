@@ -11,12 +11,15 @@
 //! 1e9 / (elem/s). The tables in docs/performance.md come from this file.
 
 use std::hint::black_box;
-use std::time::{Duration, Instant};
 
 use acme::core::{Body, LatticeOptions, Material, Scene, Stencil};
 use acme::shape::{CellGrid, CellState, Dim, Vector};
 use acme::sim::{ContactModel, SimConfig, Simulation, TimestepRule};
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
+
+#[path = "common/cpu.rs"]
+mod cpu;
+use cpu::cpu_timed;
 use rayon::prelude::*;
 
 const SPHERE60_PARTICLES: usize = 113_104;
@@ -394,27 +397,6 @@ fn step(c: &mut Criterion) {
         b.iter(|| black_box(sim.stability_bound()));
     });
     group.finish();
-}
-
-/// The CPU time `work` takes (all threads of the process), or its wall time where Linux's
-/// schedstat is missing.
-fn cpu_timed(work: impl FnOnce()) -> Duration {
-    let (cpu0, wall0) = (cpu_time_ns(), Instant::now());
-    work();
-    match (cpu0, cpu_time_ns()) {
-        (Some(a), Some(b)) => Duration::from_nanos(b - a),
-        _ => wall0.elapsed(),
-    }
-}
-
-/// CPU time of every thread of this process so far (ns), where Linux's schedstat exists.
-fn cpu_time_ns() -> Option<u64> {
-    let mut total = 0;
-    for task in std::fs::read_dir("/proc/self/task").ok()? {
-        let stat = std::fs::read_to_string(task.ok()?.path().join("schedstat")).ok()?;
-        total += stat.split_whitespace().next()?.parse::<u64>().ok()?;
-    }
-    Some(total)
 }
 
 criterion_group!(benches, step);

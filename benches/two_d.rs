@@ -13,7 +13,6 @@
 //! The tables in docs/performance.md come from this file.
 
 use std::hint::black_box;
-use std::time::{Duration, Instant};
 
 use acme::collide::{Broadphase, GridBroadphase, PointCloud, SceneExtents, VoxelBroadphase};
 use acme::core::statics::block_grid;
@@ -21,6 +20,10 @@ use acme::core::{Body, LatticeOptions, Material, Scene, Stencil};
 use acme::shape::{Dim, Real, Vector};
 use acme::sim::{ContactModel, SimConfig, Simulation, TimestepRule};
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
+
+#[path = "common/cpu.rs"]
+mod cpu;
+use cpu::cpu_timed;
 
 const L: Real = 0.01;
 
@@ -90,14 +93,11 @@ fn planar_step(c: &mut Criterion) {
             let id = BenchmarkId::new(format!("{name}/{label}"), "cpu");
             group.bench_function(id, |b| {
                 b.iter_custom(|iters| {
-                    let (cpu0, wall0) = (cpu_time_ns(), Instant::now());
-                    for _ in 0..iters {
-                        black_box(one.install(|| sim.step().expect("step")));
-                    }
-                    match (cpu0, cpu_time_ns()) {
-                        (Some(a), Some(b)) => Duration::from_nanos(b - a),
-                        _ => wall0.elapsed(),
-                    }
+                    cpu_timed(|| {
+                        for _ in 0..iters {
+                            black_box(one.install(|| sim.step().expect("step")));
+                        }
+                    })
                 });
             });
         }
@@ -179,16 +179,6 @@ fn planar_broadphase(c: &mut Criterion) {
     assert!(pairs[0] > 0, "the discs must touch");
     assert!(pairs.iter().all(|&p| p == pairs[0]), "{pairs:?}");
     group.finish();
-}
-
-/// CPU time of every thread of this process so far (ns), where Linux's schedstat exists.
-fn cpu_time_ns() -> Option<u64> {
-    let mut total = 0;
-    for task in std::fs::read_dir("/proc/self/task").ok()? {
-        let stat = std::fs::read_to_string(task.ok()?.path().join("schedstat")).ok()?;
-        total += stat.split_whitespace().next()?.parse::<u64>().ok()?;
-    }
-    Some(total)
 }
 
 criterion_group!(benches, planar_step, planar_broadphase);
