@@ -18,6 +18,8 @@
 //!   check before it is built, the memory budget ([`acme_shape::MemoryBudget`]) included.
 //! - [`statics`]: a linear static solver for spring networks (the static response of a body
 //!   to prescribed displacements and loads), and [`statics::block_grid`], a filled box of cells.
+//! - [`CellLocator`]: where a point lies in a body's deformed lattice, and the reference
+//!   (undeformed) point it maps back to ([`CellPoint`]).
 //! - [`Mode`]: classic or modern, shared by every crate.
 //!
 //! ```
@@ -49,6 +51,7 @@ mod builder;
 mod coarena;
 mod error;
 mod lattice;
+mod locate;
 mod material;
 mod options;
 mod particles;
@@ -63,6 +66,7 @@ pub use body::Body;
 pub use builder::{BodyBuilder, PATCH_SPACING, Resolution};
 pub use coarena::Coarena;
 pub use error::CoreError;
+pub use locate::{CellLocator, CellPoint};
 pub use material::{
     DentThreshold, FractureThreshold, Friction, MassSpec, Material, MaterialBuilder,
 };

@@ -13,16 +13,17 @@
 //!   entered by (measured in the plate's frame: its centre of mass, its rest half-extents), or
 //!   one of its particles sits deeper than a cell inside the plate.
 //! - **penetration**: the largest depth, in cells, of any projectile particle inside the plate
-//!   during the run: for an obstacle its distance to the nearest face; for a body plate the
-//!   distance behind the plate's nearest current surface patch (its own dent is not
-//!   penetration). Either is at most half the plate's thickness.
+//!   during the run: for an obstacle its distance to the nearest face; for a body plate its
+//!   depth below the nearest face of the plate's undeformed box, the particle carried into the
+//!   plate's reference frame through the plate cell that holds it and the depth carried back
+//!   to the current frame by that cell (the plate's own dent is not penetration). Either is at most half the plate's thickness.
 //!
 //! Runner lines: `tunnel-sweep` (the count of shots that passed through or were stopped by an
 //! error, reference 0) and `tunnel-penetration` (the largest penetration of the sweep, in
 //! cells; limit [`PENETRATION_LIMIT`]).
 
 use acme_collide::Obstacle;
-use acme_core::{Body, BodyHandle, Material, Mode, Real, Scene, Vector};
+use acme_core::{Body, BodyHandle, CellLocator, CellPoint, Material, Mode, Real, Scene, Vector};
 use acme_shape::{Dim, PolyMesh, Solid, Sphere};
 use acme_sim::{Event, SimConfig, Simulation};
 use glam::DQuat;
@@ -250,10 +251,12 @@ fn plate_centre(sim: &Simulation, plate: Option<BodyHandle>) -> Fallible<Vector>
 }
 
 /// The largest depth of a projectile particle inside the plate (m): against an obstacle its
-/// distance to the nearest face; against a body plate the distance behind the plate's nearest
-/// current surface patch, for particles near the plate's box. Either is at most half the
-/// plate's thickness (deeper, the nearest face is the far one): a particle past the middle is
-/// caught by the pass-through test instead.
+/// distance to the nearest face; against a body plate, for particles near the plate's box, its
+/// depth below the nearest face of the plate's reference box, read through the plate cell that
+/// holds it and carried to the current frame by that cell ([`current_depth`]: the plate's own
+/// dent, and a crushed edge whose patches face inwards, are not penetration). Either is at most half the plate's thickness (deeper, the
+/// nearest face is the far one): a particle past the middle is caught by the pass-through
+/// test instead.
 fn deepest(
     sim: &Simulation,
     proj: BodyHandle,
@@ -273,38 +276,64 @@ fn deepest(
             .fold(0.0, Real::max));
     };
     let p = sim.scene().get(h).ok_or("plate")?;
-    let patches = p.surface.current_patches(&p.particles);
-    // Patches hashed in cells of 2 l: the nearest patch of a point within 2 l lies in its
-    // cell's 27 neighbours.
-    let key = |x: Vector| (x / (2.0 * L)).floor().as_i64vec3();
-    let mut grid: std::collections::HashMap<glam::I64Vec3, Vec<usize>> = Default::default();
-    for (i, q) in patches.iter().enumerate() {
-        grid.entry(key(q.centroid)).or_default().push(i);
+    // The plate's particles hashed by current position in cells of l: a projectile particle
+    // inside the plate lies in a cell whose corners are within √3·l of it.
+    let key = |x: Vector| (x / L).floor().as_i64vec3();
+    let mut grid: std::collections::HashMap<glam::I64Vec3, Vec<u32>> = Default::default();
+    for (i, q) in p.particles.position.iter().enumerate() {
+        grid.entry(key(*q)).or_default().push(i as u32);
     }
+    let locator = CellLocator::new(p);
+    let mut candidates: Vec<(Real, u32)> = Vec::new();
     let mut worst: Real = 0.0;
     for x in near {
         let k = key(*x);
-        let mut best: Option<(Real, usize)> = None;
-        for dz in -1..=1 {
-            for dy in -1..=1 {
-                for dx in -1..=1 {
+        candidates.clear();
+        for dz in -2..=2 {
+            for dy in -2..=2 {
+                for dx in -2..=2 {
                     let Some(list) = grid.get(&(k + glam::I64Vec3::new(dx, dy, dz))) else {
                         continue;
                     };
                     for &i in list {
-                        let d2 = (patches[i].centroid - *x).length_squared();
-                        if best.is_none_or(|(b, _)| d2 < b) {
-                            best = Some((d2, i));
+                        let d2 = (p.particles.position[i as usize] - *x).length_squared();
+                        if d2 <= 3.0 * L * L * (1.0 + 1e-9) {
+                            candidates.push((d2, i));
                         }
                     }
                 }
             }
         }
-        if let Some((_, i)) = best {
-            worst = worst.max(-(*x - patches[i].centroid).dot(patches[i].normal));
+        candidates.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        if let Some(at) = candidates
+            .iter()
+            .find_map(|&(_, i)| locator.locate_near(p, i, *x))
+        {
+            worst = worst.max(current_depth(&at, half));
         }
     }
     Ok(worst)
+}
+
+/// The depth of a located point inside the plate, in the current frame (m): its reference
+/// point's depth `d` below the nearest face of the box the plate was cut from (centred at the
+/// origin), carried to the current frame through the cell that holds it. That cell maps the
+/// face's plane, normal `n`, to a plane at distance `d / |l·J⁻ᵀ·n|` (J = ∂x/∂ξ, ξ in cells): a
+/// cell crushed to half its size along `n` halves the depth. Zero outside the box.
+fn current_depth(at: &CellPoint, half: Vector) -> Real {
+    let (mut d, mut axis) = (Real::INFINITY, 0);
+    for a in 0..3 {
+        let to_face = half[a] - at.reference[a].abs();
+        if to_face < d {
+            (d, axis) = (to_face, a);
+        }
+    }
+    if d <= 0.0 {
+        return 0.0;
+    }
+    let mut n = Vector::ZERO;
+    n[axis] = at.reference[axis].signum();
+    d / (L * (at.inverse_transpose * n)).length()
 }
 
 /// The plate's centre-of-mass velocity (zero for an obstacle).
@@ -318,29 +347,49 @@ fn plate_velocity(sim: &Simulation, plate: Option<BodyHandle>) -> Fallible<Vecto
     })
 }
 
-/// The sweep of the runner: every projectile, target and material at speeds 1 … 100 m/s,
-/// angles 0 … 90° and thicknesses 2 … 6 cells ([`Size::Fast`]: a subset that covers each
-/// value once).
+/// The sweep of the runner: every projectile and target, rubber at speeds 1 … 100 m/s, angles
+/// 0 … 90° and thicknesses 2 … 6 cells, and steel at 1 … 100 m/s, 0 … 90°, into plates 2 and
+/// 6 cells thick ([`Size::Fast`]: rubber at 50 m/s into a 3-cell plate, face-on and edge-on,
+/// and steel at 100 m/s edge-on into it).
 #[must_use]
 pub fn sweep(size: Size) -> Vec<Shot> {
-    let mut shots = Vec::new();
-    let (speeds, angles, thicknesses): (&[Real], &[Real], &[usize]) = match size {
-        Size::Fast => (&[50.0], &[0.0, 90.0], &[3]),
-        Size::Full => (&[1.0, 10.0, 30.0, 100.0], &[0.0, 45.0, 90.0], &[2, 4, 6]),
+    type Grid<'a> = (Stuff, &'a [Real], &'a [Real], &'a [usize]);
+    let grids: &[Grid<'_>] = match size {
+        Size::Fast => &[
+            (Stuff::Rubber, &[50.0], &[0.0, 90.0], &[3]),
+            (Stuff::Steel, &[100.0], &[90.0], &[3]),
+        ],
+        Size::Full => &[
+            (
+                Stuff::Rubber,
+                &[1.0, 10.0, 30.0, 100.0],
+                &[0.0, 45.0, 90.0],
+                &[2, 4, 6],
+            ),
+            (
+                Stuff::Steel,
+                &[1.0, 10.0, 100.0],
+                &[0.0, 45.0, 90.0],
+                &[2, 6],
+            ),
+        ],
     };
-    for projectile in [Projectile::Sphere, Projectile::Cube] {
-        for target in [Target::Body, Target::Obstacle] {
-            for &speed in speeds {
-                for &angle in angles {
-                    for &thickness in thicknesses {
-                        shots.push(Shot {
-                            projectile,
-                            target,
-                            stuff: Stuff::Rubber,
-                            speed,
-                            angle,
-                            thickness,
-                        });
+    let mut shots = Vec::new();
+    for &(stuff, speeds, angles, thicknesses) in grids {
+        for projectile in [Projectile::Sphere, Projectile::Cube] {
+            for target in [Target::Body, Target::Obstacle] {
+                for &speed in speeds {
+                    for &angle in angles {
+                        for &thickness in thicknesses {
+                            shots.push(Shot {
+                                projectile,
+                                target,
+                                stuff,
+                                speed,
+                                angle,
+                                thickness,
+                            });
+                        }
                     }
                 }
             }
@@ -353,12 +402,20 @@ pub fn sweep(size: Size) -> Vec<Shot> {
 #[must_use]
 pub fn cases(size: Size) -> Vec<CaseResult> {
     let shots = sweep(size);
-    let (mut through, mut worst, mut worst_at, mut failed) = (0, 0.0, None, Vec::new());
+    let (mut through, mut worst, mut worst_at, mut failed) = (Vec::new(), 0.0, None, Vec::new());
     for shot in &shots {
         match fire(shot) {
             Ok(o) => {
                 if o.passed_through {
-                    through += 1;
+                    through.push(format!(
+                        "{:?} {:?} {:?} {} m/s {}° T = {}",
+                        shot.stuff,
+                        shot.projectile,
+                        shot.target,
+                        shot.speed,
+                        shot.angle,
+                        shot.thickness
+                    ));
                 }
                 if o.penetration > worst {
                     (worst, worst_at) = (o.penetration, Some(*shot));
@@ -369,12 +426,12 @@ pub fn cases(size: Size) -> Vec<CaseResult> {
     }
     // A shot the simulation stopped (its watchdog: an energy gain) did not show that it ends
     // on the right side: it counts against the sweep too.
-    let count = (through + failed.len()) as Real;
+    let count = (through.len() + failed.len()) as Real;
     vec![
         CaseResult::new("tunnel-sweep", Mode::Modern, count, 0.0, Check::AtMost).with_note(
             format!(
-                "{} shots (sphere and cube, body and obstacle plates); passed through: \
-                 {through}; stopped by an error: {failed:?}",
+                "{} shots (sphere and cube, body and obstacle plates, rubber and steel); passed \
+                 through: {through:?}; stopped by an error: {failed:?}",
                 shots.len()
             ),
         ),

@@ -55,8 +55,9 @@ pub use glam;
 pub mod prelude {
     pub use acme_collide::Obstacle;
     pub use acme_core::{
-        Body, BodyBuilder, BodyHandle, CoreError, DentThreshold, FractureThreshold, Friction,
-        LatticeOptions, Material, MaterialBuilder, Mode, Resolution, Scene, Stencil, UnknownName,
+        Body, BodyBuilder, BodyHandle, CellLocator, CellPoint, CoreError, DentThreshold,
+        FractureThreshold, Friction, LatticeOptions, Material, MaterialBuilder, Mode, Resolution,
+        Scene, Stencil, UnknownName,
     };
     pub use acme_shape::{
         CellGrid, CellState, Circle, Dim, FillMethod, NurbsCurve, NurbsSurface, PolyMesh, Polygon,

@@ -35,9 +35,8 @@
 use std::collections::HashMap;
 
 use acme_collide::{Broadphase, CollisionList, GridBroadphase, PointCloud};
-use acme_core::{Body, BodyHandle, BodySet, Mode, corner_offsets, trilinear};
+use acme_core::{Body, BodyHandle, BodySet, CellLocator, Mode};
 use acme_shape::{Dim, Real, Vector};
-use glam::DMat3;
 
 use super::contact::{CloudList, Touching};
 use crate::SimError;
@@ -57,32 +56,14 @@ pub(crate) const MAX_GRADIENT: Real = 5.0;
 
 /// What the backstop keeps of a body: its sites and its reference patches, hashed.
 struct Frame {
-    /// Particle count and the sites of the first and last particle when built: a body whose
-    /// particles changed gets a new frame.
-    stamp: (usize, [i32; 3], [i32; 3]),
-    sites: HashMap<[i32; 3], u32>,
+    /// The body's sites; a body whose particles changed gets a new frame.
+    locator: CellLocator,
     /// Reference patch indices by cell of side l.
     patches: HashMap<[i64; 3], Vec<u32>>,
 }
 
 impl Frame {
-    fn stamp(body: &Body) -> (usize, [i32; 3], [i32; 3]) {
-        let s = &body.particles.site;
-        (
-            s.len(),
-            s.first().copied().unwrap_or_default(),
-            s.last().copied().unwrap_or_default(),
-        )
-    }
-
     fn new(body: &Body) -> Self {
-        let sites = body
-            .particles
-            .site
-            .iter()
-            .enumerate()
-            .map(|(i, s)| (*s, i as u32))
-            .collect();
         let mut patches: HashMap<[i64; 3], Vec<u32>> = HashMap::new();
         for (p, patch) in body.surface.reference.iter().enumerate() {
             patches
@@ -91,8 +72,7 @@ impl Frame {
                 .push(p as u32);
         }
         Self {
-            stamp: Self::stamp(body),
-            sites,
+            locator: CellLocator::new(body),
             patches,
         }
     }
@@ -140,103 +120,6 @@ pub(crate) struct BackstopScratch {
     /// Per guest particle, its nearest host particle and their distance.
     nearest: Vec<(u32, u32, Real)>,
     entries_now: HashMap<DeepKey, DeepEntry>,
-}
-
-/// A particle located in a cell of the host: the cell's corners and weights, the reference
-/// point and the map's inverse transpose.
-struct Located {
-    corners: [u32; 8],
-    weights: [Real; 8],
-    count: usize,
-    reference: Vector,
-    inv_t: DMat3,
-}
-
-/// The cell of `host` that holds `x`, among the cells that have particle `near` as a corner.
-fn locate(host: &Body, frame: &Frame, near: u32, x: Vector) -> Option<Located> {
-    let dim = host.dim;
-    let offsets = corner_offsets(dim);
-    let s0 = host.particles.site[near as usize];
-    let l = host.cell_size;
-    for lower_of in offsets {
-        let lower = [0, 1, 2].map(|a| s0[a] - lower_of[a]);
-        let mut corners = [0u32; 8];
-        let mut complete = true;
-        for (n, q) in offsets.iter().enumerate() {
-            match frame
-                .sites
-                .get(&[lower[0] + q[0], lower[1] + q[1], lower[2] + q[2]])
-            {
-                Some(&c) => corners[n] = c,
-                None => {
-                    complete = false;
-                    break;
-                }
-            }
-        }
-        if !complete {
-            continue;
-        }
-        let pos = |n: usize| host.particles.position[corners[n] as usize];
-        // Newton on Σ w(ξ)·x_c = x from the cell's centre.
-        let mut xi = match dim {
-            Dim::Two => Vector::new(0.5, 0.5, 0.0),
-            Dim::Three => Vector::splat(0.5),
-        };
-        let mut found = None;
-        for _ in 0..12 {
-            let (w, g) = trilinear(xi, dim, 1.0);
-            let mut at = Vector::ZERO;
-            let mut jac = DMat3::ZERO;
-            for n in 0..offsets.len() {
-                at += w[n] * pos(n);
-                jac += DMat3::from_cols(pos(n) * g[n].x, pos(n) * g[n].y, pos(n) * g[n].z);
-            }
-            if dim == Dim::Two {
-                jac.z_axis.z = l;
-            }
-            let r = x - at;
-            if r.length() < 1e-10 * l {
-                found = Some((w, jac));
-                break;
-            }
-            let det = jac.determinant();
-            if det.is_nan() || det <= 1e-6 * l * l * l {
-                break;
-            }
-            let mut step = jac.inverse() * r;
-            if dim == Dim::Two {
-                step.z = 0.0;
-            }
-            xi += step;
-            if !xi.is_finite() || xi.abs().max_element() > 3.0 {
-                break;
-            }
-        }
-        let Some((weights, jac)) = found else {
-            continue;
-        };
-        let tol = 1e-9;
-        let inside = (0..dim.count()).all(|a| xi[a] >= -tol && xi[a] <= 1.0 + tol);
-        let det = jac.determinant();
-        if !inside || det.is_nan() || det <= 0.0 {
-            continue;
-        }
-        let mut reference = host.lattice_origin
-            + Vector::new(lower[0] as Real, lower[1] as Real, lower[2] as Real) * l;
-        reference += Vector::new(xi.x, xi.y, if dim == Dim::Two { 0.0 } else { xi.z }) * l;
-        if dim == Dim::Two {
-            reference.z = 0.0;
-        }
-        return Some(Located {
-            corners,
-            weights,
-            count: offsets.len(),
-            reference,
-            inv_t: jac.inverse().transpose(),
-        });
-    }
-    None
 }
 
 /// Stage: the backstop at the current positions. Reads the bodies; adds forces and
@@ -377,11 +260,10 @@ pub(crate) fn backstop(
                     .expect("finite")
             });
             nearest.dedup_by_key(|x| x.0);
-            let stamp = Frame::stamp(host);
             let frame = frames
                 .entry(host_h)
                 .and_modify(|f| {
-                    if f.stamp != stamp {
+                    if !f.locator.is_current(host) {
                         *f = Frame::new(host);
                     }
                 })
@@ -396,7 +278,7 @@ pub(crate) fn backstop(
             let (mut on_host, mut normal) = (Vector::ZERO, 0.0);
             for &(j, near, _) in nearest.iter() {
                 let x = guest.particles.position[j as usize];
-                let Some(at) = locate(host, frame, near, x) else {
+                let Some(at) = frame.locator.locate_near(host, near, x) else {
                     continue;
                 };
                 let dkey = (host_h, guest_h, j);
@@ -418,7 +300,7 @@ pub(crate) fn backstop(
                 if overlap <= 0.0 {
                     continue;
                 }
-                let grad = -host.cell_size * (at.inv_t * rp.normal);
+                let grad = -host.cell_size * (at.inverse_transpose * rp.normal);
                 if grad.length() > MAX_GRADIENT {
                     continue;
                 }

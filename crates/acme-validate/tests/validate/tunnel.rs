@@ -1,6 +1,8 @@
 //! Pass-through (issue 11 item 2): the shots of `acme_validate::tunnel` that must hold.
 
 use acme_validate::tunnel::{Projectile, Shot, Stuff, Target, fire};
+use proptest::prelude::*;
+use proptest::test_runner::{Config, RngSeed};
 
 fn shot(projectile: Projectile, target: Target, speed: f64, angle: f64) -> Shot {
     Shot {
@@ -116,4 +118,70 @@ fn grit_does_not_pass_through_a_body_plate() {
     );
     let e1 = sim.energy().total();
     assert!(e1 <= e0 * (1.0 + 1e-3), "energy {e0:e} → {e1:e}");
+}
+
+/// Any shot of the sweep's kinds: sphere or cube, body or obstacle plate 2 … 6 cells thick,
+/// at any angle from face-on to edge-on; rubber at 1 … 50 m/s and steel at 1 … 100 m/s.
+/// Rubber above 50 m/s is left out: at 100 m/s (Mach 1.05 for this rubber) body plates are
+/// still passed through, the plate's own lattice inverting under the impact (the runner's
+/// `tunnel-sweep` counts those shots; docs/contact.md §8e).
+fn any_shot() -> impl Strategy<Value = Shot> {
+    (
+        prop_oneof![Just(Projectile::Sphere), Just(Projectile::Cube)],
+        prop_oneof![Just(Target::Body), Just(Target::Obstacle)],
+        prop_oneof![Just(Stuff::Rubber), Just(Stuff::Steel)],
+        0.0f64..=1.0,
+        0.0f64..=90.0,
+        2usize..=6,
+    )
+        .prop_map(|(projectile, target, stuff, s, angle, thickness)| {
+            let top = match stuff {
+                Stuff::Rubber => 50.0,
+                Stuff::Steel => 100.0,
+            };
+            Shot {
+                projectile,
+                target,
+                stuff,
+                speed: 1.0 + s * (top - 1.0),
+                angle,
+                thickness,
+            }
+        })
+}
+
+fn holds(shot: &Shot) -> Result<(), TestCaseError> {
+    let o = fire(shot).map_err(|e| TestCaseError::fail(format!("{shot:?}: {e}")))?;
+    prop_assert!(!o.passed_through, "{shot:?}: {o:?}");
+    Ok(())
+}
+
+proptest! {
+    // Three shots from a fixed seed in the suite (a shot takes seconds to a minute); no
+    // shrinking, which would fire dozens more.
+    #![proptest_config(Config {
+        cases: 3,
+        rng_seed: RngSeed::Fixed(2026),
+        failure_persistence: None,
+        max_shrink_iters: 0,
+        ..Config::default()
+    })]
+
+    /// No shot ends on the wrong side of the plate or inside it.
+    #[test]
+    fn no_shot_passes_through(shot in any_shot()) {
+        holds(&shot)?;
+    }
+}
+
+proptest! {
+    #![proptest_config(Config { cases: 48, ..Config::default() })]
+
+    /// The same property over 48 random shots (an hour or more on two cores):
+    /// `cargo test --release -p acme-validate --test validate -- --ignored tunnel::many_shots`.
+    #[test]
+    #[ignore = "48 shots: run in release"]
+    fn many_shots_never_pass_through(shot in any_shot()) {
+        holds(&shot)?;
+    }
 }
