@@ -92,7 +92,8 @@ impl Circle {
     }
 
     /// Arcs no longer than `max_size` (so their chords are no longer either), each with its
-    /// exact length, its midpoint on the circle and the radial normal.
+    /// exact length, its midpoint on the circle and the radial normal; their number is even
+    /// (mirror-symmetric about both axes through the centre).
     ///
     /// # Errors
     /// [`ShapeError::InvalidField`] (`max_size`) unless positive and finite;
@@ -105,9 +106,11 @@ impl Circle {
         )
     }
 
-    /// How many pieces [`Circle::surface_patches`] makes.
+    /// How many pieces [`Circle::surface_patches`] makes: an even number, at least four, so
+    /// that the pieces are symmetric under the mirrors x → −x and y → −y (a mirror-symmetric
+    /// impact stays symmetric).
     pub(crate) fn patch_count(&self, max_size: Real) -> Real {
-        (self.perimeter() / max_size).ceil().max(3.0)
+        2.0 * (self.perimeter() / max_size / 2.0).ceil().max(2.0)
     }
 
     pub(crate) fn patches_into(&self, max_size: Real, out: &mut Vec<SurfacePatch>) {
@@ -220,7 +223,10 @@ impl Sphere {
             } else {
                 r * t0.sin().max(t1.sin())
             };
-            (TAU * rho_max / half).ceil().max(3.0)
+            // A multiple of four: the pieces are then symmetric under the mirrors x → −x and
+            // y → −y and the quarter turn about z, so a mirror-symmetric impact stays
+            // symmetric (with three sectors, or five, the pieces of a band are not).
+            4.0 * (TAU * rho_max / half / 4.0).ceil().max(1.0)
         };
         (bands, sectors)
     }
@@ -248,7 +254,7 @@ impl Sphere {
             } else {
                 r * t0.sin().max(t1.sin())
             };
-            let sectors = ((TAU * rho_max / half).ceil() as usize).max(3);
+            let sectors = 4 * ((TAU * rho_max / half / 4.0).ceil() as usize).max(1);
             let dphi = TAU / sectors as Real;
             let (z0, z1) = (r * t0.cos(), r * t1.cos());
             let z = 0.5 * (z0 + z1);

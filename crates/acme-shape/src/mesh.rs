@@ -413,6 +413,12 @@ impl PolyMesh {
 
     /// Every triangle split into k² equal triangles (k = ⌈longest edge / max_size⌉), so no
     /// piece is larger than `max_size` across; exact areas, centroids on the face, face normals.
+    /// Two consecutive triangles that make a parallelogram (a quad face split by a diagonal, as
+    /// every face of [`PolyMesh::cuboid`]) are cut instead into a grid of equal parallelograms
+    /// no larger than `max_size` across (the triangles' density: cells of side at most
+    /// `max_size / 2` for a rectangle), which is symmetric under the face's own symmetries,
+    /// where the diagonal's triangles are not: a mirror-symmetric impact on a box stays
+    /// symmetric.
     ///
     /// # Errors
     /// [`ShapeError::InvalidField`] (`max_size`) unless positive and finite;
@@ -426,18 +432,128 @@ impl PolyMesh {
     }
 
     pub(crate) fn patch_count(&self, max_size: Real) -> Real {
-        self.triangles
-            .iter()
-            .map(|&t| {
-                let k = triangle_splits(corners(&self.vertices, t), max_size);
-                k * k
-            })
-            .sum()
+        let mut n = 0.0;
+        self.pieces(|piece| {
+            n += match piece {
+                Piece::Triangle(t) => {
+                    let k = triangle_splits(t, max_size);
+                    k * k
+                }
+                Piece::Parallelogram(q) => {
+                    let (ku, kv) = parallelogram_splits(q, max_size);
+                    ku * kv
+                }
+            };
+        });
+        n
     }
 
     pub(crate) fn patches_into(&self, max_size: Real, out: &mut Vec<SurfacePatch>) {
-        for &t in &self.triangles {
-            triangle_patches(corners(&self.vertices, t), max_size, out);
+        self.pieces(|piece| match piece {
+            Piece::Triangle(t) => triangle_patches(t, max_size, out),
+            Piece::Parallelogram(q) => parallelogram_patches(q, max_size, out),
+        });
+    }
+
+    /// The triangles in order, each pair of consecutive triangles that make a parallelogram
+    /// handed over as one.
+    fn pieces(&self, mut each: impl FnMut(Piece)) {
+        let mut i = 0;
+        while i < self.triangles.len() {
+            let t = corners(&self.vertices, self.triangles[i]);
+            if let Some(&next) = self.triangles.get(i + 1)
+                && let Some(q) = parallelogram(self.triangles[i], next, &self.vertices)
+            {
+                each(Piece::Parallelogram(q));
+                i += 2;
+            } else {
+                each(Piece::Triangle(t));
+                i += 1;
+            }
+        }
+    }
+}
+
+/// What [`PolyMesh::surface_patches`] cuts: a triangle, or a parallelogram
+/// `[o, o + u, o + u + v, o + v]` (counter-clockwise seen from outside) made of two.
+enum Piece {
+    Triangle([Vector; 3]),
+    Parallelogram([Vector; 4]),
+}
+
+/// The parallelogram two triangles make, if they share an edge and their other two corners
+/// and the edge's ends bisect each other (so they are coplanar and the union is a
+/// parallelogram), with both turning the same way.
+fn parallelogram(a: [u32; 3], b: [u32; 3], v: &[Vector]) -> Option<[Vector; 4]> {
+    // The corner of `a` not on `b`, and where it sits in `a`.
+    let lone = |t: [u32; 3], other: [u32; 3]| {
+        let mut out = None;
+        for (n, c) in t.iter().enumerate() {
+            if !other.contains(c) {
+                if out.is_some() {
+                    return None;
+                }
+                out = Some(n);
+            }
+        }
+        out
+    };
+    let na = lone(a, b)?;
+    let nb = lone(b, a)?;
+    // a = [r1, p, q] from its lone corner on, counter-clockwise; b then runs q → p on the
+    // shared edge, with r2 its lone corner: [r2, q, p].
+    let (r1, p, q) = (a[na], a[(na + 1) % 3], a[(na + 2) % 3]);
+    let (r2, q2, p2) = (b[nb], b[(nb + 1) % 3], b[(nb + 2) % 3]);
+    if q2 != q || p2 != p {
+        return None;
+    }
+    let [r1, p, q, r2] = [r1, p, q, r2].map(|i| v[i as usize]);
+    let scale = (p - r1).abs().max((q - r1).abs()).max_element();
+    if ((r1 + r2) - (p + q)).abs().max_element() > 1e-12 * scale {
+        return None;
+    }
+    // Corners r1, p, r2, q in turn: o = r1, u = p − r1, v = q − r1, r2 = r1 + u + v.
+    Some([r1, p, r2, q])
+}
+
+/// (k_u, k_v), the cells along each side of parallelogram `[o, o + u, o + u + v, o + v]`: sides
+/// at most s = max_size / (2·√(1 + |cos α|)), α the angle between u and v, so that a cell's
+/// longer diagonal, at most s·√(2 + 2|cos α|), is at most max_size / √2, and a rectangle's
+/// cells are as large as the triangles [`triangle_patches`] would make of it. As floats, like
+/// [`triangle_splits`].
+fn parallelogram_splits([o, a, _, c]: [Vector; 4], max_size: Real) -> (Real, Real) {
+    let (u, v) = (a - o, c - o);
+    let cos = (u.dot(v) / (u.length() * v.length())).abs();
+    let s = max_size / (2.0 * (1.0 + cos).sqrt());
+    (
+        (u.length() / s).ceil().max(1.0),
+        (v.length() / s).ceil().max(1.0),
+    )
+}
+
+fn parallelogram_patches(q: [Vector; 4], max_size: Real, out: &mut Vec<SurfacePatch>) {
+    let [o, a, _, c] = q;
+    let (u, v) = (a - o, c - o);
+    let cross = u.cross(v);
+    let len = cross.length();
+    if len == 0.0 {
+        return;
+    }
+    let normal = cross / len;
+    let (ku, kv) = parallelogram_splits(q, max_size);
+    let (ku, kv) = (ku as usize, kv as usize);
+    let area = len / (ku * kv) as Real;
+    for i in 0..ku {
+        for j in 0..kv {
+            let (fu, fv) = (
+                (i as Real + 0.5) / ku as Real,
+                (j as Real + 0.5) / kv as Real,
+            );
+            out.push(SurfacePatch {
+                centroid: o + fu * u + fv * v,
+                normal,
+                area,
+            });
         }
     }
 }

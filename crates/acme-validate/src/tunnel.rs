@@ -95,6 +95,9 @@ pub struct ShotOutcome {
     /// The projectile's velocity at the end across the plane of incidence (y), over the
     /// speed: zero for a set-up that is mirror-symmetric about that plane.
     pub sideways: Real,
+    /// The projectile's velocity at the end along x over the speed: zero for a face-on shot
+    /// (angle 0), mirror-symmetric about x = 0 as well.
+    pub sideways_x: Real,
     /// Steps run.
     pub steps: u64,
 }
@@ -238,6 +241,7 @@ pub fn fire(shot: &Shot) -> Fallible<ShotOutcome> {
             // Across the plane of incidence (y): zero by the set-up's mirror symmetry.
             v.y / shot.speed
         },
+        sideways_x: (body.momentum() / body.total_mass()).x / shot.speed,
         steps: sim.steps(),
     })
 }

@@ -235,7 +235,14 @@ fn modern_pair_on_the_parallel_paths_is_unchanged() {
 // patch re-tied outside an intact cell after fracture moves with the cell's affine part
 // (`affine_weights` in damage/split.rs). Before: pair 0xe095_96f9_1569_0b2d, modern
 // 0xce05_ed40_3537_527c (the classic impact is unchanged).
-const GOLDEN_PAIR: u64 = 0x324a_3e4c_828f_2dbc;
+//
+// Updated in session 9, meant (issue 11 item 3, symmetry): a sphere's bands of surface pieces
+// have a multiple of four sectors and a circle an even number of arcs, and a mesh's quad faces
+// are cut into a grid of parallelograms instead of the triangles of their diagonal, so that the
+// pieces of a mirror-symmetric body are mirror-symmetric: both spheres of the pair carry other
+// patches. Before: pair 0x324a_3e4c_828f_2dbc, modern 0x7c99_6931_77c2_278a (the ball is a
+// sphere, the plate a box); the classic impact is unchanged (its bumpers carry no patches).
+const GOLDEN_PAIR: u64 = 0x5b6e_238e_e1bc_2718;
 //
 // Updated in session 8 (issue 11 item 2), meant: the deep-particle backstop
 // (pipeline/backstop.rs) pushes out single-particle grit of the shattering plate that came
@@ -243,5 +250,5 @@ const GOLDEN_PAIR: u64 = 0x324a_3e4c_828f_2dbc;
 // on session 8's fracture-energy commit; before, nothing met a
 // particle without a surface inside a body that has one). It engages in no other golden scene:
 // the pair and classic hashes are unchanged. Before: modern 0xd001_b247_fa60_9037.
-const GOLDEN_MODERN: u64 = 0x7c99_6931_77c2_278a;
+const GOLDEN_MODERN: u64 = 0x65d3_6031_af3c_e9ce;
 const GOLDEN_CLASSIC: u64 = 0x0849_e05f_9d41_5726;

@@ -24,6 +24,25 @@ fn a_slow_shot_rebounds_off_a_plate() {
     assert!(o.penetration < 0.5, "penetration {} cells", o.penetration);
     // Lattice vibration left in both bodies counts as energy; e = 1, so within 1 %.
     assert!((o.energy_ratio - 1.0).abs() < 0.01, "{o:?}");
+    // Issue 11 item 3: the set-up is mirror-symmetric about x = 0 and y = 0 (lattices and
+    // surface pieces), so the sphere leaves straight, to round-off (measured 1.2e-16 of the
+    // speed; 4.7e-5 before the pieces were made symmetric).
+    assert!(
+        o.sideways.abs() < 1e-12 && o.sideways_x.abs() < 1e-12,
+        "{o:?}"
+    );
+}
+
+/// A cube dropped face-on at 10 m/s onto a box obstacle leaves straight, to round-off (the
+/// cube's quad faces are cut into symmetric grids of pieces: issue 11 item 3).
+#[test]
+fn a_face_on_cube_leaves_an_obstacle_straight() {
+    let o = fire(&shot(Projectile::Cube, Target::Obstacle, 10.0, 0.0)).unwrap();
+    assert!(!o.passed_through && o.outside, "{o:?}");
+    assert!(
+        o.sideways.abs() < 1e-12 && o.sideways_x.abs() < 1e-12,
+        "{o:?}"
+    );
 }
 
 /// A thin box obstacle (3 cells) stops a rubber sphere and a cube at 50 m/s, face-on and
