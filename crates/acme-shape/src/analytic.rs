@@ -92,8 +92,7 @@ impl Circle {
     }
 
     /// Arcs no longer than `max_size` (so their chords are no longer either), each with its
-    /// exact length, its midpoint on the circle and the radial normal; their number is even
-    /// (mirror-symmetric about both axes through the centre).
+    /// exact length, its midpoint on the circle and the radial normal.
     ///
     /// # Errors
     /// [`ShapeError::InvalidField`] (`max_size`) unless positive and finite;
@@ -106,11 +105,11 @@ impl Circle {
         )
     }
 
-    /// How many pieces [`Circle::surface_patches`] makes: an even number, at least four, so
-    /// that the pieces are symmetric under the mirrors x → −x and y → −y (a mirror-symmetric
-    /// impact stays symmetric).
+    /// How many pieces [`Circle::surface_patches`] makes. (Not rounded to an even number as a
+    /// sphere's sectors are: the pieces of an odd count are symmetric about the x axis only;
+    /// docs/contact.md §8f says why 2D was left so.)
     pub(crate) fn patch_count(&self, max_size: Real) -> Real {
-        2.0 * (self.perimeter() / max_size / 2.0).ceil().max(2.0)
+        (self.perimeter() / max_size).ceil().max(3.0)
     }
 
     pub(crate) fn patches_into(&self, max_size: Real, out: &mut Vec<SurfacePatch>) {

@@ -237,7 +237,7 @@ fn modern_pair_on_the_parallel_paths_is_unchanged() {
 // 0xce05_ed40_3537_527c (the classic impact is unchanged).
 //
 // Updated in session 9, meant (issue 11 item 3, symmetry): a sphere's bands of surface pieces
-// have a multiple of four sectors and a circle an even number of arcs, and a mesh's quad faces
+// have a multiple of four sectors, and a mesh's quad faces
 // are cut into a grid of parallelograms instead of the triangles of their diagonal, so that the
 // pieces of a mirror-symmetric body are mirror-symmetric: both spheres of the pair carry other
 // patches. Before: pair 0x324a_3e4c_828f_2dbc, modern 0x7c99_6931_77c2_278a (the ball is a
