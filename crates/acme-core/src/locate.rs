@@ -93,10 +93,10 @@ impl CellLocator {
         self.sites.get(&site).copied()
     }
 
-    /// The complete cell of `body` (every corner site present) that holds `x`, among the
-    /// cells that have particle `near` as a corner, with `x`'s reference point; `None` when no
-    /// such cell holds it or its map cannot be inverted there (a cell crushed flat or
-    /// inverted). `near` is usually a particle of the body within a cell of `x`; an index
+    /// The intact cell of `body` (every corner site present, every edge along an axis a
+    /// spring) that holds `x`, among the cells that have particle `near` as a corner, with
+    /// `x`'s reference point; `None` when no such cell holds it or its map cannot be inverted
+    /// there (a cell crushed flat or inverted). `near` is usually a particle of the body within a cell of `x`; an index
     /// out of range gives `None`.
     #[must_use]
     pub fn locate_near(&self, body: &Body, near: u32, x: Vector) -> Option<CellPoint> {
@@ -116,7 +116,10 @@ impl CellLocator {
                     }
                 }
             }
-            if !complete {
+            // A cell with a cut edge is no longer a piece of the continuum: its corners move
+            // apart freely and its map says nothing about where a point is (and, broken
+            // fragments folding, two such cells may both claim a point).
+            if !complete || !intact(body, &corners, offsets.len()) {
                 continue;
             }
             if let Some(at) = invert(body, &corners, lower, x) {
@@ -125,6 +128,20 @@ impl CellLocator {
         }
         None
     }
+}
+
+/// Whether every pair of the first `n` corners that are axis neighbours is joined by a spring.
+fn intact(body: &Body, corners: &[u32; 8], n: usize) -> bool {
+    (0..n).all(|a| {
+        (a + 1..n).filter(|&b| (a ^ b).count_ones() == 1).all(|b| {
+            body.spring_table.of(corners[a]).iter().any(|&s| {
+                body.springs
+                    .ends
+                    .get(s as usize)
+                    .is_some_and(|e| e.contains(&corners[b]))
+            })
+        })
+    })
 }
 
 fn stamp(body: &Body) -> (usize, [i32; 3], [i32; 3]) {
@@ -248,6 +265,30 @@ mod tests {
                     .all(|w| (0.0..=1.0).contains(w))
             );
         }
+    }
+
+    /// A cell one of whose edges is cut (a broken spring) locates nothing; the cell beside it
+    /// still does.
+    #[test]
+    fn a_cell_with_a_cut_edge_is_not_used() {
+        let mut body = block(Dim::Three);
+        let x = body.particles.position[0] + Vector::splat(0.005);
+        let locator = CellLocator::new(&body);
+        assert!(locator.locate_near(&body, 0, x).is_some());
+        // The spring along x from particle 0 (site [0, 0, 0]) to site [1, 0, 0].
+        let next = locator.particle_at([1, 0, 0]).unwrap();
+        let s = body
+            .spring_table
+            .of(0)
+            .iter()
+            .copied()
+            .find(|&s| body.springs.ends[s as usize].contains(&next))
+            .unwrap();
+        body.remove_springs(&[s]).unwrap();
+        assert!(locator.locate_near(&body, 0, x).is_none());
+        let beside = body.particles.position[0] + Vector::new(0.005, 0.015, 0.005);
+        let y = locator.particle_at([0, 1, 0]).unwrap();
+        assert!(locator.locate_near(&body, y, beside).is_some());
     }
 
     /// A point outside every cell of the near particle, an inverted cell and a particle index
