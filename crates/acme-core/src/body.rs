@@ -388,6 +388,10 @@ impl Body {
         sp.rest_length.retain(|_| *k.next().unwrap_or(&true));
         let mut k = keep.iter();
         sp.stiffness.retain(|_| *k.next().unwrap_or(&true));
+        if !sp.damage.is_empty() {
+            let mut k = keep.iter();
+            sp.damage.retain(|_| *k.next().unwrap_or(&true));
+        }
         self.rebuild_spring_table()
     }
 

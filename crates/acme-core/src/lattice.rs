@@ -229,6 +229,7 @@ impl SpringRecipe<'_> {
             ends: vec![[0; 2]; total],
             rest_length: vec![0.0; total],
             stiffness: vec![0.0; total],
+            damage: Vec::new(),
         };
         let mut pieces = Vec::with_capacity(chunks);
         let (mut ends, mut rest, mut stiff) = (

@@ -50,8 +50,15 @@ pub enum FractureThreshold {
     Strain(Real),
     /// Fracture energy G_c in J/m²; the breaking strain follows from the lattice,
     /// `s0 = sqrt(2·G_c·l² / Σ k r²)` over the springs of one site that cross a lattice
-    /// plane (for 6 + 12: `s0 = sqrt(G_c / (1.8·Y·l))`, VALIDATION.md §5).
+    /// plane (for 6 + 12: `s0 = sqrt(G_c / (1.8·Y·l))`, VALIDATION.md §5). The springs snap
+    /// at s0.
     Energy(Real),
+    /// Fracture energy G_c in J/m², dissipated by softening springs in modern mode: elastic to
+    /// `s0/√8`, the force then falling linearly to zero at `√8·s0` (s0 as for
+    /// [`Energy`](Self::Energy)), the damage irreversible, so each spring dissipates what a
+    /// snapping one held and a crack G_c per area without the snapping lattice's trapping
+    /// (docs/fracture.md §3, §6). In classic mode the springs snap at s0 as for `Energy`.
+    Cohesive(Real),
 }
 
 /// A validated material. Build one with [`Material::builder`].
@@ -204,7 +211,8 @@ impl Material {
 
     /// The bond strain past which a spring breaks in a lattice of this stencil and cell size:
     /// the given strain, or the one that dissipates G_c per unit crack area (see
-    /// [`FractureThreshold::Energy`]).
+    /// [`FractureThreshold::Energy`]; for [`FractureThreshold::Cohesive`] the snapping strain
+    /// of the same energy, the geometric mean of the softening law's peak and failure strains).
     ///
     /// # Errors
     /// A cell size that is not finite and positive, or a stencil that has no form in `dim`.
@@ -218,7 +226,7 @@ impl Material {
         Ok(match self.fracture {
             FractureThreshold::None => None,
             FractureThreshold::Strain(s) => Some(s),
-            FractureThreshold::Energy(gc) => {
+            FractureThreshold::Energy(gc) | FractureThreshold::Cohesive(gc) => {
                 let crossing = stencil.crossing_stiffness(dim, self.young_modulus, l)?;
                 Some((2.0 * gc * l * l / crossing).sqrt())
             }
@@ -420,7 +428,7 @@ impl MaterialBuilder {
             FractureThreshold::Strain(s) => {
                 positive("fracture strain", s)?;
             }
-            FractureThreshold::Energy(g) => {
+            FractureThreshold::Energy(g) | FractureThreshold::Cohesive(g) => {
                 positive("fracture energy", g)?;
             }
         }

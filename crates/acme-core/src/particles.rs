@@ -59,8 +59,15 @@ pub struct Springs {
     pub ends: Vec<[u32; 2]>,
     /// Rest (equilibrium) length (m): l, √2·l or √3·l as built; denting changes it.
     pub rest_length: Vec<Real>,
-    /// Spring constant (N/m), surface correction included.
+    /// Spring constant (N/m), surface correction included; a softening spring's is its
+    /// damaged (secant) constant, `(1 − D)` times the undamaged one.
     pub stiffness: Vec<Real>,
+    /// Damage D ∈ [0, 1) of each spring (the fraction of its stiffness a softening spring has
+    /// lost, docs/fracture.md §3), or empty while no spring of the body has softened (then
+    /// every D is 0). Only the modern cohesive law writes it
+    /// ([`FractureThreshold::Cohesive`](crate::FractureThreshold::Cohesive)).
+    #[serde(default)]
+    pub damage: Vec<Real>,
 }
 
 impl Springs {

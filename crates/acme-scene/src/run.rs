@@ -569,8 +569,9 @@ impl Run {
 /// The format of [`Run::save`]'s bytes (the simulation's checkpoint inside has its own).
 /// Format 2 added the contact watch (`stop_after_contact`); format 3 the bodies' built springs
 /// (in the bodies that edits add: the simulation's checkpoint, format 2, has its own); format 4
-/// triggered edits, placed obstacles and `end_after`.
-const RUN_FORMAT: u32 = 4;
+/// triggered edits, placed obstacles and `end_after`; format 5 the springs' damage
+/// (`Springs::damage`) in the bodies that edits add.
+const RUN_FORMAT: u32 = 5;
 
 /// Watches the contact force between bodies for `stop_after_contact`: the run stops at the
 /// first step more than `delay` after the last step with a contact force.

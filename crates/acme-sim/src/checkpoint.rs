@@ -45,9 +45,10 @@ use crate::{SimError, Simulation};
 
 /// The checkpoint format version this build writes and reads. Version 2: each body's
 /// particles carry the springs they were built with (`Particles::built_springs`). Version 3:
-/// each body's state carries its rigid flight (pipeline/sleep.rs). An earlier version is
+/// each body's state carries its rigid flight (pipeline/sleep.rs). Version 4: each body's
+/// springs carry their damage (`Springs::damage`, softening springs). An earlier version is
 /// refused with [`CheckpointError::Version`].
-pub const CHECKPOINT_VERSION: u32 = 3;
+pub const CHECKPOINT_VERSION: u32 = 4;
 
 /// The first bytes of every checkpoint.
 const MAGIC: &[u8; 8] = b"ACMECKPT";

@@ -54,6 +54,7 @@ fn body_bytes(b: &Body) -> usize {
         + s.ends.len() * size_of::<[u32; 2]>()
         + s.rest_length.len() * size_of::<Real>()
         + s.stiffness.len() * size_of::<Real>()
+        + s.damage.len() * size_of::<Real>()
         + (t.offsets.len() + t.springs.len()) * 4
         + e.reference.len() * size_of::<SurfacePatch>()
         + e.corners.len() * size_of::<[u32; 8]>()

@@ -193,6 +193,26 @@ fn check_springs(body: &Body, bad: &Bad<'_>) -> Result<(), SimError> {
             );
         }
     }
+    // Damage is either absent (no spring has softened) or one entry per spring.
+    if !s.damage.is_empty() && s.damage.len() != count {
+        return bad(
+            BodyItem::Body,
+            "springs.damage",
+            format!("has {} entries for {count} springs", s.damage.len()),
+        );
+    }
+    if let Some((k, &d)) = s
+        .damage
+        .iter()
+        .enumerate()
+        .find(|(_, d)| !(0.0..1.0).contains(*d))
+    {
+        return bad(
+            BodyItem::Spring(k),
+            "springs.damage",
+            format!("must be in [0, 1), got {d}"),
+        );
+    }
     for (k, &[a, b]) in s.ends.iter().enumerate() {
         let item = BodyItem::Spring(k);
         if a as usize >= n || b as usize >= n {

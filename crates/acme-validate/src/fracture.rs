@@ -4,14 +4,15 @@
 //!   rule; the force must drop to zero at every dent event.
 //! - `yield-plateau`: a 6 + 12 bar with a yield stress and the modern return map; the force
 //!   must level off at σ_y·A (±2 %).
-//! - `fracture-energy`: a block with an edge pre-crack pulled apart in mode I in the
-//!   simulation; the elastic energy of the springs that broke, per new crack area, against
-//!   G_c (±10 %), at two resolutions.
+//! - `fracture-energy`: a block with an edge pre-crack pulled apart in mode I quasi-statically;
+//!   the energy the springs' softening law dissipated, per new crack area, against G_c
+//!   (±10 %), at two resolutions.
 //! - `griffith`, `griffith-refinement`: a 2D plate 4a × 8a with a central crack 2a under
 //!   rising remote tension fails at σ_c = √(E'·G_c/(π·a)) (plane stress, E' the lattice's;
 //!   with Feddersen's finite-width factor) within 15 % at a/l = 20 and 40, and σ_c moves by
-//!   less than 10 % when l is halved. The lattice fails at ≈ 1.58 × the reference (lattice
-//!   trapping; FAIL, docs/fracture.md).
+//!   less than 10 % when l is halved. Snapping springs failed at ≈ 1.57 × the reference
+//!   (lattice trapping); the softening law (acme_sim::damage::Softening) removes it
+//!   (docs/fracture.md §6).
 //! - `fracture-classic-mesh-dependence` (EXPECTED-FAIL): the same with a fixed breaking
 //!   strain; σ_c falls with l as the toughness ∝ l predicts (√½ per halving).
 //! - `split-conservation`: a spinning block whose ligament breaks: particle count, mass,
@@ -21,7 +22,9 @@
 //! The quasi-static cases solve linear statics ([`acme_core::statics`]) about the reference
 //! configuration, the rest lengths left by denting entering as pre-stress, and call the
 //! simulation's own damage pass ([`acme_sim::damage::damage_body`]) on the deformed positions
-//! after every solve, until nothing changes.
+//! after every solve, until nothing changes. The fracture cases go one event at a time
+//! instead (the load scaled to the next spring's strain, a sequentially linear analysis),
+//! softening springs as a saw-tooth of their law's secants.
 
 use std::collections::HashMap;
 
@@ -56,6 +59,10 @@ fn failed(
 ) -> CaseResult {
     CaseResult::new(case, mode, Real::NAN, reference, check).with_note(format!("error: {why}"))
 }
+
+/// Teeth of the saw-tooth that stands for a softening spring's law in the quasi-static
+/// cases: the falling branch from the peak to the failure strain in equal steps of strain.
+const SOFTENING_TEETH: Real = 10.0;
 
 /// A body under linear quasi-static loading with the damage pass between solves.
 struct QuasiStatic {
@@ -141,10 +148,19 @@ impl QuasiStatic {
             .collect()
     }
 
-    /// Breaking strain of every spring (one strain for all, the thresholds' own).
+    /// The strain at which every spring next changes: one breaking strain for all (snapping
+    /// springs), or, for softening springs, the largest strain each has reached (the peak
+    /// strain while undamaged), past which its damage grows.
     fn breaking_strains(&self) -> Fallible<Vec<Real>> {
         let f = self.thresholds.fracture.ok_or("no breaking strain")?;
-        Ok(vec![f; self.body.spring_count()])
+        let sp = &self.body.springs;
+        Ok(match self.thresholds.softening {
+            Some(law) if !sp.damage.is_empty() => {
+                sp.damage.iter().map(|&d| law.strain_of_damage(d)).collect()
+            }
+            Some(law) => vec![law.peak; sp.len()],
+            None => vec![f; sp.len()],
+        })
     }
 
     /// The smallest amplitude of `u` at which a spring reaches its breaking strain.
@@ -162,19 +178,68 @@ impl QuasiStatic {
     /// Breaks the springs whose linear stretch at amplitude `scale` reaches the breaking
     /// strain to within the relative `tie` (a linear solve is judged on its linear stretches: at a finite
     /// amplitude the squares of rotations, which a linear solve gets wrong near loose
-    /// particles, would count too). Returns the broken springs (indices before removal).
-    fn break_linear(&mut self, u: &[Vector], scale: Real, tie: Real) -> Fallible<Vec<u32>> {
+    /// particles, would count too). Softening springs instead move one tooth of
+    /// [`SOFTENING_TEETH`] down their law (the sequentially linear analysis of Rots et al.
+    /// 2008: the law as a saw-tooth of secant stiffnesses, each drop at the strain reached),
+    /// and break at its last. Returns the broken springs (indices before removal) and each
+    /// changed spring with the energy it dissipated: a snapping spring what it held,
+    /// ½·k·(s0·r0)²; a softening one what its law dissipates from the strain it had reached to
+    /// the new one ([`acme_sim::damage::Softening::dissipated`]; the saw-tooth itself, lying under the law,
+    /// dissipates less, and the relaxation at each drop releases more).
+    #[allow(clippy::type_complexity)]
+    fn break_linear(
+        &mut self,
+        u: &[Vector],
+        scale: Real,
+        tie: Real,
+    ) -> Fallible<(Vec<u32>, Vec<(u32, Real)>)> {
         let th = self.breaking_strains()?;
-        let broken: Vec<u32> = self
+        let hit: Vec<usize> = self
             .linear_stretches(u)
             .iter()
             .enumerate()
             .filter(|(s, e)| scale * **e >= th[*s] * (1.0 - tie))
-            .map(|(s, _)| s as u32)
+            .map(|(s, _)| s)
             .collect();
+        let mut dissipated = Vec::with_capacity(hit.len());
+        let mut broken = Vec::new();
+        let law = self.thresholds.softening;
+        let n = self.body.springs.len();
+        if law.is_some() && self.body.springs.damage.len() != n {
+            self.body.springs.damage = vec![0.0; n];
+        }
+        for s in hit {
+            let [a, b] = self.body.springs.ends[s];
+            let r0 = self.built_length(a, b);
+            let t = th[s];
+            let k = self.body.springs.stiffness[s];
+            let held = 0.5 * k * (t * r0) * (t * r0);
+            match law {
+                Some(law) => {
+                    let step = (law.failure - law.peak) / SOFTENING_TEETH;
+                    let next = t + step;
+                    let d = self.body.springs.damage[s];
+                    // What the law dissipates from the strain reached to the next tooth's.
+                    let k0 = k / (1.0 - d);
+                    let law_loss = k0 * r0 * r0 * (law.dissipated(next) - law.dissipated(t));
+                    dissipated.push((s as u32, law_loss));
+                    if next >= law.failure * (1.0 - 1e-9) {
+                        broken.push(s as u32);
+                    } else {
+                        let new = law.damage(next);
+                        self.body.springs.stiffness[s] = k * (1.0 - new) / (1.0 - d);
+                        self.body.springs.damage[s] = new;
+                    }
+                }
+                None => {
+                    dissipated.push((s as u32, held));
+                    broken.push(s as u32);
+                }
+            }
+        }
         self.body.remove_springs(&broken)?;
         self.body.reclassify_exposed();
-        Ok(broken)
+        Ok((broken, dissipated))
     }
 
     /// Linear spring force through the plane between sites `cut − 1` and `cut` of `axis` under
@@ -459,11 +524,13 @@ pub fn yield_plateau(size: Size) -> CaseResult {
 
 /// One pull-apart run of `fracture-energy`.
 struct PullApart {
-    /// Elastic energy of the broken springs at their breaking strain, per ligament area
-    /// (J/m²): the threshold formula times the springs that broke.
+    /// Energy the springs dissipated, per ligament area (J/m²): snapping springs, what the
+    /// broken ones held at the breaking strain; softening springs, what their law dissipated
+    /// up to the strain each reached (broken or not).
     energy: Real,
-    /// Work of the grips per ligament area (J/m²): everything released, lattice trapping
-    /// included (the pieces end unstressed).
+    /// Work of the grips per ligament area (J/m²): everything released (the pieces end
+    /// unstressed); for softening springs the saw-tooth's path, whose teeth lie under the law
+    /// and whose drops release a little more than the spring's own energy.
     work: Real,
     /// The share of `energy` in springs that crossed the crack plane.
     in_plane: Real,
@@ -479,16 +546,16 @@ struct PullApart {
 
 /// A block `cells` (x, y, z) on cells of `l`, with a pre-crack on its mid z-plane over
 /// x < width/2, pulled apart quasi-statically in z by its clamped top and bottom layers: the
-/// grip opening is raised just enough for the next spring to break (linear elasticity: the
-/// stretches scale with it), the most stretched spring breaks, the block is solved again, and
-/// so on until the two halves are apart.
+/// grip opening is set just where the next spring changes (linear elasticity: the stretches
+/// scale with it), that spring breaks or moves one tooth down its softening law, the block is
+/// solved again, and so on until the two halves are apart.
 fn pull_apart(cells: [usize; 3], l: Real, gc: Real) -> Fallible<PullApart> {
     let [nx, ny, nz] = cells;
     let m = material(
         "block",
         1e7,
         DentThreshold::None,
-        FractureThreshold::Energy(gc),
+        FractureThreshold::Cohesive(gc),
     );
     let mut body = Body::from_grid(
         &block_grid(Dim::Three, cells, l),
@@ -518,7 +585,12 @@ fn pull_apart(cells: [usize; 3], l: Real, gc: Real) -> Fallible<PullApart> {
     let mut qs = QuasiStatic::new(body)?;
     // Which spring is the most stretched decides the crack path: solve tightly.
     qs.cg.relative_tolerance = 1e-12;
-    let s0 = qs.thresholds.fracture.ok_or("no breaking strain")?;
+    let softening = qs.thresholds.softening.is_some();
+    let teeth = if softening {
+        SOFTENING_TEETH as usize
+    } else {
+        1
+    };
     // Unit grip opening: bottom layer held, top layer moved by 1 in z, both clamped.
     let mut grips = Vec::new();
     for p in 0..qs.body.particle_count() as u32 {
@@ -541,35 +613,39 @@ fn pull_apart(cells: [usize; 3], l: Real, gc: Real) -> Fallible<PullApart> {
         let u = qs.solve(&grips, &[])?;
         solves += 1;
         // Force per unit opening through a plane between the grips and the crack.
-        let force = qs.section_force(&u, 2, top);
+        let force = qs.linear_section_force(&u, 2, top);
         let initial = *scale.get_or_insert(force);
         if force <= 1e-9 * initial {
             break;
         }
         let critical = qs.critical_scale(&u)?;
-        let next = delta.max(critical);
+        // Snapping springs: the opening is never lowered. Softening springs: the opening
+        // follows the critical one down as well (the sequentially linear path, on which the
+        // grip work is exactly what the springs dissipated plus what they store).
+        let next = if softening {
+            critical
+        } else {
+            delta.max(critical)
+        };
         // The elastic segment from δ to the next break: F = force·δ.
         work += 0.5 * force * (next * next - delta * delta);
         delta = next;
-        let before = qs.body.springs.clone();
-        // One break at a time: the most stretched spring, with its symmetric twins.
-        let broken_now = qs.break_linear(&u, critical, 1e-9)?;
-        for &s in &broken_now {
-            let s = s as usize;
-            let [a, b] = before.ends[s];
-            // A spring stretched slowly breaks as it reaches s0, whatever the cascade of one
-            // solve shows: its energy then is ½·k·(s0·r0)².
-            let elongation = s0 * qs.built_length(a, b);
-            let e = 0.5 * before.stiffness[s] * elongation * elongation;
+        let ends = qs.body.springs.ends.clone();
+        // One event at a time: the most stretched spring, with its symmetric twins. A spring
+        // stretched slowly changes as it reaches its strain, whatever the cascade of one solve
+        // shows: a snapping spring then holds ½·k·(s0·r0)².
+        let (broken_now, hits) = qs.break_linear(&u, critical, 1e-9)?;
+        broken += broken_now.len();
+        for (s, e) in hits {
+            let [a, b] = ends[s as usize];
             energy += e;
-            broken += 1;
             if crosses(&qs.body.particles.site, [a, b]) {
                 plane_energy += e;
-            } else {
+            } else if broken_now.contains(&s) {
                 off_plane += 1;
             }
         }
-        if solves > 40 * nx * ny {
+        if solves > 40 * nx * ny * teeth {
             return Err(format!("still joined after {solves} solves").into());
         }
     }
@@ -599,8 +675,9 @@ pub fn fracture_energy(size: Size) -> Vec<CaseResult> {
         .map(|&(cells, l)| match pull_apart(cells, l, gc) {
             Ok(r) => CaseResult::new(CASE, Mode::Modern, r.energy, gc, check).with_note(format!(
                 "6 + 12 block {}×{}×{} ({} particles), edge pre-crack over half the width, pulled apart \
-                 quasi-statically ({} solves); ½k·(s0·r0)² of the {} broken springs per ligament area \
-                 ({} off the crack plane, {:.1} % of the energy in it); grip work per area {:.3} G_c",
+                 quasi-statically ({} solves); the energy the springs' softening law dissipated per ligament \
+                 area, {} springs broken ({} off the crack plane, {:.1} % of the energy in it); grip work per \
+                 area {:.3} G_c",
                 cells[0],
                 cells[1],
                 cells[2],
@@ -648,6 +725,8 @@ struct PlateRun {
     resistance: Vec<(Real, Real)>,
     /// Springs broken off the mid-line.
     off_line: usize,
+    /// The softening law's cohesive length in cells (NaN for snapping springs).
+    cohesive_cells: Real,
     particles: usize,
     solves: usize,
 }
@@ -839,12 +918,23 @@ fn griffith_plate(
     let top = h as i32 - 1;
     let mut qs = QuasiStatic::new(plate_body(plate, a_cells, l, y, fracture)?)?;
     let s0_library = qs.thresholds.fracture.ok_or("no breaking strain")?;
+    let teeth = if qs.thresholds.softening.is_some() {
+        SOFTENING_TEETH as usize
+    } else {
+        1
+    };
+    let cohesive_cells = match qs.thresholds.softening {
+        Some(law) => law.cohesive_cells(qs.body.options.stencil, qs.body.dim)?,
+        None => Real::NAN,
+    };
     // Σ ½·k·(s0·r0)² over the springs of one site crossing a row plane (1 axis spring,
     // k = 3Yl/4, r0 = l; 2 diagonals, k = 3Yl/8, r0 = √2·l) per area l²: G = 9/8·Y·l·s0².
     let s0_hand = match fracture {
-        FractureThreshold::Energy(g) if layers == 0 => (8.0 * g / (9.0 * y * l)).sqrt(),
+        FractureThreshold::Energy(g) | FractureThreshold::Cohesive(g) if layers == 0 => {
+            (8.0 * g / (9.0 * y * l)).sqrt()
+        }
         // 6 + 12: G = 1.8·Y·l·s0² (VALIDATION.md §5).
-        FractureThreshold::Energy(g) => (g / (1.8 * y * l)).sqrt(),
+        FractureThreshold::Energy(g) | FractureThreshold::Cohesive(g) => (g / (1.8 * y * l)).sqrt(),
         _ => s0_library,
     };
     let (prescribed, loads) = plate_case(&qs.body, control);
@@ -874,21 +964,19 @@ fn griffith_plate(
         sigma_c = sigma_c.max(scale * s1);
         let ends: Vec<[u32; 2]> = qs.body.springs.ends.clone();
         // One break (with its twins) per solve: at a held load the others are judged again.
-        let broken = qs.break_linear(&u, critical, tie)?;
-        if broken.is_empty() {
+        let (broken, hits) = qs.break_linear(&u, critical, tie)?;
+        if hits.is_empty() {
             return Err(format!("nothing broke at scale {critical:e}").into());
         }
-        let offsets: Vec<Option<Real>> = broken
-            .iter()
-            .map(|&s| mid_line_offset(&qs.body, half, h, ends[s as usize]))
-            .collect();
+        let offset = |s: u32| mid_line_offset(&qs.body, half, h, ends[s as usize]);
         if first.is_none() {
             first = Some(critical * s1);
-            first_at_tip = offsets.len() == 2
-                && offsets
+            first_at_tip = hits.len() == 2
+                && hits
                     .iter()
-                    .all(|x| x.is_some_and(|x| x.abs() == a_cells as Real));
+                    .all(|&(s, _)| offset(s).is_some_and(|x| x.abs() == a_cells as Real));
         }
+        let offsets: Vec<Option<Real>> = broken.iter().map(|&s| offset(s)).collect();
         off_line += offsets.iter().filter(|x| x.is_none()).count();
         for x in offsets.into_iter().flatten() {
             let side = usize::from(x > 0.0);
@@ -899,7 +987,7 @@ fn griffith_plate(
         if advanced >= 3.0 {
             break;
         }
-        if solves > 400 {
+        if solves > 400 * teeth {
             return Err(format!("crack still stable after {solves} solves").into());
         }
     }
@@ -937,19 +1025,10 @@ fn griffith_plate(
         s0: (s0_library, s0_hand),
         resistance,
         off_line,
+        cohesive_cells,
         particles: qs.body.particle_count(),
         solves,
     })
-}
-
-/// Mean ratio of the load a diagonal-pair state needs to that of the axis-spring state before
-/// it, over the resistance curve's (whole, half) advance pairs.
-fn pair_over_axis(resistance: &[(Real, Real)]) -> Real {
-    let ratios: Vec<Real> = resistance
-        .chunks_exact(2)
-        .map(|p| p[1].1 / p[0].1)
-        .collect();
-    ratios.iter().sum::<Real>() / ratios.len() as Real
 }
 
 /// Half-crack length of the Griffith plates (m) and their fracture energy (J/m²).
@@ -1016,7 +1095,9 @@ pub struct GriffithProbe {
 /// One Griffith plate outside the case, for the studies of docs/fracture.md: a/l =
 /// `a_cells`, `span` = [width, height] in units of a, load or displacement control; with
 /// `layers` > 0 a 6 + 12 slab that many particles thick with a through crack (its reference is
-/// the 2D one, E' = Y: only `own` and `sigma_c / own` mean something there).
+/// the 2D one, E' = Y: only `own` and `sigma_c / own` mean something there). With `snapping`
+/// the springs snap at the breaking strain that G_c gives ([`FractureThreshold::Energy`]);
+/// otherwise they soften ([`FractureThreshold::Cohesive`], [`acme_sim::damage::Softening`]).
 ///
 /// # Errors
 /// A message when a plate cannot be built or solved.
@@ -1025,11 +1106,17 @@ pub fn griffith_probe(
     span: [usize; 2],
     layers: usize,
     displacement: bool,
+    snapping: bool,
 ) -> Fallible<GriffithProbe> {
     let control = if displacement {
         Control::Displacement
     } else {
         Control::Load
+    };
+    let fracture = if snapping {
+        FractureThreshold::Energy(GRIFFITH_G)
+    } else {
+        FractureThreshold::Cohesive(GRIFFITH_G)
     };
     let r = griffith_plate(
         Plate {
@@ -1038,7 +1125,7 @@ pub fn griffith_probe(
             layers,
         },
         GRIFFITH_A,
-        FractureThreshold::Energy(GRIFFITH_G),
+        fracture,
         GRIFFITH_G,
         control,
     )?;
@@ -1054,7 +1141,8 @@ pub fn griffith_probe(
     })
 }
 
-/// `griffith` and `griffith-refinement` (modern, G_c-derived breaking strain).
+/// `griffith` and `griffith-refinement` (modern, softening springs of G_c,
+/// [`FractureThreshold::Cohesive`]).
 ///
 /// Besides σ_c against the Griffith stress, each note gives the plate's own Griffith stress
 /// (where the energy release rate from its compliance reaches G_c, which checks E', the
@@ -1064,7 +1152,7 @@ pub fn griffith_probe(
 #[must_use]
 pub fn griffith(size: Size) -> Vec<CaseResult> {
     let [coarse, fine] = griffith_sizes(size);
-    let fracture = FractureThreshold::Energy(GRIFFITH_G);
+    let fracture = FractureThreshold::Cohesive(GRIFFITH_G);
     let check = Check::Relative(0.15);
     let runs = [coarse, fine].map(|n| {
         griffith_plate(
@@ -1108,10 +1196,9 @@ pub fn griffith(size: Size) -> Vec<CaseResult> {
                 let note = format!(
                     "4 + 4 plate (lattice E' = {e_plate:.4} Y, ν = {nu:.4}, plane stress), a/l = {n}, {}a × {}a \
                      ({} particles), load control, {} solves; s0 = {:.5e} (hand 9/8 derivation {:.5e}); \
-                     reference √(E'·G_c/(π·a))/√sec(π·a/W); first break ({}) at {:.4} × reference; \
+                     reference √(E'·G_c/(π·a))/√sec(π·a/W); first damage ({}) at {:.4} × reference; \
                      the plate's own Griffith stress (its compliance gives G = G_c) {:.4} × reference; \
-                     σ_c = {:.4} × it: lattice trapping of the snapping 4 + 4 lattice, the tip's diagonal pair \
-                     needing {:.3} × the axis spring's load in every cell ({} breaks off the mid-line){grips}",
+                     σ_c = {:.4} × it (softening springs, cohesive length {:.1} cells; {} breaks off the mid-line){grips}",
                     GRIFFITH_SPAN[0],
                     GRIFFITH_SPAN[1],
                     r.particles,
@@ -1122,7 +1209,7 @@ pub fn griffith(size: Size) -> Vec<CaseResult> {
                     r.first / r.reference,
                     gl / r.reference,
                     r.sigma_c / gl,
-                    pair_over_axis(&r.resistance),
+                    r.cohesive_cells,
                     r.off_line,
                 );
                 CaseResult::new("griffith", Mode::Modern, r.sigma_c, r.reference, check)

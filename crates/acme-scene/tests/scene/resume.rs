@@ -117,12 +117,12 @@ fn a_damaged_run_checkpoint_is_a_typed_error() -> Result<(), SceneError> {
     }
     // An earlier run format (2: before the bodies carried their built springs) is refused by
     // its number, before its state is decoded.
-    assert_eq!(bytes[0], 4, "the format leads the bytes");
+    assert_eq!(bytes[0], 5, "the format leads the bytes");
     let mut old = bytes.clone();
     old[0] = 2;
     match Run::restore(&old, None) {
         Err(SceneError::Checkpoint { reason }) => assert_eq!(
-            reason, "run checkpoint format 2, this build reads 4",
+            reason, "run checkpoint format 2, this build reads 5",
             "{reason}"
         ),
         Err(other) => panic!("{other}"),

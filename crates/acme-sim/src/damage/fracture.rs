@@ -8,6 +8,7 @@ use acme_shape::Real;
 use rayon::prelude::*;
 
 use super::plasticity::{DentRule, yield_strain_factor};
+use super::softening::Softening;
 use super::split::retie_cut_patches;
 use crate::SimError;
 
@@ -25,7 +26,14 @@ pub struct Thresholds {
     /// How dented springs move.
     pub rule: DentRule,
     /// Breaking strain (a fraction of the as-built length), or `None` when nothing breaks.
+    /// With [`softening`](Self::softening) it is the strain of the snapping spring that would
+    /// hold the same energy, s0 = √(s_p·s_f); springs then break at the failure strain.
     pub fracture: Option<Real>,
+    /// The softening law of a modern body whose material gives a cohesive fracture energy
+    /// ([`FractureThreshold::Cohesive`]): springs soften past its peak strain and break at its
+    /// failure strain. `None` for snapping springs (classic mode, a given strain or
+    /// [`FractureThreshold::Energy`]).
+    pub softening: Option<Softening>,
     /// Whether a spring also breaks when compressed by the breaking strain (classic: the
     /// thesis breaks on any change of separation; modern: tension only, as the fracture energy
     /// is a mode-I quantity).
@@ -71,22 +79,40 @@ impl Thresholds {
                 });
             }
         }
+        let modern = body.options.mode == Mode::Modern;
+        let softening = match (m.fracture(), fracture) {
+            (FractureThreshold::Cohesive(_), Some(s0)) if modern => {
+                Some(Softening::for_breaking_strain(s0)?)
+            }
+            _ => None,
+        };
         Ok(Some(Self {
             dent,
             rule: DentRule::for_mode(body.options.mode),
             fracture,
-            fracture_in_compression: body.options.mode == Mode::Classic,
+            softening,
+            fracture_in_compression: !modern,
         }))
     }
 
-    /// What happens to one spring: its new rest length if it dents, `Err(())` if it breaks.
+    /// What happens to one spring of damage `damage`: its new rest length if it dents, its
+    /// new damage if it softens, a break.
     #[inline]
-    fn judge(&self, length: Real, rest: Real, built: Real, family: usize) -> Verdict {
-        if let Some(f) = self.fracture {
-            let strain = (length - built) / built;
-            if strain > f || (self.fracture_in_compression && -strain > f) {
+    fn judge(&self, length: Real, rest: Real, built: Real, family: usize, damage: Real) -> Verdict {
+        let strain = (length - built) / built;
+        if let Some(law) = self.softening {
+            // Damage grows only when the strain passes the largest reached so far.
+            let reached = law.strain_of_damage(damage);
+            if strain >= law.failure {
                 return Verdict::Break;
             }
+            if strain > reached {
+                return Verdict::Soften(law.damage(strain));
+            }
+        } else if let Some(f) = self.fracture
+            && (strain > f || (self.fracture_in_compression && -strain > f))
+        {
+            return Verdict::Break;
         }
         if let Some(d) = self.dent
             && let Some(new) = self.rule.dented_rest_length(length, rest, built, d[family])
@@ -101,6 +127,7 @@ impl Thresholds {
 enum Verdict {
     Keep,
     Dent(Real),
+    Soften(Real),
     Break,
 }
 
@@ -109,6 +136,8 @@ enum Verdict {
 pub struct DamageReport {
     /// Number of springs that dented.
     pub dented: usize,
+    /// Number of springs whose damage grew (softening springs past their peak, not broken).
+    pub softened: usize,
     /// The springs that broke, as indices into the spring list before they were removed,
     /// ascending.
     pub broken: Vec<u32>,
@@ -121,7 +150,8 @@ pub struct DamageReport {
     pub retied_patches: usize,
     /// The change of the springs' elastic energy the pass made (J, at the current lengths):
     /// minus what the broken springs held, plus what the new rest lengths of the dented ones
-    /// changed (a dent moves the rest length toward the length, which releases energy).
+    /// changed (a dent moves the rest length toward the length, which releases energy), plus
+    /// what the softened springs lost with their stiffness (never a gain).
     pub spring_energy_change: Real,
 }
 
@@ -150,12 +180,17 @@ pub fn damage_body(
         });
     }
     let l = body.cell_size;
+    let n = body.springs.len();
+    // The first softening spring of a body gives it a damage entry per spring.
+    if thresholds.softening.is_some() && body.springs.damage.len() != n {
+        body.springs.damage.clear();
+        body.springs.damage.resize(n, 0.0);
+    }
     let (x, site) = (&body.particles.position, &body.particles.site);
     let ends = &body.springs.ends;
-    let stiffness = &body.springs.stiffness;
     // Each spring is judged on its own, so the parallel path gives the serial result exactly.
     // A verdict carries the change of the spring's energy ½·k·(length − rest)².
-    let judge = |(s, rest): (usize, &mut Real)| -> Option<(u32, bool, Real)> {
+    let judge = |(s, ((rest, k), damage)): (usize, ((&mut Real, &mut Real), &mut Real))| -> Option<(u32, Change, Real)> {
         let [a, b] = ends[s];
         let (a, b) = (a as usize, b as usize);
         if affected.is_some_and(|f| !f[a] && !f[b]) {
@@ -165,35 +200,48 @@ pub fn damage_body(
         let family = (0..3).map(|i| (sb[i] - sa[i]).pow(2)).sum::<i32>() as usize;
         let built = (family as Real).sqrt() * l;
         let length = (x[b] - x[a]).length();
-        let energy = |r: Real| 0.5 * stiffness[s] * (length - r) * (length - r);
-        match thresholds.judge(length, *rest, built, family.clamp(1, 3) - 1) {
+        let stretch = |r: Real| (length - r) * (length - r);
+        match thresholds.judge(length, *rest, built, family.clamp(1, 3) - 1, *damage) {
             Verdict::Keep => None,
             Verdict::Dent(new) => {
-                let change = energy(new) - energy(*rest);
+                let change = 0.5 * *k * (stretch(new) - stretch(*rest));
                 *rest = new;
-                Some((s as u32, false, change))
+                Some((s as u32, Change::Dent, change))
             }
-            Verdict::Break => Some((s as u32, true, -energy(*rest))),
+            Verdict::Soften(new) => {
+                // The secant stiffness at the new damage, from the undamaged one.
+                let softened = *k * (1.0 - new) / (1.0 - *damage);
+                let change = 0.5 * (softened - *k) * stretch(*rest);
+                (*k, *damage) = (softened, new);
+                Some((s as u32, Change::Soften, change))
+            }
+            Verdict::Break => Some((s as u32, Change::Break, -0.5 * *k * stretch(*rest))),
         }
     };
-    let rest = &mut body.springs.rest_length;
+    let (rest_length, stiffness, damage) = (
+        &mut body.springs.rest_length,
+        &mut body.springs.stiffness,
+        &mut body.springs.damage,
+    );
     #[cfg(feature = "parallel")]
-    let changed: Vec<(u32, bool, Real)> = if rest.len() >= PARALLEL_MIN_SPRINGS {
-        rest.par_iter_mut().enumerate().filter_map(judge).collect()
+    let changed: Vec<(u32, Change, Real)> = if n >= PARALLEL_MIN_SPRINGS {
+        judged_parallel(rest_length, stiffness, damage, judge)
     } else {
-        rest.iter_mut().enumerate().filter_map(judge).collect()
+        judged_serial(rest_length, stiffness, damage, judge)
     };
     #[cfg(not(feature = "parallel"))]
-    let changed: Vec<(u32, bool, Real)> = rest.iter_mut().enumerate().filter_map(judge).collect();
+    let changed: Vec<(u32, Change, Real)> = judged_serial(rest_length, stiffness, damage, judge);
 
     let mut report = DamageReport::default();
-    for (s, broke, change) in changed {
+    for (s, what, change) in changed {
         report.spring_energy_change += change;
-        if broke {
-            report.broken.push(s);
-            report.broken_ends.push(body.springs.ends[s as usize]);
-        } else {
-            report.dented += 1;
+        match what {
+            Change::Break => {
+                report.broken.push(s);
+                report.broken_ends.push(body.springs.ends[s as usize]);
+            }
+            Change::Dent => report.dented += 1,
+            Change::Soften => report.softened += 1,
         }
     }
     if !report.broken.is_empty() {
@@ -202,6 +250,76 @@ pub fn damage_body(
         report.retied_patches = retie_cut_patches(body, &report.broken_ends);
     }
     Ok(report)
+}
+
+/// What the pass did to one spring.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Change {
+    Dent,
+    Soften,
+    Break,
+}
+
+type Judged = Option<(u32, Change, Real)>;
+
+/// The verdicts of every spring in order; a body without damage entries (`damage` empty) is
+/// judged at damage 0.
+fn judged_serial<F>(
+    rest: &mut [Real],
+    k: &mut [Real],
+    damage: &mut [Real],
+    judge: F,
+) -> Vec<(u32, Change, Real)>
+where
+    F: Fn((usize, ((&mut Real, &mut Real), &mut Real))) -> Judged,
+{
+    if damage.is_empty() {
+        return rest
+            .iter_mut()
+            .zip(k.iter_mut())
+            .enumerate()
+            .filter_map(|(s, rk)| {
+                let mut zero = 0.0;
+                judge((s, (rk, &mut zero)))
+            })
+            .collect();
+    }
+    rest.iter_mut()
+        .zip(k.iter_mut())
+        .zip(damage.iter_mut())
+        .enumerate()
+        .filter_map(judge)
+        .collect()
+}
+
+/// [`judged_serial`] over rayon: the same verdicts in the same order.
+#[cfg(feature = "parallel")]
+fn judged_parallel<F>(
+    rest: &mut [Real],
+    k: &mut [Real],
+    damage: &mut [Real],
+    judge: F,
+) -> Vec<(u32, Change, Real)>
+where
+    F: Fn((usize, ((&mut Real, &mut Real), &mut Real))) -> Judged + Sync + Send,
+{
+    if damage.is_empty() {
+        return rest
+            .par_iter_mut()
+            .zip(k.par_iter_mut())
+            .enumerate()
+            .filter_map(|(s, rk)| {
+                let mut zero = 0.0;
+                judge((s, (rk, &mut zero)))
+            })
+            .collect();
+    }
+    rest.par_iter_mut()
+        .zip(k.par_iter_mut())
+        .zip(damage.par_iter_mut())
+        .enumerate()
+        .filter_map(judge)
+        .collect()
 }
 
 #[cfg(test)]
@@ -355,5 +473,53 @@ mod tests {
         assert!(damage_body(&mut b, &th, Some(&all)).unwrap().dented > 0);
         let short = vec![true; 3];
         assert!(damage_body(&mut b, &th, Some(&short)).is_err());
+    }
+
+    /// A single modern spring pulled slowly through its law: the energy the pass books as lost
+    /// (its stiffness drops, then what it holds when it breaks) converges to the triangle of
+    /// the law, ½·k0·(s0·r0)², its share of G_c (§3), from above, and no pass ever adds energy.
+    #[test]
+    fn a_softening_spring_dissipates_its_share_of_the_fracture_energy() {
+        let m = Material::builder("bar")
+            .density(1000.0)
+            .young_modulus(1e6)
+            .fracture(FractureThreshold::Cohesive(2.0))
+            .build()
+            .unwrap();
+        let l = 0.01;
+        let grid = block_grid(Dim::Two, [2, 1, 1], l);
+        for increments in [1_000, 10_000, 100_000] {
+            let mut b = Body::from_grid(&grid, &m, &LatticeOptions::modern()).unwrap();
+            assert_eq!(b.spring_count(), 1);
+            let th = Thresholds::for_body(&b).unwrap().unwrap();
+            let law = th.softening.unwrap();
+            let s0 = th.fracture.unwrap();
+            assert!((law.peak * law.failure / (s0 * s0) - 1.0).abs() < 1e-14);
+            let k0 = b.springs.stiffness[0];
+            let held = 0.5 * k0 * (s0 * l) * (s0 * l);
+            let (x0, mut lost, mut step) = (b.particles.position[1].x, 0.0, 0);
+            while b.spring_count() == 1 {
+                step += 1;
+                let strain = 1.2 * law.failure * step as Real / increments as Real;
+                b.particles.position[1].x = x0 + strain * l;
+                let r = damage_body(&mut b, &th, None).unwrap();
+                assert!(r.spring_energy_change <= 0.0, "a pass added energy");
+                lost -= r.spring_energy_change;
+                if b.spring_count() == 1 && strain > law.peak {
+                    // The secant stiffness is the law's at the strain reached.
+                    let want = k0 * (1.0 - law.damage(strain));
+                    // (The ratio of successive secants carries round-off, worst near D = 1.)
+                    assert!((b.springs.stiffness[0] / want - 1.0).abs() < 1e-9);
+                }
+            }
+            let error = lost / held - 1.0;
+            println!("{increments} increments: dissipated / ½k0(s0·r0)² − 1 = {error:e}");
+            // The pass drops the stiffness at the strain reached, after the spring was loaded
+            // along the previous secant (above the law): an excess of order 1/increments.
+            assert!(
+                error >= -1e-12 && error < 5.0 / increments as Real,
+                "{error}"
+            );
+        }
     }
 }

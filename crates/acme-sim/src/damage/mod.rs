@@ -27,9 +27,11 @@
 
 mod fracture;
 mod plasticity;
+mod softening;
 mod split;
 pub(crate) use split::has_complete_cell;
 
 pub use fracture::{DamageReport, Thresholds, damage_body};
 pub use plasticity::{DentRule, yield_strain_factor};
+pub use softening::{DUCTILITY, Softening};
 pub use split::{Components, Piece, components, piece_color, split_body};

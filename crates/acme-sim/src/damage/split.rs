@@ -145,6 +145,9 @@ pub fn split_body(body: &Body, components: &Components) -> Result<Vec<Piece>, Si
         sp.ends.push([local[a as usize], local[b as usize]]);
         sp.rest_length.push(s.rest_length[i]);
         sp.stiffness.push(s.stiffness[i]);
+        if let Some(&d) = s.damage.get(i) {
+            sp.damage.push(d);
+        }
     }
     let (whole, rebind, cracks) = share_surface(body, label, &local, k);
     let src = &body.particles;

@@ -262,6 +262,9 @@ fn apply(sim: &mut Simulation, edit: &Edit, mode: Mode) {
                 x.springs.ends.push([p, q]);
                 x.springs.rest_length.push(x.cell_size);
                 x.springs.stiffness.push(1e4);
+                if !x.springs.damage.is_empty() {
+                    x.springs.damage.push(0.0);
+                }
             }
         }
         Edit::RemoveSprings(b, s) => {

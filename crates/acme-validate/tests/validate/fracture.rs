@@ -27,8 +27,8 @@ fn yield_plateau_at_the_yield_stress() {
     assert_eq!(r.status, Status::Pass);
 }
 
-/// Energy of the broken springs per ligament area within 10 % of G_c on the small block (the
-/// l/2 block of the full case fails: the crack leaves the plane, docs/fracture.md).
+/// Energy the springs' softening law dissipated along the crack, per ligament area, within
+/// 10 % of G_c on the small block (docs/fracture.md §5).
 #[test]
 fn fracture_energy_small_block() {
     let rs = fracture::fracture_energy(Size::Fast);
@@ -38,28 +38,32 @@ fn fracture_energy_small_block() {
     assert!(rs.iter().all(|r| r.status == Status::Pass));
 }
 
-/// Griffith: σ_c does not depend on l at fixed a (10 %), and a fixed breaking strain makes it
-/// fall as √l (EXPECTED-FAIL). σ_c itself is above √(E'·G_c/(π·a)) by the lattice-trapping
-/// factor of the snapping 4 + 4 lattice (1.54–1.58 measured from a/l = 5 to 40,
-/// docs/fracture.md; the runner keeps `griffith` as FAIL). What theory says of it is a bound:
-/// a discrete lattice traps a crack, so it cannot run below the Griffith load (Thomson 1971,
-/// K₊ ≥ K_G): σ_c ≥ √(E'·G_c/(π·a)). A threshold that let the lattice break below Griffith
-/// (too weak a breaking strain) fails here.
+/// Griffith with the modern softening law at the fast sizes (a/l = 5 and 10, a cohesive length
+/// of 9 cells): no lattice trapping, so σ_c stays below the issue's 1.15 × √(E'·G_c/(π·a))
+/// (the snapping lattice: 1.52–1.57 ×), and, the process zone being a fixed number of cells,
+/// σ_c rises toward the Griffith stress as l falls at fixed a (a cohesive crack fails below
+/// the LEFM load, by less as a/l_ch grows: Bažant & Planas 1998, ch. 7). A fixed breaking
+/// strain makes σ_c fall as √l instead (EXPECTED-FAIL).
 #[test]
-fn griffith_is_mesh_objective_and_the_fixed_strain_is_not() {
+fn griffith_softening_is_untrapped_and_converges_from_below() {
     let rs = fracture::griffith(Size::Fast);
     for r in &rs {
         show(r);
     }
-    let refinement = rs.iter().find(|r| r.case == "griffith-refinement").unwrap();
-    assert_eq!(refinement.status, Status::Pass);
-    for r in rs.iter().filter(|r| r.case == "griffith") {
-        let ratio = r.measured / r.reference;
-        assert!(
-            ratio >= 1.0,
-            "σ_c / Griffith = {ratio}: the lattice broke below Griffith"
-        );
+    let ratios: Vec<f64> = rs
+        .iter()
+        .filter(|r| r.case == "griffith")
+        .map(|r| r.measured / r.reference)
+        .collect();
+    assert_eq!(ratios.len(), 2);
+    for &ratio in &ratios {
+        assert!(ratio < 1.15, "σ_c / Griffith = {ratio}: trapped");
+        assert!(ratio > 0.5, "σ_c / Griffith = {ratio}");
     }
+    assert!(
+        ratios[1] > ratios[0],
+        "σ_c does not rise toward Griffith: {ratios:?}"
+    );
     let classic = fracture::fracture_classic_mesh_dependence(Size::Fast);
     show(&classic);
     assert_eq!(classic.status, Status::ExpectedFail);
@@ -67,19 +71,20 @@ fn griffith_is_mesh_objective_and_the_fixed_strain_is_not() {
 
 /// The reference is the plate's: where the energy release rate of the 4a × 8a plate, from its
 /// own compliance (cracks a ± l), reaches G_c, the remote stress is √(E'·G_c/(π·a)) with
-/// Feddersen's factor within 2 % (LEFM; E' = Y for the 4 + 4 lattice). The gap of `griffith`
-/// is therefore the breaking rule's, not the elasticity's: the resistance alternates between
-/// the tip axis spring and the diagonal pair behind it, the pair needing more in every cell.
+/// Feddersen's factor within 2 % (LEFM; E' = Y for the 4 + 4 lattice). With springs that snap
+/// at the strain G_c gives (the rule before the softening law), the lattice traps the crack:
+/// it cannot run below the Griffith load (Thomson 1971, K₊ ≥ K_G), and the resistance
+/// alternates between the tip axis spring and the diagonal pair behind it, the pair needing
+/// more in every cell (docs/fracture.md §6).
 #[test]
-fn griffith_reference_is_the_plates_own_and_the_gap_is_trapping() {
-    let r = fracture::griffith_probe(10, [4, 8], 0, false).unwrap();
+fn griffith_reference_is_the_plates_own_and_snapping_springs_trap() {
+    let r = fracture::griffith_probe(10, [4, 8], 0, false, true).unwrap();
     let own = r.own / r.reference;
     assert!(
         (own - 1.0).abs() < 0.02,
         "own Griffith stress / reference = {own}"
     );
     assert_eq!(r.off_line, 0, "the crack left the mid-line");
-    // Lattice trapping can only hold a crack above the Griffith load (see above).
     let trapping = r.sigma_c / r.own;
     assert!(
         trapping >= 1.0,
@@ -120,6 +125,18 @@ fn full_cases() {
     }
 }
 
+/// The full `fracture-energy` blocks alone, with timing:
+/// `cargo test --release -p acme-validate --test validate -- --ignored --nocapture fracture_energy_full`.
+#[test]
+#[ignore = "full size: run in release"]
+fn fracture_energy_full() {
+    let t = std::time::Instant::now();
+    for r in fracture::fracture_energy(Size::Full) {
+        show(&r);
+    }
+    println!("fracture-energy full: {:.1} s", t.elapsed().as_secs_f64());
+}
+
 /// The stress–strain curves of the two bars (docs/fracture.md), in units of the dent strain
 /// and of Y times it: `cargo test --release -p acme-validate --test validate -- --ignored
 /// --nocapture bar_curves`.
@@ -150,8 +167,9 @@ fn griffith_full() {
     println!("griffith full: {:.1} s", t.elapsed().as_secs_f64());
 }
 
-/// Griffith plates of other sizes and shapes (docs/fracture.md), `GRIFFITH_STUDY="a/l:W:H:d[:t] ..."`
-/// (W, H in units of a; d = 1 for displacement control; t > 0: a 6 + 12 slab t particles thick): `cargo test --release -p acme-validate
+/// Griffith plates of other sizes and shapes (docs/fracture.md), `GRIFFITH_STUDY="a/l:W:H:d[:t[:s]] ..."`
+/// (W, H in units of a; d = 1 for displacement control; t > 0: a 6 + 12 slab t particles thick;
+/// s = 1: springs that snap at the strain G_c gives instead of the softening law): `cargo test --release -p acme-validate
 /// --test validate -- --ignored --nocapture griffith_study`. Stresses in units of the reference.
 #[test]
 #[ignore = "study: run in release"]
@@ -165,6 +183,7 @@ fn griffith_study() {
             [v[1], v[2]],
             v.get(4).copied().unwrap_or(0),
             v[3] == 1,
+            v.get(5) == Some(&1),
         )
         .unwrap();
         let curve: Vec<String> = r
@@ -173,13 +192,14 @@ fn griffith_study() {
             .map(|(a, s)| format!("{a}:{:.3}", s / r.reference))
             .collect();
         println!(
-            "STUDY a/l={} W={}a H={}a layers={} control={} particles={} solves={} sigma_c={:.4} first={:.4} own={:.4} \
+            "STUDY a/l={} W={}a H={}a layers={} control={} snapping={} particles={} solves={} sigma_c={:.4} first={:.4} own={:.4} \
              sigma_c/own={:.4} off-line={} ({:.1} s) R-curve {}",
             v[0],
             v[1],
             v[2],
             v.get(4).copied().unwrap_or(0),
             if v[3] == 1 { "displacement" } else { "load" },
+            v.get(5) == Some(&1),
             r.particles,
             r.solves,
             r.sigma_c / r.reference,
