@@ -8,9 +8,6 @@
 //! Run: `cargo bench --bench scaling -- --warm-up-time 1 --measurement-time 3`. The table in
 //! docs/performance.md comes from this file.
 
-use std::hint::black_box;
-use std::time::Duration;
-
 use acme::core::{Body, Material, Mode, Scene};
 use acme::shape::{Dim, Solid, Sphere, Vector};
 use acme::sim::{SimConfig, Simulation};
@@ -18,7 +15,9 @@ use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_m
 
 #[path = "common/cpu.rs"]
 mod cpu;
-use cpu::cpu_timed;
+#[path = "common/restarting.rs"]
+mod restarting;
+use restarting::Restarting;
 
 /// Rubber (E = 10 MPa, ρ = 1100 kg/m³, e = 1: no dashpot), as in the two_spheres example.
 fn rubber() -> Material {
@@ -133,37 +132,10 @@ fn scaling(c: &mut Criterion) {
                 f.body_bytes as f64 / f.particles as f64,
                 f.state_bytes as f64 / f.particles as f64,
             );
-            let saved = start.save().expect("checkpoint");
-            let mut sim = start;
-            let mut since = 0;
+            let mut run = Restarting::new(start, 16);
             group.throughput(Throughput::Elements(f.particles as u64));
             let id = BenchmarkId::new(kind, particles);
-            group.bench_function(id, |b| {
-                b.iter_custom(|iters| {
-                    // The steps between two restores are timed as one run: reading the CPU
-                    // clock (a file per thread) around every step added its own cost to
-                    // each step of the 10⁴-particle rows.
-                    let mut spent = Duration::ZERO;
-                    let mut left = iters;
-                    while left > 0 {
-                        if since == 16 {
-                            sim = Simulation::restore(&saved).expect("restore");
-                            since = 0;
-                        }
-                        let run = left.min(16 - since);
-                        spent += cpu_timed(|| {
-                            pool.install(|| {
-                                for _ in 0..run {
-                                    black_box(sim.step().expect("step"));
-                                }
-                            });
-                        });
-                        since += run;
-                        left -= run;
-                    }
-                    spent
-                });
-            });
+            group.bench_function(id, |b| b.iter_custom(|iters| run.steps(iters, &pool)));
         }
     }
     group.finish();

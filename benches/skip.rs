@@ -22,9 +22,6 @@
 //! Run: `cargo bench --bench skip -- --warm-up-time 1 --measurement-time 3`. The table in
 //! docs/performance.md comes from this file. Under `cargo test --benches` each row runs once.
 
-use std::hint::black_box;
-use std::time::Duration;
-
 use acme::core::{Body, FractureThreshold, Material, Mode, Scene};
 use acme::shape::{Dim, Solid, Sphere, Vector};
 use acme::sim::{SimConfig, Simulation};
@@ -32,7 +29,9 @@ use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 
 #[path = "common/cpu.rs"]
 mod cpu;
-use cpu::cpu_timed;
+#[path = "common/restarting.rs"]
+mod restarting;
+use restarting::Restarting;
 
 /// Cells across each sphere: 4,169 particles.
 const CELLS: usize = 20;
@@ -136,33 +135,11 @@ fn bench_steps(
         .num_threads(1)
         .build()
         .expect("thread pool");
-    let saved = start.save().expect("checkpoint");
-    let mut sim = start;
-    let mut since = 0;
+    let mut run = Restarting::new(start, every);
     let mut g = c.benchmark_group(group);
     g.sample_size(10);
     g.bench_function(BenchmarkId::new(row, param), |b| {
-        b.iter_custom(|iters| {
-            let mut spent = Duration::ZERO;
-            let mut left = iters;
-            while left > 0 {
-                if since == every {
-                    sim = Simulation::restore(&saved).expect("restore");
-                    since = 0;
-                }
-                let run = left.min(every - since);
-                spent += cpu_timed(|| {
-                    pool.install(|| {
-                        for _ in 0..run {
-                            black_box(sim.step().expect("step"));
-                        }
-                    });
-                });
-                since += run;
-                left -= run;
-            }
-            spent
-        });
+        b.iter_custom(|iters| run.steps(iters, &pool));
     });
     g.finish();
 }
