@@ -8,12 +8,16 @@
 //!
 //! `run` starts `--jobs` worker processes per target, each under `ulimit -v` of
 //! `--memory-limit` (default 1024 MiB) and watched by a per-input timer of `--time-limit`
-//! (default 1 s) of the worker's CPU time (wall time at ten times the limit backs it up). A worker runs a range of inputs and reports each before and after; a panic
-//! is caught in the worker, an abort (a signal: out of memory, stack overflow) or a hang (the
-//! timer ran out, the worker is killed) is seen by the driver, which records the input and
-//! restarts the worker after it. An input stopped by the wall clock alone (its CPU time within
-//! the limit: a worker starved by a loaded machine) is run once more in a fresh worker before
-//! it counts as a hang. Exit status 1 when any input panicked, aborted or hung.
+//! (default 1 s) of the worker's CPU time. Wall time at ten times the limit backs it up: a
+//! worker that spent that time neither running nor waiting for a core was asleep (a deadlock)
+//! and is stopped there; one that was mostly waiting for a core (starved by a loaded machine,
+//! read from the kernel's run-queue wait) is given up to a hundred times the limit. A worker
+//! runs a range of inputs and reports each before and after; a panic is caught in the worker,
+//! an abort (a signal: out of memory, stack overflow) or a hang (the timer ran out, the worker
+//! is killed) is seen by the driver, which records the input and restarts the worker after it.
+//! An input stopped by the wall clock alone (its CPU time within the limit) is run once more
+//! in a fresh worker before it counts as a hang. Exit status 1 when any input panicked,
+//! aborted or hung.
 //! Input `i` of a target depends only on the seed, the target and `i`, so `--from I` runs
 //! inputs `I..I+N` and a long count can be made in ranges (the same inputs as one run).
 //! `replay` runs one input in this process, for a debugger.
@@ -279,6 +283,8 @@ fn run_range(c: &Config, target: usize, from: u64, to: u64) -> Stats {
         let pid = child.id();
         // The input running: its index, when it started, and the worker's CPU time then.
         let mut running: Option<(u64, Instant, Option<u64>)> = None;
+        // The worker's run-queue wait when the input started.
+        let mut running_wait: Option<Duration> = None;
         // Between inputs (and at start-up) a worker that says nothing for 30 s is stuck.
         let mut last_line = Instant::now();
         loop {
@@ -295,6 +301,7 @@ fn run_range(c: &Config, target: usize, from: u64, to: u64) -> Stats {
                     let i: u64 = parts.next().and_then(|s| s.parse().ok()).unwrap_or(next);
                     if tag == "S" {
                         running = Some((i, Instant::now(), cpu_ticks(pid)));
+                        running_wait = run_queue_wait(pid);
                         continue;
                     }
                     running = None;
@@ -329,7 +336,22 @@ fn run_range(c: &Config, target: usize, from: u64, to: u64) -> Stats {
                             Some(cpu) => cpu > c.time_limit,
                             None => since.elapsed() > c.time_limit,
                         };
-                        let over = cpu_over || since.elapsed() > 10 * c.time_limit;
+                        let wall = since.elapsed();
+                        let mut over = cpu_over || wall > 10 * c.time_limit;
+                        // Past the back-up, a worker that spent most of that time ready to
+                        // run but waiting for a core (the kernel's run-queue wait,
+                        // /proc/PID/task/*/schedstat) is starved, not stuck: it is given up
+                        // to a hundred times the limit. One that neither ran nor waited
+                        // for a core was asleep (a deadlock) or stopped: it is stopped now
+                        // (and retried once, below).
+                        if over
+                            && !cpu_over
+                            && wall < 100 * c.time_limit
+                            && let (Some(w0), Some(w1)) = (running_wait, run_queue_wait(pid))
+                            && w1.saturating_sub(w0) + cpu.unwrap_or_default() >= wall / 2
+                        {
+                            over = false;
+                        }
                         if !over {
                             continue;
                         }
@@ -381,6 +403,22 @@ fn run_range(c: &Config, target: usize, from: u64, to: u64) -> Stats {
         }
     }
     stats
+}
+
+/// The time the threads of process `pid` have spent ready to run but waiting for a core
+/// (the second field of /proc/PID/task/TID/schedstat, in nanoseconds), summed; `None` where
+/// that cannot be read (a kernel without schedstats).
+fn run_queue_wait(pid: u32) -> Option<Duration> {
+    let mut total = 0u64;
+    for task in std::fs::read_dir(format!("/proc/{pid}/task")).ok()? {
+        let path = task.ok()?.path().join("schedstat");
+        // A thread that ended between the listing and the read is skipped.
+        let Ok(text) = std::fs::read_to_string(path) else {
+            continue;
+        };
+        total += text.split_whitespace().nth(1)?.parse::<u64>().ok()?;
+    }
+    Some(Duration::from_nanos(total))
 }
 
 /// User plus system CPU time of process `pid` in clock ticks (1/100 s on Linux), from
