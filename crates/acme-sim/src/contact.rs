@@ -250,17 +250,24 @@ pub(crate) fn solve(f: DMat3, v: Vector) -> Vector {
     }
 }
 
-/// The offset of a contact's overlap after a step: the part of the overlap's growth beyond
-/// `allowed` (what motion explains) is added to the last offset, and the offset never exceeds
-/// the overlap, so it shrinks as the surfaces separate. The penalty acts on `overlap − offset`
-/// and an offset never does work: energy can only be lost by it, never made.
+/// The offset of a contact's overlap after a step. Growth within `allowed` (what motion can
+/// explain) pushes; growth beyond it did not come from motion (fracture opened the surface, a
+/// patch found a partner it was already behind), and the *whole* of that step's growth is
+/// added to the last offset: keeping the allowance of it would let every such contact start
+/// with `½·k·allowed²` of penalty energy from nowhere (issue 12: the 6 m egg, breaking into
+/// 621 pieces, gained 1 % that way, 7 new patch contacts of 2–3·10⁻⁴ J each in one step).
+/// The motion that step did toward the overlap is then lost with it, a loss of at most
+/// `½·k·(allowed/2)²` per such contact. The offset never exceeds the overlap, so it shrinks as
+/// the surfaces separate. The penalty acts on `overlap − offset` and an offset never does
+/// work: energy can only be lost by it, never made.
 pub(crate) fn grown_offset(
     last_offset: Real,
     last_overlap: Real,
     overlap: Real,
     allowed: Real,
 ) -> Real {
-    let jump = (overlap - last_overlap - allowed).max(0.0);
+    let growth = overlap - last_overlap;
+    let jump = if growth > allowed { growth } else { 0.0 };
     (last_offset + jump).min(overlap)
 }
 
@@ -450,9 +457,12 @@ mod tests {
         // Growth within the allowance: no offset, the whole overlap pushes.
         assert_eq!(grown_offset(0.0, 0.0, 1e-4, 2e-4), 0.0);
         assert_eq!(grown_offset(0.0, 1e-4, 2.5e-4, 2e-4), 0.0);
-        // A new contact already 3 mm deep with 1 µm allowed: all but 1 µm is offset.
+        // A new contact already 3 mm deep with 1 µm allowed: all of it is offset (the push
+        // starts from zero, no energy appears).
         let g0 = grown_offset(0.0, 0.0, 3e-3, 1e-6);
-        assert!((g0 - (3e-3 - 1e-6)).abs() < 1e-15);
+        assert_eq!(g0, 3e-3);
+        // An old contact whose overlap jumps: the whole jump is added.
+        assert_eq!(grown_offset(1e-4, 2e-4, 9e-4, 1e-5), 1e-4 + (9e-4 - 2e-4));
         // Pressing further by motion keeps the offset; the push grows.
         assert_eq!(grown_offset(g0, 3e-3, 3.1e-3, 2e-4), g0);
         // Separating shrinks it with the overlap, so the push never jumps up.

@@ -641,11 +641,12 @@ impl<'a> CloudList<'a> {
 /// surface (a fragment's patches dropped, a patch tied to a new cell) and the patch now finds
 /// a partner it is already behind. Pushing it out at once would turn the penalty energy
 /// `½·k·g²` of that overlap into kinetic energy from nowhere (measured: a brittle plate struck
-/// at 15 m/s ended with 14× the impact energy, its fragments at 400 m/s). So the excess goes
-/// into an offset `g₀`: the penalty acts on `g − g₀`; `g₀` only shrinks (to the current
-/// overlap) as the patches separate, and is forgotten once they do, so it never does work.
-/// The allowance `2·|approach rate|·dt + 10⁻⁶·l` is never reached by a contact of intact
-/// bodies (their overlap grows by `approach·dt` at most), which therefore get no offset.
+/// at 15 m/s ended with 14× the impact energy, its fragments at 400 m/s). So that step's
+/// growth goes into an offset `g₀` (all of it, `grown_offset`): the penalty acts on `g − g₀`;
+/// `g₀` only shrinks (to the current overlap) as the patches separate, and is forgotten once
+/// they do, so it never does work. The allowance `2·|approach rate|·dt + 10⁻⁶·l` is not
+/// reached by a head-on contact of intact bodies (their overlap grows by `approach·dt` at
+/// most); a spinning or sliding one reaches it where a patch's nearest partner changes.
 #[allow(clippy::too_many_arguments)]
 fn collect_pushes(
     own: &Body,

@@ -242,7 +242,15 @@ fn modern_pair_on_the_parallel_paths_is_unchanged() {
 // pieces of a mirror-symmetric body are mirror-symmetric: both spheres of the pair carry other
 // patches. Before: pair 0x324a_3e4c_828f_2dbc, modern 0x7c99_6931_77c2_278a (the ball is a
 // sphere, the plate a box); the classic impact is unchanged (its bumpers carry no patches).
-const GOLDEN_PAIR: u64 = 0x5b6e_238e_e1bc_2718;
+//
+// Updated in session 10, meant (issue 12 item 1, fracture-energy-balance): an overlap that
+// grows in one step beyond what motion explains now goes into the offset whole, not less the
+// allowance (`grown_offset`, contact.rs), so a contact made by fracture starts with no penalty
+// energy. The spinning pair reaches it where a patch's nearest partner changes; the fast
+// runner's contact lines (hertz, dynamics, damping, friction) are unchanged to every digit.
+// Before: pair 0x5b6e_238e_e1bc_2718, modern 0x65d3_6031_af3c_e9ce; the classic impact is
+// unchanged.
+const GOLDEN_PAIR: u64 = 0xe739_43c7_4cd5_b4ef;
 //
 // Updated in session 8 (issue 11 item 2), meant: the deep-particle backstop
 // (pipeline/backstop.rs) pushes out single-particle grit of the shattering plate that came
@@ -250,5 +258,5 @@ const GOLDEN_PAIR: u64 = 0x5b6e_238e_e1bc_2718;
 // on session 8's fracture-energy commit; before, nothing met a
 // particle without a surface inside a body that has one). It engages in no other golden scene:
 // the pair and classic hashes are unchanged. Before: modern 0xd001_b247_fa60_9037.
-const GOLDEN_MODERN: u64 = 0x65d3_6031_af3c_e9ce;
+const GOLDEN_MODERN: u64 = 0x21f8_c884_41ed_cbb4;
 const GOLDEN_CLASSIC: u64 = 0x0849_e05f_9d41_5726;
