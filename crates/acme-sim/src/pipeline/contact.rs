@@ -684,7 +684,9 @@ fn collect_pushes(
             own.cell_size,
         );
         let offset = grown_offset(last_offset, last_overlap, overlap, allowed);
-        let stiffness = 0.5 * kappa * contact_area(own, pp.area);
+        // The patch's reference area, not its current one: the push is then the gradient of
+        // `½·k·g²` with k fixed (`contact_area`).
+        let stiffness = 0.5 * kappa * contact_area(own, own.surface.reference[p].area);
         let force = pq.normal * (stiffness * (overlap - offset));
         let own_w = Corners::from_iter(
             own.surface.corners[p]
@@ -773,10 +775,17 @@ fn spread_point(body: &Body, p: usize) -> (Vector, DMat3) {
     (point, g)
 }
 
-/// The area a patch of `body` presses with: its area in 3D; in 2D its length times the
-/// lattice's thickness l, for a 2D lattice is a plate one cell thick (its masses are ρ·l³ and
-/// its springs Y·l), so the traction must act on the same plate (a length alone made 2D
-/// contact 1/l times too stiff).
+/// The area a patch of `body` presses with, from its *reference* area `area`: the area in 3D;
+/// in 2D the length times the lattice's thickness l, for a 2D lattice is a plate one cell
+/// thick (its masses are ρ·l³ and its springs Y·l), so the traction must act on the same plate
+/// (a length alone made 2D contact 1/l times too stiff).
+///
+/// Why the reference area: a push `k·g` with `k ∝ A` is the gradient of the energy `½·k·g²`
+/// only while k is constant. With the current area (as until session 10) the push lacked the
+/// term `½·g²·∇k` as the surface stretched under load, and a lossless contact made or lost
+/// energy that no step size removes (issue 11 item 3: a rubber sphere on a box obstacle at
+/// 10 m/s, e = 1, ended +1.13e-3 at the default step and +1.29e-3 at a quarter of it; with
+/// the reference area −1.3e-4 and −7e-6, the integrator's error, falling with the step).
 pub(super) fn contact_area(body: &Body, area: Real) -> Real {
     match body.dim {
         acme_shape::Dim::Two => area * body.cell_size,

@@ -145,7 +145,9 @@ pub(crate) fn obstacle_contacts(
                         // body with a whole cell, and offsets on them were measured to add
                         // energy (shatter: +2.1 % against −0.5 % without).
                         let overlap = -d;
-                        let area = contact_area(body, patch.area);
+                        // The reference area: the push is the gradient of ½·k·g² (contact.rs,
+                        // `contact_area`).
+                        let area = contact_area(body, body.surface.reference[pi].area);
                         let mag = kappa * area * overlap;
                         ledger.contact_energy += 0.5 * mag * overlap;
                         load.react(n * mag, patch.centroid, reference);

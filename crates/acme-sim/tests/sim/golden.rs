@@ -250,7 +250,12 @@ fn modern_pair_on_the_parallel_paths_is_unchanged() {
 // runner's contact lines (hertz, dynamics, damping, friction) are unchanged to every digit.
 // Before: pair 0x5b6e_238e_e1bc_2718, modern 0x65d3_6031_af3c_e9ce; the classic impact is
 // unchanged.
-const GOLDEN_PAIR: u64 = 0xe739_43c7_4cd5_b4ef;
+//
+// Updated again in session 10, meant (issue 11 item 3, energy): a patch's contact stiffness
+// follows its reference area, not its current one, so that the push is the gradient of its
+// energy (`contact_area`, pipeline/contact.rs). Before: pair 0xe739_43c7_4cd5_b4ef, modern
+// 0x21f8_c884_41ed_cbb4; the classic impact is unchanged.
+const GOLDEN_PAIR: u64 = 0x51b6_d07c_0cfb_dd45;
 //
 // Updated in session 8 (issue 11 item 2), meant: the deep-particle backstop
 // (pipeline/backstop.rs) pushes out single-particle grit of the shattering plate that came
@@ -258,5 +263,5 @@ const GOLDEN_PAIR: u64 = 0xe739_43c7_4cd5_b4ef;
 // on session 8's fracture-energy commit; before, nothing met a
 // particle without a surface inside a body that has one). It engages in no other golden scene:
 // the pair and classic hashes are unchanged. Before: modern 0xd001_b247_fa60_9037.
-const GOLDEN_MODERN: u64 = 0x21f8_c884_41ed_cbb4;
+const GOLDEN_MODERN: u64 = 0x573e_8a68_5ade_9812;
 const GOLDEN_CLASSIC: u64 = 0x0849_e05f_9d41_5726;
