@@ -343,14 +343,28 @@ fn surface_contacts(
                 *eb = (p.a, p.distance);
             }
         }
-        near_a.sort_unstable();
-        near_b.sort_unstable();
-        for (near, best) in [(&mut *near_a, &mut *best_a), (&mut *near_b, &mut *best_b)] {
-            for (p, q) in near.iter_mut() {
-                *q = best[*p as usize].0;
-                best[*p as usize] = (0, Real::INFINITY);
+        // Every partner at the least distance (to a relative 1e-9): two aligned grids of
+        // patches put a patch at equal distances from two or four partners, and taking the
+        // first of them in the list's order broke a mirror-symmetric contact's symmetry.
+        let tie = |d: Real, best: Real| d <= best + 1e-9 * best;
+        near_a.clear();
+        near_b.clear();
+        for p in &bc.pairs {
+            if tie(p.distance, best_a[p.a as usize].1) {
+                near_a.push((p.a, p.b));
+            }
+            if tie(p.distance, best_b[p.b as usize].1) {
+                near_b.push((p.b, p.a));
             }
         }
+        for &(p, _) in near_a.iter() {
+            best_a[p as usize] = (0, Real::INFINITY);
+        }
+        for &(p, _) in near_b.iter() {
+            best_b[p as usize] = (0, Real::INFINITY);
+        }
+        near_a.sort_unstable();
+        near_b.sort_unstable();
         let ba = bodies.get(ha).expect("a live body");
         let bb = bodies.get(hb).expect("a live body");
         let ka = beta * ba.material.young_modulus() / ba.cell_size;
@@ -569,24 +583,42 @@ impl Push {
     }
 }
 
-/// Up to eight (particle, weight) pairs of a patch, in place (a push allocates nothing).
+/// The most partners at equal distance a patch's push is shared among (four: a patch at the
+/// corner of four of an aligned grid's).
+const MAX_PARTNERS: usize = 4;
+
+/// Up to eight (particle, weight) pairs for each of up to [`MAX_PARTNERS`] patches, in place
+/// (a push allocates nothing).
 #[derive(Clone, Copy)]
 struct Corners {
-    items: [(u32, Real); 8],
+    items: [(u32, Real); 8 * MAX_PARTNERS],
     len: usize,
+}
+
+impl Default for Corners {
+    fn default() -> Self {
+        Self {
+            items: [(0, 0.0); 8 * MAX_PARTNERS],
+            len: 0,
+        }
+    }
 }
 
 impl Corners {
     fn from_iter(iter: impl Iterator<Item = (u32, Real)>) -> Self {
-        let mut c = Self {
-            items: [(0, 0.0); 8],
-            len: 0,
-        };
-        for item in iter.take(8) {
-            c.items[c.len] = item;
-            c.len += 1;
-        }
+        let mut c = Self::default();
+        c.extend(iter);
         c
+    }
+
+    /// Appends the first eight of `iter`.
+    fn extend(&mut self, iter: impl Iterator<Item = (u32, Real)>) {
+        for item in iter.take(8) {
+            if self.len < self.items.len() {
+                self.items[self.len] = item;
+                self.len += 1;
+            }
+        }
     }
 
     fn as_slice(&self) -> &[(u32, Real)] {
@@ -660,34 +692,68 @@ fn collect_pushes(
     offset_of: &mut dyn FnMut(u32) -> Option<(Real, Real)>,
     out: &mut Vec<Push>,
 ) {
-    for &(p, q) in nearest {
-        let (p, q) = (p as usize, q as usize);
+    let mut start = 0;
+    while start < nearest.len() {
+        let p0 = nearest[start].0;
+        let mut end = start + 1;
+        while end < nearest.len() && nearest[end].0 == p0 {
+            end += 1;
+        }
+        // The partners at p's least distance, usually one; a tie shares the push equally.
+        let group = &nearest[start..end.min(start + MAX_PARTNERS)];
+        start = end;
+        let p = p0 as usize;
         let pp = &own_state.patches[p];
-        let pq = &other_state.patches[q];
         // Only surfaces that face each other touch (not the far wall of a thin shell).
-        if pp.normal.dot(pq.normal) > -0.2 {
+        let mut partners = [(0usize, 0.0); MAX_PARTNERS];
+        let mut count = 0;
+        for &(_, q) in group {
+            let pq = &other_state.patches[q as usize];
+            if pp.normal.dot(pq.normal) <= -0.2 {
+                partners[count] = (q as usize, (pp.centroid - pq.centroid).dot(pq.normal));
+                count += 1;
+            }
+        }
+        if count == 0 {
             continue;
         }
-        let gap = (pp.centroid - pq.centroid).dot(pq.normal);
+        let partners = &partners[..count];
+        let share = 1.0 / count as Real;
+        let gap = if count == 1 {
+            partners[0].1
+        } else {
+            share * partners.iter().map(|x| x.1).sum::<Real>()
+        };
         if gap >= 0.0 {
             continue;
         }
+        let normal = if count == 1 {
+            other_state.patches[partners[0].0].normal
+        } else {
+            partners
+                .iter()
+                .map(|x| other_state.patches[x.0].normal)
+                .sum::<Vector>()
+                .normalize_or_zero()
+        };
         let overlap = -gap;
         let (last_offset, last_overlap) = offset_of(p as u32).unwrap_or((0.0, 0.0));
         let (v_own, a_own) = patch_motion(own, own_state, p);
-        let (v_other, a_other) = patch_motion(other, other_state, q);
-        let allowed = step_allowance(
-            v_own - v_other,
-            a_own - a_other,
-            pq.normal,
-            dt,
-            own.cell_size,
-        );
+        let (mut v_other, mut a_other) = patch_motion(other, other_state, partners[0].0);
+        if count > 1 {
+            (v_other, a_other) = (share * v_other, share * a_other);
+            for &(q, _) in &partners[1..] {
+                let (v, a) = patch_motion(other, other_state, q);
+                v_other += share * v;
+                a_other += share * a;
+            }
+        }
+        let allowed = step_allowance(v_own - v_other, a_own - a_other, normal, dt, own.cell_size);
         let offset = grown_offset(last_offset, last_overlap, overlap, allowed);
         // The patch's reference area, not its current one: the push is then the gradient of
         // `½·k·g²` with k fixed (`contact_area`).
         let stiffness = 0.5 * kappa * contact_area(own, own.surface.reference[p].area);
-        let force = pq.normal * (stiffness * (overlap - offset));
+        let force = normal * (stiffness * (overlap - offset));
         let own_w = Corners::from_iter(
             own.surface.corners[p]
                 .iter()
@@ -695,38 +761,45 @@ fn collect_pushes(
                 .filter(|(_, w)| **w != 0.0)
                 .map(|(c, w)| (*c, *w)),
         );
-        // The reaction acts at x_p: q's weights linearised to x_p's reference point.
-        let dx = if exact_binding(own, p) && exact_binding(other, q) {
-            let f = other.surface.deformation_gradient(q, &other.particles);
-            solve(f, pp.centroid - pq.centroid)
-        } else {
-            // A renormalised patch's weights do not reproduce its centroid (Σ w_i X_i ≠ X), so
-            // its force acts at s = Σ w_i x_i, up to a cell from x. The reaction must act at
-            // the same point, or the pair carries a moment: it goes to s_p through q's weights
-            // linearised with their own gradient G = Σ x_j ⊗ ∇w_j. (Rare: most such patches
-            // are fitted exactly, `PatchBinding::Fitted`.)
-            let (s_p, _) = spread_point(own, p);
-            let (s_q, g) = spread_point(other, q);
-            solve(g, s_p - s_q)
-        };
-        let mut w = linearised_weights(&other.surface.weights[q], &other.surface.gradients[q], dx);
-        // A crushed cell (fracture) has a near-singular F, and weights linearised through it
-        // grow without bound (measured: 249 on one particle, an impulse far past the stable
-        // step). There the reaction falls back to q's own weights: the pair then carries a
-        // moment (x_p − x_q) × f, at most a cell's lever, instead of an unstable kick.
-        let own_sum: Real = other.surface.weights[q].iter().map(|w| w.abs()).sum();
-        if w.iter().map(|w| w.abs()).sum::<Real>() > 2.0 * own_sum + 1.0 {
-            w = other.surface.weights[q];
+        let mut other_w = Corners::default();
+        for &(q, _) in partners {
+            let pq = &other_state.patches[q];
+            // The reaction acts at x_p: q's weights linearised to x_p's reference point.
+            let dx = if exact_binding(own, p) && exact_binding(other, q) {
+                let f = other.surface.deformation_gradient(q, &other.particles);
+                solve(f, pp.centroid - pq.centroid)
+            } else {
+                // A renormalised patch's weights do not reproduce its centroid (Σ w_i X_i ≠
+                // X), so its force acts at s = Σ w_i x_i, up to a cell from x. The reaction
+                // must act at the same point, or the pair carries a moment: it goes to s_p
+                // through q's weights linearised with their own gradient G = Σ x_j ⊗ ∇w_j.
+                // (Rare: most such patches are fitted exactly, `PatchBinding::Fitted`.)
+                let (s_p, _) = spread_point(own, p);
+                let (s_q, g) = spread_point(other, q);
+                solve(g, s_p - s_q)
+            };
+            let mut w =
+                linearised_weights(&other.surface.weights[q], &other.surface.gradients[q], dx);
+            // A crushed cell (fracture) has a near-singular F, and weights linearised through
+            // it grow without bound (measured: 249 on one particle, an impulse far past the
+            // stable step). There the reaction falls back to q's own weights: the pair then
+            // carries a moment (x_p − x_q) × f, at most a cell's lever, instead of an unstable
+            // kick.
+            let own_sum: Real = other.surface.weights[q].iter().map(|w| w.abs()).sum();
+            if w.iter().map(|w| w.abs()).sum::<Real>() > 2.0 * own_sum + 1.0 {
+                w = other.surface.weights[q];
+            }
+            let scale = if count == 1 { 1.0 } else { share };
+            other_w.extend(
+                other.surface.corners[q]
+                    .iter()
+                    .zip(&w)
+                    .zip(&other.surface.weights[q])
+                    .zip(&other.surface.gradients[q])
+                    .filter(|(((_, _), w0), g)| **w0 != 0.0 || **g != Vector::ZERO)
+                    .map(|(((c, w), _), _)| (*c, scale * *w)),
+            );
         }
-        let other_w = Corners::from_iter(
-            other.surface.corners[q]
-                .iter()
-                .zip(&w)
-                .zip(&other.surface.weights[q])
-                .zip(&other.surface.gradients[q])
-                .filter(|(((_, _), w0), g)| **w0 != 0.0 || **g != Vector::ZERO)
-                .map(|(((c, w), _), _)| (*c, *w)),
-        );
         out.push(Push {
             side,
             patch: p as u32,

@@ -255,6 +255,12 @@ fn modern_pair_on_the_parallel_paths_is_unchanged() {
 // follows its reference area, not its current one, so that the push is the gradient of its
 // energy (`contact_area`, pipeline/contact.rs). Before: pair 0xe739_43c7_4cd5_b4ef, modern
 // 0x21f8_c884_41ed_cbb4; the classic impact is unchanged.
+//
+// And once more in session 10, meant (issue 11 item 3, symmetry): a patch at equal distances
+// (to a relative 1e-9) from several partners shares its push among them instead of taking
+// the first in the broadphase's order (`collect_pushes`, pipeline/contact.rs). The ball and
+// plate of the modern impact have such ties; the pair has none (its hash is unchanged).
+// Before: modern 0x573e_8a68_5ade_9812.
 const GOLDEN_PAIR: u64 = 0x51b6_d07c_0cfb_dd45;
 //
 // Updated in session 8 (issue 11 item 2), meant: the deep-particle backstop
@@ -263,5 +269,5 @@ const GOLDEN_PAIR: u64 = 0x51b6_d07c_0cfb_dd45;
 // on session 8's fracture-energy commit; before, nothing met a
 // particle without a surface inside a body that has one). It engages in no other golden scene:
 // the pair and classic hashes are unchanged. Before: modern 0xd001_b247_fa60_9037.
-const GOLDEN_MODERN: u64 = 0x573e_8a68_5ade_9812;
+const GOLDEN_MODERN: u64 = 0xac67_4c94_db78_44e0;
 const GOLDEN_CLASSIC: u64 = 0x0849_e05f_9d41_5726;

@@ -45,6 +45,20 @@ fn a_face_on_cube_leaves_an_obstacle_straight() {
     );
 }
 
+/// A cube dropped face-on at 10 m/s onto a body plate leaves straight, to round-off: a flat
+/// face on a flat face puts a patch at equal distances from two or four partners, and the push
+/// is shared among them (acme-sim, pipeline/contact.rs). Before, each patch took the first in
+/// the broadphase's order, and the cube left at (2.3e-4, 2.4e-4) of its speed.
+#[test]
+fn a_face_on_cube_leaves_a_body_plate_straight() {
+    let o = fire(&shot(Projectile::Cube, Target::Body, 10.0, 0.0)).unwrap();
+    assert!(!o.passed_through && o.outside, "{o:?}");
+    assert!(
+        o.sideways.abs() < 1e-12 && o.sideways_x.abs() < 1e-12,
+        "{o:?}"
+    );
+}
+
 /// A thin box obstacle (3 cells) stops a rubber sphere and a cube at 50 m/s, face-on and
 /// edge-on. Before the contact kept the face a patch entered by, and before particles overrun
 /// past their own surface were pushed out, the edge-on sphere went through.
