@@ -319,33 +319,25 @@ fn surface_contacts(
     let (sliders_then, sliders_now) = sliders;
     for bc in &list.contacts {
         let (ha, hb) = (by_index(bc.a), by_index(bc.b));
-        // Nearest partner of each patch on either side (the first at the least distance, in
-        // the list's order), the patches ascending.
+        // The least partner distance of each patch on either side.
         let n_a = states.get(ha).map_or(0, |s| s.patches.len());
         let n_b = states.get(hb).map_or(0, |s| s.patches.len());
         best_a.resize(n_a.max(best_a.len()), (0, Real::INFINITY));
         best_b.resize(n_b.max(best_b.len()), (0, Real::INFINITY));
-        near_a.clear();
-        near_b.clear();
         for p in &bc.pairs {
             let ea = &mut best_a[p.a as usize];
-            if ea.1 == Real::INFINITY {
-                near_a.push((p.a, 0));
-            }
             if p.distance < ea.1 {
                 *ea = (p.b, p.distance);
             }
             let eb = &mut best_b[p.b as usize];
-            if eb.1 == Real::INFINITY {
-                near_b.push((p.b, 0));
-            }
             if p.distance < eb.1 {
                 *eb = (p.a, p.distance);
             }
         }
-        // Every partner at the least distance (to a relative 1e-9): two aligned grids of
-        // patches put a patch at equal distances from two or four partners, and taking the
-        // first of them in the list's order broke a mirror-symmetric contact's symmetry.
+        // Every partner at the least distance (to a relative 1e-9), the patches ascending:
+        // two aligned grids of patches put a patch at equal distances from two or four
+        // partners, and taking the first of them in the list's order broke a
+        // mirror-symmetric contact's symmetry.
         let tie = |d: Real, best: Real| d <= best + 1e-9 * best;
         near_a.clear();
         near_b.clear();
