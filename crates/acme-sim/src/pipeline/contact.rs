@@ -548,8 +548,8 @@ struct Push {
     /// Where it acts: the own patch's centroid.
     point: Vector,
     stiffness: Real,
-    own: Corners,
-    other: Corners,
+    own: Corners<8>,
+    other: Corners<{ 8 * MAX_PARTNERS }>,
 }
 
 impl Push {
@@ -579,34 +579,34 @@ impl Push {
 /// corner of four of an aligned grid's).
 const MAX_PARTNERS: usize = 4;
 
-/// Up to eight (particle, weight) pairs for each of up to [`MAX_PARTNERS`] patches, in place
-/// (a push allocates nothing).
+/// Up to `N` (particle, weight) pairs, eight per patch, in place (a push allocates nothing):
+/// eight for the own patch, eight for each of up to [`MAX_PARTNERS`] partners.
 #[derive(Clone, Copy)]
-struct Corners {
-    items: [(u32, Real); 8 * MAX_PARTNERS],
+struct Corners<const N: usize> {
+    items: [(u32, Real); N],
     len: usize,
 }
 
-impl Default for Corners {
+impl<const N: usize> Default for Corners<N> {
     fn default() -> Self {
         Self {
-            items: [(0, 0.0); 8 * MAX_PARTNERS],
+            items: [(0, 0.0); N],
             len: 0,
         }
     }
 }
 
-impl Corners {
+impl<const N: usize> Corners<N> {
     fn from_iter(iter: impl Iterator<Item = (u32, Real)>) -> Self {
         let mut c = Self::default();
         c.extend(iter);
         c
     }
 
-    /// Appends the first eight of `iter`.
+    /// Appends the first eight of `iter` (while there is room).
     fn extend(&mut self, iter: impl Iterator<Item = (u32, Real)>) {
         for item in iter.take(8) {
-            if self.len < self.items.len() {
+            if self.len < N {
                 self.items[self.len] = item;
                 self.len += 1;
             }
